@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(KVP VERSION 0.1.0 LANGUAGES C CXX)
+
+# KVP: knowledge-level contingent planning on volumes, served over DDS.
+# Layering (../shared/design/KVP-DESIGN.md section 2) is enforced by target links:
+#   kvp_knowledge, kvp_geometry : no DDS, never each other
+#   kvp_server_core             : knowledge + geometry (no DDS)
+#   kvp_server                  : server_core + idl
+#   kvp_client                  : idl only
+#   kvp_drivers                 : idl, client, geometry
+
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(KVP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(KVP_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(KVP_BUILD_TESTS "Build tests and benchmarks" ON)
+
+if(KVP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+
+# Warnings for project code only (third-party headers are included as SYSTEM by their targets).
+function(kvp_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+endfunction()
+
+# Each layer's headers are reachable only through its own target: the folder is exposed to
+# dependents via a per-layer include directory holding one symlink, so `#include "geometry/x.h"`
+# from knowledge/ fails to compile rather than merely failing to link.
+function(kvp_expose_headers target folder)
+  set(dir ${PROJECT_BINARY_DIR}/include/${folder})
+  file(MAKE_DIRECTORY ${dir})
+  if(NOT EXISTS ${dir}/${folder})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${dir}/${folder} SYMBOLIC)
+  endif()
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE ${dir})
+  else()
+    target_include_directories(${target} PUBLIC ${dir})
+  endif()
+endfunction()
+
+add_subdirectory(idl)
+add_subdirectory(knowledge)
+add_subdirectory(geometry)
+add_subdirectory(server)
+add_subdirectory(client)
+add_subdirectory(drivers)
+
+if(KVP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

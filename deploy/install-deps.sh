@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian package KVP needs to build, test and run the demo.
+# Idempotent: when everything is present it prints nothing and exits 0.
+# Usage: deploy/install-deps.sh        (as root, or with sudo available)
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git clang-format
+  # testing and benchmarks
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # DDS (C API, idlc, ddsperf)
+  cyclonedds-dev cyclonedds-tools
+  # geometry and motion
+  libeigen3-dev libfcl-dev libccd-dev libompl-dev
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  libassimp-dev libceres-dev libqhull-dev libmeshoptimizer-dev libbullet-extras-dev
+  liburdfdom-dev
+  # configuration, logging, command lines
+  libyaml-cpp-dev libfmt-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
+  # plan rendering (dot -> SVG) and process tools used by the tests
+  graphviz procps iproute2
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "install-deps: installing ${missing[*]}"
+sudo_cmd=()
+[ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"
