@@ -1,0 +1,11 @@
+add_executable(kvp_pddl_tests
+  errors_test.cc
+  parser_test.cc
+  suite_test.cc
+)
+target_link_libraries(kvp_pddl_tests PRIVATE kvp_pddl GTest::gtest_main)
+target_compile_definitions(kvp_pddl_tests PRIVATE
+  KVP_PDDL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  KVP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+kvp_warnings(kvp_pddl_tests)
+gtest_discover_tests(kvp_pddl_tests PROPERTIES LABELS "unit;pddl")

@@ -1,0 +1,5 @@
+(define (problem bad)
+  (:domain bombs)
+  (:objects p1 - package b - bomb t - toilet)
+  (:init (nclog t) (oneof (in p1 b) (and (nclog t))))
+  (:goal (defused b)))

@@ -1,0 +1,6 @@
+(define (domain bad)
+  (:predicates (p ?x))
+  (:action a
+    :parameters (?x)
+    :precondition (p ?x)
+    :effect (and (p ?x)))

@@ -1,0 +1,6 @@
+(define (domain bad)
+  (:predicates (p ?x))
+  (:action a
+    :parameters (?x)
+    :precondition (q ?x)
+    :effect (p ?x)))

@@ -1,0 +1,4 @@
+(define (domain bad)
+  (:types block)
+  (:predicates (p ?x - blok))
+)

@@ -1,0 +1,7 @@
+(define (problem bombs-3)
+  (:domain bombs)
+  (:objects p1 p2 p3 - package b - bomb t - toilet)
+  (:init (nclog t)
+         (unknown (in p1 b)) (unknown (in p2 b)) (unknown (in p3 b))
+         (oneof (in p1 b) (in p2 b) (in p3 b)))
+  (:goal (defused b)))

@@ -1,0 +1,5 @@
+(define (problem corridor-1)
+  (:domain corridor)
+  (:objects left right - room)
+  (:init (at left) (adj left right) (unknown (door-open)))
+  (:goal (at right)))

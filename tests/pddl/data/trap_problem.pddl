@@ -1,0 +1,5 @@
+(define (problem trap-2)
+  (:domain trap)
+  (:objects a b - lever)
+  (:init (oneof (live a) (live b)))
+  (:goal (done)))
