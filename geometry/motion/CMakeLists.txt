@@ -1,0 +1,20 @@
+# kvp_motion: robot models (URDF via urdfdom), kinematics, IK (Ceres), path planning (OMPL) and
+# trajectories. See README.md in this folder.
+find_package(Eigen3 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+add_library(kvp_motion
+  robot_model.cc
+  urdf_loader.cc
+  kinematics.cc
+)
+target_link_libraries(kvp_motion
+  PUBLIC kvp_geometry Eigen3::Eigen fmt::fmt
+  PRIVATE yaml-cpp ${urdfdom_LIBRARIES}
+)
+target_include_directories(kvp_motion SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+kvp_warnings(kvp_motion)
+# Models shipped with the project, for tests, benchmarks and tools.
+target_compile_definitions(kvp_motion PUBLIC
+  KVP_MODELS_DIR="${PROJECT_SOURCE_DIR}/deploy/models")

@@ -1,0 +1,7 @@
+add_executable(kvp_motion_tests
+  model_test.cc
+  kinematics_test.cc
+)
+target_link_libraries(kvp_motion_tests PRIVATE kvp_motion GTest::gtest_main)
+kvp_warnings(kvp_motion_tests)
+gtest_discover_tests(kvp_motion_tests PROPERTIES LABELS "unit;motion")
