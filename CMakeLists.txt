@@ -34,7 +34,9 @@ find_package(spdlog REQUIRED)
 
 # Warnings for project code only (third-party headers are included as SYSTEM by their targets).
 function(kvp_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror
+    # Designated initializers that rely on default member initializers are intended.
+    -Wno-missing-field-initializers)
 endfunction()
 
 # Each layer's headers are reachable only through its own target: the folder is exposed to

@@ -1,3 +1,35 @@
-# kvp_idl: the DDS topic contract and the thin C++ layer over Cyclone's C API. (being built)
-add_library(kvp_idl INTERFACE)
+# kvp_idl: the DDS topic contract (kvp_msgs/*.idl) and the one thin C++ layer over Cyclone's C API.
+find_package(CycloneDDS REQUIRED)
+
+set(kvp_idl_files
+  kvp_msgs/common.idl
+  kvp_msgs/WorldState.idl
+  kvp_msgs/PlanRequest.idl
+  kvp_msgs/Plan.idl
+  kvp_msgs/Step.idl
+  kvp_msgs/ExecutionStatus.idl
+  kvp_msgs/AgentStatus.idl
+  kvp_msgs/Cancel.idl)
+idlc_generate(TARGET kvp_idl_types
+  BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
+  FILES ${kvp_idl_files}
+  WARNINGS no-implicit-extensibility)
+
+add_library(kvp_idl STATIC
+  dds/error.cc
+  dds/participant.cc
+  dds/qos.cc
+  dds/waitset.cc
+  msg/convert.cc
+  msg/validate.cc
+  msg/time.cc)
+# The generated C sources compile into kvp_idl (PRIVATE), their headers are public.
+target_link_libraries(kvp_idl
+  PRIVATE kvp_idl_types
+  PUBLIC CycloneDDS::ddsc fmt::fmt spdlog::spdlog Threads::Threads)
+target_include_directories(kvp_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_definitions(kvp_idl PRIVATE
+  KVP_LOOPBACK_CONFIG_FILE="${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 kvp_expose_headers(kvp_idl idl)
+kvp_warnings(kvp_idl)

@@ -2,7 +2,25 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-foreach(sub layering idl knowledge geometry motion server client drivers pddl bench)
+# kvp_discover_tests(<gtest executable> LABELS <label>... [TIMEOUT <seconds>])
+# Registers every GoogleTest case as its own ctest test with all the given labels (unit,
+# integration, reliability, slow, bench, plus the folder). gtest_discover_tests' own PROPERTIES
+# flatten a label list, so the labels are set by a script ctest runs after discovery.
+function(kvp_discover_tests target)
+  cmake_parse_arguments(arg "" "TIMEOUT" "LABELS" ${ARGN})
+  if(NOT arg_TIMEOUT)
+    set(arg_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${arg_TIMEOUT})
+  set(script ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake)
+  file(WRITE ${script}
+    "if(${target}_TESTS)\n"
+    "  set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${arg_LABELS}\")\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+endfunction()
+
+foreach(sub support layering idl knowledge geometry motion server client drivers pddl bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -1,0 +1,268 @@
+#pragma once
+// C++ value types of KVP's topics, one per IDL struct in idl/kvp_msgs/, with the same field
+// names. Code above idl/ uses these; idl/msg/convert.h maps them to the generated C types.
+// Units SI, angles in radians; poses in the world frame unless a field says otherwise.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace kvp::msg {
+
+struct Time {
+  int32_t sec = 0;
+  uint32_t nanosec = 0;
+  bool operator==(const Time&) const = default;
+};
+
+struct Vector3 {
+  double x = 0, y = 0, z = 0;
+  bool operator==(const Vector3&) const = default;
+};
+/// Unit quaternion (x, y, z, w); identity by default.
+struct Quaternion {
+  double x = 0, y = 0, z = 0, w = 1;
+  bool operator==(const Quaternion&) const = default;
+};
+struct Pose {
+  Vector3 position;
+  Quaternion orientation;
+  bool operator==(const Pose&) const = default;
+};
+/// Planar pose: metres, theta in radians about +z.
+struct Pose2D {
+  double x = 0, y = 0, theta = 0;
+  bool operator==(const Pose2D&) const = default;
+};
+struct KeyValue {
+  std::string key, value;
+  bool operator==(const KeyValue&) const = default;
+};
+
+enum class Role : uint8_t { kNone = 0, kBase = 1, kArm = 2, kForceSensor = 3 };
+inline constexpr uint8_t kRoleMax = 3;
+
+enum class OutcomeKind : uint8_t { kNone = 0, kBool = 1, kValue = 2 };
+inline constexpr uint8_t kOutcomeKindMax = 2;
+/// A sensing outcome: a boolean (`flag`) or a constant's name (`value`).
+struct Outcome {
+  OutcomeKind kind = OutcomeKind::kNone;
+  bool flag = false;
+  std::string value;
+  bool operator==(const Outcome&) const = default;
+};
+
+struct JointTrajectoryPoint {
+  double time_from_start = 0;  // seconds
+  std::vector<double> positions;
+  std::vector<double> velocities;
+  bool operator==(const JointTrajectoryPoint&) const = default;
+};
+struct JointTrajectory {
+  std::vector<std::string> joint_names;
+  std::vector<JointTrajectoryPoint> points;
+  bool operator==(const JointTrajectory&) const = default;
+};
+struct BaseTrajectoryPoint {
+  double time_from_start = 0;  // seconds
+  Pose2D pose;
+  bool operator==(const BaseTrajectoryPoint&) const = default;
+};
+struct Motion {
+  JointTrajectory joints;
+  std::vector<BaseTrajectoryPoint> base;
+  bool operator==(const Motion&) const = default;
+};
+
+// --- rt/kvp/world_state
+struct ObjectState {
+  std::string id, type;
+  Pose pose;
+  std::string shape;
+  std::vector<KeyValue> attributes;
+  bool operator==(const ObjectState&) const = default;
+};
+struct RobotState {
+  std::string id;
+  Pose2D base_pose;
+  std::vector<std::string> joint_names;
+  std::vector<double> joint_positions;
+  bool operator==(const RobotState&) const = default;
+};
+struct NamedLocation {
+  std::string name;
+  Pose pose;
+  bool operator==(const NamedLocation&) const = default;
+};
+struct WorldState {
+  std::string source_id;  // key
+  uint64_t sequence_number = 0;
+  Time stamp;
+  std::vector<ObjectState> objects;
+  std::vector<RobotState> robots;
+  std::vector<NamedLocation> locations;
+  bool operator==(const WorldState&) const = default;
+};
+
+// --- rt/kvp/plan_request
+enum class Mode : uint8_t { kPlanOnly = 0, kPlanAndExecute = 1 };
+inline constexpr uint8_t kModeMax = 1;
+struct PlanOptions {
+  double time_limit = 0;  // seconds; 0: server default
+  Mode mode = Mode::kPlanOnly;
+  uint32_t max_replans = 0;
+  bool operator==(const PlanOptions&) const = default;
+};
+struct PlanRequest {
+  std::string request_id;  // key
+  std::string client_id;
+  std::vector<std::string> robot_ids;
+  std::string domain, problem, goal;
+  PlanOptions options;
+  Time stamp;
+  bool operator==(const PlanRequest&) const = default;
+};
+
+// --- rt/kvp/plan
+enum class PlanStatus : uint8_t {
+  kPending = 0,
+  kSolved = 1,
+  kUnsolvable = 2,
+  kLimit = 3,
+  kInvalid = 4,
+  kCanceled = 5
+};
+inline constexpr uint8_t kPlanStatusMax = 5;
+enum class NodeKind : uint8_t { kAction = 0, kGoal = 1 };
+inline constexpr uint8_t kNodeKindMax = 1;
+struct PlanEdge {
+  Outcome outcome;
+  uint32_t child = 0;
+  bool operator==(const PlanEdge&) const = default;
+};
+struct PlanNode {
+  uint32_t step_id = 0;
+  NodeKind kind = NodeKind::kAction;
+  std::string action;
+  std::vector<std::string> arguments;
+  std::string robot_id;
+  Role role = Role::kNone;
+  Motion motion;
+  std::vector<PlanEdge> edges;
+  bool operator==(const PlanNode&) const = default;
+};
+struct Plan {
+  std::string request_id;  // key
+  uint32_t revision = 0;
+  PlanStatus status = PlanStatus::kPending;
+  std::string reason;
+  double planning_time = 0;     // seconds
+  std::vector<PlanNode> nodes;  // nodes[0] is the root
+  Time stamp;
+  bool operator==(const Plan&) const = default;
+};
+
+// --- rt/kvp/step_command, rt/kvp/step_result
+enum class CommandKind : uint8_t { kExecute = 0, kStop = 1 };
+inline constexpr uint8_t kCommandKindMax = 1;
+struct StepCommand {
+  std::string robot_id;     // key
+  Role role = Role::kNone;  // key
+  uint64_t command_id = 0;
+  CommandKind kind = CommandKind::kExecute;
+  std::string request_id;
+  uint32_t revision = 0;
+  uint32_t step_id = 0;
+  std::string action;
+  std::vector<std::string> arguments;
+  Motion motion;
+  Time stamp;
+  bool operator==(const StepCommand&) const = default;
+};
+enum class StepState : uint8_t {
+  kAccepted = 0,
+  kRunning = 1,
+  kSucceeded = 2,
+  kFailed = 3,
+  kCanceled = 4,
+  kRejected = 5
+};
+inline constexpr uint8_t kStepStateMax = 5;
+struct StepResult {
+  std::string robot_id;     // key
+  Role role = Role::kNone;  // key
+  uint64_t command_id = 0;  // key
+  std::string request_id;
+  uint32_t step_id = 0;
+  StepState state = StepState::kAccepted;
+  float progress = 0;
+  Outcome outcome;
+  std::string reason;
+  Time stamp;
+  bool operator==(const StepResult&) const = default;
+};
+
+// --- rt/kvp/execution_status
+enum class RequestState : uint8_t {
+  kAccepted = 0,
+  kPlanning = 1,
+  kExecuting = 2,
+  kCanceling = 3,
+  kSucceeded = 4,
+  kFailed = 5,
+  kCanceled = 6,
+  kAborted = 7
+};
+inline constexpr uint8_t kRequestStateMax = 7;
+inline bool is_terminal(RequestState s) { return static_cast<uint8_t>(s) >= 4; }
+enum class NodeState : uint8_t { kPending = 0, kActive = 1, kDone = 2, kFailed = 3, kSkipped = 4 };
+inline constexpr uint8_t kNodeStateMax = 4;
+struct NodeStatus {
+  uint32_t step_id = 0;
+  NodeState state = NodeState::kPending;
+  bool operator==(const NodeStatus&) const = default;
+};
+struct BranchTaken {
+  uint32_t step_id = 0;
+  Outcome outcome;
+  bool operator==(const BranchTaken&) const = default;
+};
+struct ExecutionStatus {
+  std::string request_id;  // key
+  std::string client_id;
+  uint32_t revision = 0;
+  RequestState state = RequestState::kAccepted;
+  std::string reason;
+  std::vector<uint32_t> active_steps;
+  std::vector<NodeStatus> nodes;
+  std::vector<BranchTaken> branches;
+  float progress = 0;
+  Time stamp;
+  bool operator==(const ExecutionStatus&) const = default;
+};
+
+// --- rt/kvp/agent_status
+enum class AgentState : uint8_t { kIdle = 0, kBusy = 1, kError = 2, kShutdown = 3 };
+inline constexpr uint8_t kAgentStateMax = 3;
+struct AgentStatus {
+  std::string robot_id;     // key
+  Role role = Role::kNone;  // key
+  AgentState state = AgentState::kIdle;
+  uint64_t current_command_id = 0;
+  float progress = 0;
+  std::vector<std::string> actions;
+  double heartbeat_period = 0;  // seconds
+  Time stamp;
+  bool operator==(const AgentStatus&) const = default;
+};
+
+// --- rt/kvp/cancel
+struct Cancel {
+  std::string request_id;  // key
+  std::string client_id;
+  std::string reason;
+  Time stamp;
+  bool operator==(const Cancel&) const = default;
+};
+
+}  // namespace kvp::msg

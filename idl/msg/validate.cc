@@ -1,0 +1,219 @@
+#include "idl/msg/validate.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace kvp::msg {
+namespace {
+
+std::unexpected<std::string> bad(std::string_view field, std::string_view why) {
+  return std::unexpected(fmt::format("{}: {}", field, why));
+}
+
+template <class E>
+Valid check_enum(E value, uint8_t max, std::string_view field) {
+  const auto raw = static_cast<uint8_t>(value);
+  if (raw > max) return bad(field, fmt::format("{} is out of range (0..{})", raw, max));
+  return {};
+}
+
+Valid check_id(const std::string& id, std::string_view field) {
+  if (id.empty()) return bad(field, "must not be empty");
+  if (id.size() > 256) return bad(field, "longer than 256 bytes");
+  return {};
+}
+
+Valid check_finite(double v, std::string_view field) {
+  if (!std::isfinite(v)) return bad(field, "is not finite");
+  return {};
+}
+
+Valid check_pose(const Pose& p, std::string_view field) {
+  const double vals[] = {p.position.x,    p.position.y,    p.position.z,   p.orientation.x,
+                         p.orientation.y, p.orientation.z, p.orientation.w};
+  for (double v : vals) {
+    if (!std::isfinite(v)) return bad(field, "has a NaN or infinite component");
+  }
+  const auto& q = p.orientation;
+  const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  if (std::abs(norm - 1.0) > 1e-3) {
+    return bad(field, fmt::format("orientation is not a unit quaternion (norm {:.6f})", norm));
+  }
+  return {};
+}
+
+Valid check_pose2d(const Pose2D& p, std::string_view field) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta)) {
+    return bad(field, "has a NaN or infinite component");
+  }
+  return {};
+}
+
+Valid check_outcome(const Outcome& o, std::string_view field) {
+  return check_enum(o.kind, kOutcomeKindMax, fmt::format("{}.kind", field));
+}
+
+Valid check_motion(const Motion& m, std::string_view field) {
+  const size_t n = m.joints.joint_names.size();
+  double last = -1;
+  for (size_t i = 0; i < m.joints.points.size(); ++i) {
+    const auto& p = m.joints.points[i];
+    const auto where = fmt::format("{}.joints.points[{}]", field, i);
+    if (p.positions.size() != n) {
+      return bad(where, fmt::format("has {} positions for {} joints", p.positions.size(), n));
+    }
+    if (!p.velocities.empty() && p.velocities.size() != n) {
+      return bad(where, fmt::format("has {} velocities for {} joints", p.velocities.size(), n));
+    }
+    if (!std::isfinite(p.time_from_start) || p.time_from_start < last) {
+      return bad(where, "time_from_start is not finite and non-decreasing");
+    }
+    last = p.time_from_start;
+    for (double v : p.positions) {
+      if (!std::isfinite(v)) return bad(where, "has a non-finite position");
+    }
+  }
+  last = -1;
+  for (size_t i = 0; i < m.base.size(); ++i) {
+    const auto where = fmt::format("{}.base[{}]", field, i);
+    if (auto ok = check_pose2d(m.base[i].pose, where); !ok) return ok;
+    if (!std::isfinite(m.base[i].time_from_start) || m.base[i].time_from_start < last) {
+      return bad(where, "time_from_start is not finite and non-decreasing");
+    }
+    last = m.base[i].time_from_start;
+  }
+  return {};
+}
+
+#define KVP_TRY(expr)              \
+  do {                             \
+    if (auto ok_ = (expr); !ok_) { \
+      return ok_;                  \
+    }                              \
+  } while (0)
+
+}  // namespace
+
+Valid validate(const WorldState& m) {
+  KVP_TRY(check_id(m.source_id, "world_state.source_id"));
+  for (size_t i = 0; i < m.objects.size(); ++i) {
+    const auto& o = m.objects[i];
+    KVP_TRY(check_id(o.id, fmt::format("world_state.objects[{}].id", i)));
+    KVP_TRY(check_pose(o.pose, fmt::format("world_state.objects[{}] ({}).pose", i, o.id)));
+  }
+  for (size_t i = 0; i < m.robots.size(); ++i) {
+    const auto& r = m.robots[i];
+    KVP_TRY(check_id(r.id, fmt::format("world_state.robots[{}].id", i)));
+    KVP_TRY(check_pose2d(r.base_pose, fmt::format("world_state.robots[{}].base_pose", i)));
+    if (r.joint_names.size() != r.joint_positions.size()) {
+      return bad(fmt::format("world_state.robots[{}]", i), "joint names and positions differ");
+    }
+    for (double v : r.joint_positions) {
+      KVP_TRY(check_finite(v, fmt::format("world_state.robots[{}].joint_positions", i)));
+    }
+  }
+  for (size_t i = 0; i < m.locations.size(); ++i) {
+    KVP_TRY(check_id(m.locations[i].name, fmt::format("world_state.locations[{}].name", i)));
+    KVP_TRY(check_pose(m.locations[i].pose, fmt::format("world_state.locations[{}].pose", i)));
+  }
+  return {};
+}
+
+Valid validate(const PlanRequest& m) {
+  KVP_TRY(check_id(m.request_id, "plan_request.request_id"));
+  KVP_TRY(check_id(m.client_id, "plan_request.client_id"));
+  KVP_TRY(check_id(m.domain, "plan_request.domain"));
+  if (m.problem.empty() && m.goal.empty()) {
+    return bad("plan_request", "needs a problem or a goal");
+  }
+  if (m.problem.size() > kMaxTextBytes || m.goal.size() > kMaxTextBytes) {
+    return bad("plan_request.problem", fmt::format("larger than {} bytes", kMaxTextBytes));
+  }
+  for (size_t i = 0; i < m.robot_ids.size(); ++i) {
+    KVP_TRY(check_id(m.robot_ids[i], fmt::format("plan_request.robot_ids[{}]", i)));
+  }
+  if (!std::isfinite(m.options.time_limit) || m.options.time_limit < 0) {
+    return bad("plan_request.options.time_limit", "must be finite and >= 0");
+  }
+  KVP_TRY(check_enum(m.options.mode, kModeMax, "plan_request.options.mode"));
+  return {};
+}
+
+Valid validate(const Plan& m) {
+  KVP_TRY(check_id(m.request_id, "plan.request_id"));
+  KVP_TRY(check_enum(m.status, kPlanStatusMax, "plan.status"));
+  for (size_t i = 0; i < m.nodes.size(); ++i) {
+    const auto& n = m.nodes[i];
+    const auto where = fmt::format("plan.nodes[{}]", i);
+    KVP_TRY(check_enum(n.kind, kNodeKindMax, where + ".kind"));
+    KVP_TRY(check_enum(n.role, kRoleMax, where + ".role"));
+    KVP_TRY(check_motion(n.motion, where + ".motion"));
+    for (size_t e = 0; e < n.edges.size(); ++e) {
+      KVP_TRY(check_outcome(n.edges[e].outcome, fmt::format("{}.edges[{}].outcome", where, e)));
+      // Children come after their parent: the tree is acyclic by construction.
+      if (n.edges[e].child <= i || n.edges[e].child >= m.nodes.size()) {
+        return bad(fmt::format("{}.edges[{}].child", where, e),
+                   fmt::format("{} is not a later node", n.edges[e].child));
+      }
+    }
+  }
+  return {};
+}
+
+Valid validate(const StepCommand& m) {
+  KVP_TRY(check_id(m.robot_id, "step_command.robot_id"));
+  KVP_TRY(check_enum(m.role, kRoleMax, "step_command.role"));
+  KVP_TRY(check_enum(m.kind, kCommandKindMax, "step_command.kind"));
+  if (m.command_id == 0) return bad("step_command.command_id", "must not be 0");
+  KVP_TRY(check_id(m.request_id, "step_command.request_id"));
+  if (m.kind == CommandKind::kExecute) KVP_TRY(check_id(m.action, "step_command.action"));
+  KVP_TRY(check_motion(m.motion, "step_command.motion"));
+  return {};
+}
+
+Valid validate(const StepResult& m) {
+  KVP_TRY(check_id(m.robot_id, "step_result.robot_id"));
+  KVP_TRY(check_enum(m.role, kRoleMax, "step_result.role"));
+  if (m.command_id == 0) return bad("step_result.command_id", "must not be 0");
+  KVP_TRY(check_enum(m.state, kStepStateMax, "step_result.state"));
+  KVP_TRY(check_outcome(m.outcome, "step_result.outcome"));
+  if (!std::isfinite(m.progress) || m.progress < 0 || m.progress > 1) {
+    return bad("step_result.progress", "must be within 0..1");
+  }
+  return {};
+}
+
+Valid validate(const ExecutionStatus& m) {
+  KVP_TRY(check_id(m.request_id, "execution_status.request_id"));
+  KVP_TRY(check_enum(m.state, kRequestStateMax, "execution_status.state"));
+  for (size_t i = 0; i < m.nodes.size(); ++i) {
+    KVP_TRY(check_enum(m.nodes[i].state, kNodeStateMax,
+                       fmt::format("execution_status.nodes[{}].state", i)));
+  }
+  for (size_t i = 0; i < m.branches.size(); ++i) {
+    KVP_TRY(check_outcome(m.branches[i].outcome,
+                          fmt::format("execution_status.branches[{}].outcome", i)));
+  }
+  if (!std::isfinite(m.progress) || m.progress < 0 || m.progress > 1) {
+    return bad("execution_status.progress", "must be within 0..1");
+  }
+  return {};
+}
+
+Valid validate(const AgentStatus& m) {
+  KVP_TRY(check_id(m.robot_id, "agent_status.robot_id"));
+  KVP_TRY(check_enum(m.role, kRoleMax, "agent_status.role"));
+  KVP_TRY(check_enum(m.state, kAgentStateMax, "agent_status.state"));
+  if (!std::isfinite(m.heartbeat_period) || m.heartbeat_period < 0) {
+    return bad("agent_status.heartbeat_period", "must be finite and >= 0");
+  }
+  return {};
+}
+
+Valid validate(const Cancel& m) {
+  KVP_TRY(check_id(m.request_id, "cancel.request_id"));
+  return {};
+}
+
+}  // namespace kvp::msg

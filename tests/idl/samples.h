@@ -1,0 +1,113 @@
+#pragma once
+// One non-trivial sample of every topic type, shared by the test and its peer process so each
+// side knows what the other must have sent.
+
+#include <string>
+
+#include "idl/msg/types.h"
+
+namespace kvp::test {
+
+inline msg::Motion sample_motion() {
+  msg::Motion m;
+  m.joints.joint_names = {"j1", "j2"};
+  m.joints.points = {{0.0, {0.1, 0.2}, {0.0, 0.0}}, {0.5, {0.3, -0.4}, {0.1, 0.2}}};
+  m.base = {{0.0, {1.0, 2.0, 0.5}}, {1.5, {1.5, 2.5, -0.5}}};
+  return m;
+}
+
+inline msg::WorldState sample_world(const std::string& key) {
+  msg::WorldState w;
+  w.source_id = key;
+  w.sequence_number = 42;
+  w.stamp = {1700000000, 5};
+  w.objects = {{"block1",
+                "block",
+                {{1, 2, 3}, {0, 0, 0.7071067811865476, 0.7071067811865476}},
+                "box 0.05 0.05 0.05",
+                {{"color", "red"}}}};
+  w.robots = {{"robotino1", {0.5, -0.5, 1.57}, {"j1", "j2"}, {0.1, 0.2}}};
+  w.locations = {{"table", {{2, 0, 0.7}, {0, 0, 0, 1}}}};
+  return w;
+}
+
+inline msg::PlanRequest sample_request(const std::string& key) {
+  msg::PlanRequest r;
+  r.request_id = key;
+  r.client_id = "client-a";
+  r.robot_ids = {"robotino1"};
+  r.domain = "mobile_manipulation";
+  r.problem = "problem p\n  goal: K(inHand(block1))\n";
+  r.options = {2.5, msg::Mode::kPlanAndExecute, 3};
+  r.stamp = {1, 2};
+  return r;
+}
+
+inline msg::Plan sample_plan(const std::string& key, uint32_t revision = 1) {
+  msg::Plan p;
+  p.request_id = key;
+  p.revision = revision;
+  p.status = msg::PlanStatus::kSolved;
+  p.planning_time = 0.012;
+  msg::PlanNode sense{
+      1, msg::NodeKind::kAction, "senseWeight", {"cup1"}, "arm1", msg::Role::kForceSensor, {}, {}};
+  sense.edges = {{{msg::OutcomeKind::kBool, true, ""}, 1},
+                 {{msg::OutcomeKind::kBool, false, ""}, 2}};
+  msg::PlanNode upright{2,      msg::NodeKind::kAction, "transferUpright", {"cup1", "t2"},
+                        "arm1", msg::Role::kArm,        sample_motion(),   {{{}, 3}}};
+  msg::PlanNode fast{3,      msg::NodeKind::kAction, "transferFast",  {"cup1", "t2"},
+                     "arm1", msg::Role::kArm,        sample_motion(), {{{}, 4}}};
+  msg::PlanNode goal1{4, msg::NodeKind::kGoal, "", {}, "", msg::Role::kNone, {}, {}};
+  msg::PlanNode goal2{5, msg::NodeKind::kGoal, "", {}, "", msg::Role::kNone, {}, {}};
+  p.nodes = {sense, upright, fast, goal1, goal2};
+  p.nodes[2].edges = {{{}, 4}};
+  p.nodes[1].edges = {{{}, 3}};
+  p.stamp = {3, 4};
+  return p;
+}
+
+inline msg::StepCommand sample_command(const std::string& robot) {
+  return {robot,
+          msg::Role::kArm,
+          77,
+          msg::CommandKind::kExecute,
+          "req-1",
+          2,
+          9,
+          "pickUp",
+          {"block1", "loc2"},
+          sample_motion(),
+          {5, 6}};
+}
+
+inline msg::StepResult sample_result(const std::string& robot) {
+  return {robot, msg::Role::kForceSensor,
+          77,    "req-1",
+          9,     msg::StepState::kSucceeded,
+          1.0f,  {msg::OutcomeKind::kValue, false, "heavy"},
+          "",    {7, 8}};
+}
+
+inline msg::ExecutionStatus sample_status(const std::string& key) {
+  return {key,
+          "client-a",
+          2,
+          msg::RequestState::kExecuting,
+          "replanned: step 3 failed",
+          {9},
+          {{1, msg::NodeState::kDone}, {9, msg::NodeState::kActive}},
+          {{1, {msg::OutcomeKind::kBool, true, ""}}},
+          0.5f,
+          {9, 10}};
+}
+
+inline msg::AgentStatus sample_agent(const std::string& robot) {
+  return {robot, msg::Role::kBase, msg::AgentState::kBusy, 77, 0.25f, {"moveCloseTo"},
+          0.2,   {11, 12}};
+}
+
+inline msg::Cancel sample_cancel(const std::string& key) {
+  return {key, "client-a", "operator pressed stop", {13, 14}};
+}
+
+}  // namespace kvp::test
