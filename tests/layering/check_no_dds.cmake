@@ -1,0 +1,10 @@
+# Fails when a source of knowledge/ or geometry/ includes a DDS header.
+foreach(folder knowledge geometry)
+  file(GLOB_RECURSE files ${SOURCE_DIR}/${folder}/*.h ${SOURCE_DIR}/${folder}/*.cc)
+  foreach(f ${files})
+    file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](dds/|idl/|kvp_msgs/)")
+    if(lines)
+      message(FATAL_ERROR "${f} includes DDS: ${lines}")
+    endif()
+  endforeach()
+endforeach()

@@ -1,0 +1,16 @@
+# Builds one layering probe target and checks the outcome (see CMakeLists.txt).
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${BUILD_DIR} --target ${TARGET}
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(EXPECT_OK)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${TARGET}: including ${HEADER} should compile but failed:\n${out}${err}")
+  endif()
+else()
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "${TARGET}: including ${HEADER} compiled, but the layering forbids it")
+  endif()
+  string(FIND "${out}${err}" "${HEADER}: No such file or directory" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "${TARGET}: failed, but not because ${HEADER} is unreachable:\n${out}${err}")
+  endif()
+endif()
