@@ -2,11 +2,17 @@
 # plan-tree validator. See README.md.
 add_library(kvp_pddl
   checker.cc
+  dot_reader.cc
   error.cc
+  ground_task.cc
+  grounder.cc
+  initial_states.cc
   lexer.cc
   load.cc
   parser.cc
+  plan_tree.cc
   types.cc
+  validator.cc
 )
 target_link_libraries(kvp_pddl PUBLIC kvp_knowledge fmt::fmt)
 kvp_warnings(kvp_pddl)

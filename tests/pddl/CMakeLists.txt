@@ -1,5 +1,6 @@
 add_executable(kvp_pddl_tests
   errors_test.cc
+  grounder_test.cc
   parser_test.cc
   suite_test.cc
 )

@@ -1,0 +1,188 @@
+#include "knowledge/pddl/validator.h"
+
+#include <fmt/core.h>
+
+#include <random>
+
+#include "knowledge/pddl/initial_states.h"
+
+namespace kvp::pddl {
+namespace {
+
+std::string literal_text(const GroundTask& task, const GroundLiteral& l) {
+  const std::string& name = task.atom_names[static_cast<std::size_t>(l.atom)];
+  return l.positive ? name : "(not " + name + ")";
+}
+
+// Names the literals of `f` that are false in `s` (for conjunctions; otherwise the formula).
+std::string why_false(const GroundTask& task, const GroundFormula& f, const State& s) {
+  if (f.kind == GroundFormula::Kind::kFalse) return "it can never hold";
+  std::vector<GroundLiteral> lits;
+  if (!f.is_conjunction_of_literals()) return "a disjunctive condition is false";
+  f.collect_literals(lits);
+  std::string out;
+  for (const GroundLiteral& l : lits) {
+    if (s[static_cast<std::size_t>(l.atom)] == l.positive) continue;
+    if (!out.empty()) out += ", ";
+    out += literal_text(task, l);
+  }
+  return out + " false";
+}
+
+class Simulator {
+ public:
+  Simulator(const GroundTask& task, const PlanTree& plan, const ValidationOptions& options)
+      : task_(task), plan_(plan), options_(options), resolved_(plan.nodes.size(), -2) {}
+
+  // Runs one initial state; returns the failure, if any.
+  std::optional<ValidationFailure> run(const State& initial) {
+    State s = initial;
+    std::vector<std::string> trace;
+    int node = plan_.root;
+    auto fail = [&](std::string reason) {
+      ValidationFailure f;
+      f.reason = std::move(reason);
+      f.node = node;
+      f.trace = std::move(trace);
+      for (int a : task_.unknown) {
+        if (initial[static_cast<std::size_t>(a)]) {
+          f.initial_true.push_back(task_.atom_names[static_cast<std::size_t>(a)]);
+        }
+      }
+      return f;
+    };
+    for (std::size_t steps = 0;; ++steps) {
+      if (steps > options_.max_steps) {
+        return fail(fmt::format("more than {} steps: the plan has a cycle", options_.max_steps));
+      }
+      if (node < 0) {
+        if (task_.goal.holds(s)) return std::nullopt;
+        return fail("the plan ends but the goal is not reached: " +
+                    why_false(task_, task_.goal, s));
+      }
+      const PlanNode& n = plan_.nodes[static_cast<std::size_t>(node)];
+      if (n.kind == PlanNode::Kind::kGoal) {
+        if (task_.goal.holds(s)) return std::nullopt;
+        return fail(fmt::format("goal leaf '{}' reached but the goal is not: {}", n.id,
+                                why_false(task_, task_.goal, s)));
+      }
+      const int a = resolve(node);
+      if (a < 0) {
+        return fail(
+            fmt::format("node '{}': no ground action {} (unknown, or never applicable "
+                        "so pruned by grounding)",
+                        n.id, n.label()));
+      }
+      const GroundAction& act = task_.actions[static_cast<std::size_t>(a)];
+      if (!act.precondition.holds(s)) {
+        return fail(fmt::format("node '{}': precondition of {} is not satisfied: {}", n.id,
+                                act.label(), why_false(task_, act.precondition, s)));
+      }
+      apply(act, s);
+      if (n.kind == PlanNode::Kind::kAction) {
+        trace.push_back(act.label());
+        node = n.next;
+        continue;
+      }
+      if (!act.observe) {
+        return fail(
+            fmt::format("node '{}' branches on {}, which senses nothing", n.id, act.label()));
+      }
+      const bool value = s[static_cast<std::size_t>(*act.observe)];
+      trace.push_back(fmt::format("{} -> {}", act.label(), value ? "true" : "false"));
+      const int child = value ? n.if_true : n.if_false;
+      if (child < 0) {
+        return fail(fmt::format("node '{}': the plan has no branch for {} = {}", n.id,
+                                task_.atom_names[static_cast<std::size_t>(*act.observe)],
+                                value ? "true" : "false"));
+      }
+      node = child;
+    }
+  }
+
+ private:
+  int resolve(int node) {
+    int& r = resolved_[static_cast<std::size_t>(node)];
+    if (r == -2) {
+      const PlanNode& n = plan_.nodes[static_cast<std::size_t>(node)];
+      auto a = task_.find_action(n.action, n.args);
+      r = a ? static_cast<int>(*a) : -1;
+    }
+    return r;
+  }
+  void apply(const GroundAction& act, State& s) {
+    adds_.clear();
+    dels_.clear();
+    for (const GroundEffect& e : act.effects) {
+      if (!e.condition.holds(s)) continue;  // conditions see the state before the action
+      adds_.insert(adds_.end(), e.add.begin(), e.add.end());
+      dels_.insert(dels_.end(), e.del.begin(), e.del.end());
+    }
+    for (int d : dels_) s[static_cast<std::size_t>(d)] = false;
+    for (int a : adds_) s[static_cast<std::size_t>(a)] = true;
+  }
+
+  const GroundTask& task_;
+  const PlanTree& plan_;
+  const ValidationOptions& options_;
+  std::vector<int> resolved_;  // -2 unresolved, -1 missing, else action index
+  std::vector<int> adds_, dels_;
+};
+
+}  // namespace
+
+std::string ValidationFailure::to_string() const {
+  std::string out = reason + "\n  initially true among the unknown atoms: ";
+  if (initial_true.empty()) out += "(none)";
+  for (std::size_t i = 0; i < initial_true.size(); ++i) {
+    out += (i ? " " : "") + initial_true[i];
+  }
+  out += "\n  path:";
+  if (trace.empty()) out += " (none)";
+  for (const std::string& t : trace) out += "\n    " + t;
+  return out + "\n";
+}
+
+std::expected<ValidationResult, Error> validate(const GroundTask& task, const PlanTree& plan,
+                                                const ValidationOptions& options) {
+  const int n = static_cast<int>(plan.nodes.size());
+  auto bad = [&](int i) { return i < -1 || i >= n; };
+  if (bad(plan.root) || (n > 0 && plan.root < 0)) {
+    return std::unexpected(
+        make_error("<plan>", {}, fmt::format("root {} out of range", plan.root)));
+  }
+  for (const PlanNode& node : plan.nodes) {
+    if (bad(node.next) || bad(node.if_true) || bad(node.if_false)) {
+      return std::unexpected(
+          make_error("<plan>", {}, fmt::format("node '{}' links to a node out of range", node.id)));
+    }
+  }
+  ValidationResult result;
+  Simulator sim(task, plan, options);
+  InitialStates states(task);
+  const auto outcome = states.enumerate(options.max_enumerated, [&](const State& s) {
+    ++result.states_checked;
+    result.failure = sim.run(s);
+    return !result.failure.has_value();
+  });
+  if (result.failure) return result;
+  if (result.states_checked == 0) {
+    result.failure = ValidationFailure{"no initial state is consistent with :init", -1, {}, {}};
+    return result;
+  }
+  result.exhaustive = outcome.complete;
+  if (!outcome.complete) {
+    std::mt19937_64 rng(options.seed);
+    for (std::size_t k = 0; k < options.samples; ++k) {
+      auto s = states.sample(rng);
+      if (!s) break;
+      ++result.states_checked;
+      result.failure = sim.run(*s);
+      if (result.failure) return result;
+    }
+  }
+  result.valid = true;
+  return result;
+}
+
+}  // namespace kvp::pddl

@@ -1,0 +1,64 @@
+// Loads and grounds every instance of the CLG contingent suite and prints one table row each:
+// parse+check time, grounding time, task size. Usage: kvp_pddl_suite_bench [suite_dir]
+#include <fmt/core.h>
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "knowledge/pddl/grounder.h"
+#include "knowledge/pddl/load.h"
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string dir = argc > 1 ? argv[1] : std::string(KVP_SHARED_DATA) + "/contingent-clg";
+  std::ifstream in(dir + "/instances.tsv");
+  if (!in) {
+    fmt::print(stderr, "cannot read {}/instances.tsv\n", dir);
+    return 1;
+  }
+  std::string line;
+  std::getline(in, line);
+  fmt::print(
+      "| family | instance | load ms | ground ms | atoms | actions | sensing | unknown | "
+      "oneof | or | status |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  while (std::getline(in, line)) {
+    std::istringstream f(line);
+    std::string suite, family, name, dom, prob;
+    std::getline(f, suite, '\t');
+    std::getline(f, family, '\t');
+    std::getline(f, name, '\t');
+    std::getline(f, dom, '\t');
+    std::getline(f, prob, '\t');
+    auto t0 = std::chrono::steady_clock::now();
+    auto input = kvp::pddl::load_pddl(dir + "/" + dom, dir + "/" + prob);
+    const double load_ms = ms_since(t0);
+    if (!input) {
+      fmt::print("| {} | {} | {:.1f} | - | - | - | - | - | - | - | {} |\n", family, name, load_ms,
+                 input.error().to_string());
+      continue;
+    }
+    t0 = std::chrono::steady_clock::now();
+    auto task = kvp::pddl::ground(*input);
+    const double ground_ms = ms_since(t0);
+    if (!task) {
+      fmt::print("| {} | {} | {:.1f} | {:.1f} | - | - | - | - | - | - | {} |\n", family, name,
+                 load_ms, ground_ms, task.error().to_string());
+      continue;
+    }
+    std::size_t sensing = 0;
+    for (const auto& a : task->actions) sensing += a.observe.has_value();
+    fmt::print("| {} | {} | {:.1f} | {:.1f} | {} | {} | {} | {} | {} | {} | grounded |\n", family,
+               name, load_ms, ground_ms, task->num_atoms(), task->actions.size(), sensing,
+               task->unknown.size(), task->oneof.size(), task->clauses.size());
+  }
+  return 0;
+}
