@@ -1,5 +1,17 @@
-# kvp_knowledge: see knowledge/README.md. Placeholder target until the layer lands.
-add_library(kvp_knowledge INTERFACE)
+# kvp_knowledge: the PKS-style language, grounded tasks, knowledge states, the contingent
+# planner, plan trees and the plan validator (see knowledge/README.md). Standard library + fmt.
+add_library(kvp_knowledge
+  error.cc
+  lexer.cc
+  parser.cc
+  compile.cc
+  task.cc
+  state.cc
+  semantics.cc
+  extern_oracle.cc
+)
+target_link_libraries(kvp_knowledge PUBLIC fmt::fmt)
+kvp_warnings(kvp_knowledge)
 kvp_expose_headers(kvp_knowledge knowledge)
 
 # The contingent PDDL front end (kvp_pddl) builds on kvp_knowledge.
