@@ -3,15 +3,19 @@
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Ceres REQUIRED)
 
 add_library(kvp_motion
   robot_model.cc
   urdf_loader.cc
   kinematics.cc
+  inverse_kinematics.cc
+  robot_geometry.cc
+  robot_collision.cc
 )
 target_link_libraries(kvp_motion
   PUBLIC kvp_geometry Eigen3::Eigen fmt::fmt
-  PRIVATE yaml-cpp ${urdfdom_LIBRARIES}
+  PRIVATE yaml-cpp Ceres::ceres ${urdfdom_LIBRARIES}
 )
 target_include_directories(kvp_motion SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 kvp_warnings(kvp_motion)

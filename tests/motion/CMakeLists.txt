@@ -1,6 +1,8 @@
 add_executable(kvp_motion_tests
   model_test.cc
   kinematics_test.cc
+  inverse_kinematics_test.cc
+  robot_collision_test.cc
 )
 target_link_libraries(kvp_motion_tests PRIVATE kvp_motion GTest::gtest_main)
 kvp_warnings(kvp_motion_tests)
