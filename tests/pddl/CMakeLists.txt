@@ -1,8 +1,11 @@
 add_executable(kvp_pddl_tests
+  dot_reader_test.cc
   errors_test.cc
   grounder_test.cc
+  initial_states_test.cc
   parser_test.cc
   suite_test.cc
+  validator_test.cc
 )
 target_link_libraries(kvp_pddl_tests PRIVATE kvp_pddl GTest::gtest_main)
 target_compile_definitions(kvp_pddl_tests PRIVATE
