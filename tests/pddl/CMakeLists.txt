@@ -12,4 +12,12 @@ target_compile_definitions(kvp_pddl_tests PRIVATE
   KVP_PDDL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   KVP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 kvp_warnings(kvp_pddl_tests)
-gtest_discover_tests(kvp_pddl_tests PROPERTIES LABELS "unit;pddl")
+# gtest_discover_tests(... PROPERTIES LABELS "unit;pddl") splits the list, leaving only
+# "unit" (CMake 3.25); so the labels are set after discovery by an include file of our own.
+gtest_discover_tests(kvp_pddl_tests TEST_LIST kvp_pddl_test_names)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kvp_pddl_labels.cmake
+  "foreach(t IN LISTS kvp_pddl_test_names)\n"
+  "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"unit;pddl\")\n"
+  "endforeach()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/kvp_pddl_labels.cmake)

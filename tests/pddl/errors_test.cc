@@ -1,6 +1,7 @@
 // Bad input must give one `file:line:column: error: ...` at the exact place of the defect.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <string>
 
 #include "knowledge/pddl/load.h"
@@ -64,7 +65,15 @@ INSTANTIATE_TEST_SUITE_P(
                       Expected{"bombs_domain.pddl", "bad_undefined_object.pddl",
                                "bad_undefined_object.pddl", 4, 27, "undefined object 'b2'"},
                       Expected{"bombs_domain.pddl", "bad_oneof.pddl", "bad_oneof.pddl", 4, 37,
-                               "expected a literal in 'oneof' (opened at 4:20)"}));
+                               "expected a literal in 'oneof' (opened at 4:20)"}),
+    [](const ::testing::TestParamInfo<Expected>& info) {
+      std::string name = info.param.failing_file;
+      name = name.substr(0, name.find('.'));
+      for (char& c : name) {
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      }
+      return name;
+    });
 
 TEST(ErrorsTest, MissingFileIsAnErrorNotACrash) {
   auto input = load_pddl(data("no_such_domain.pddl"), data("sense_problem.pddl"));
