@@ -9,10 +9,20 @@ add_library(kvp_knowledge
   state.cc
   semantics.cc
   extern_oracle.cc
+  relaxation.cc
+  goal_agenda.cc
+  planner.cc
+  plan_tree.cc
+  validator.cc
 )
 target_link_libraries(kvp_knowledge PUBLIC fmt::fmt)
 kvp_warnings(kvp_knowledge)
 kvp_expose_headers(kvp_knowledge knowledge)
+
+# kvp-plan: the command-line planner (CLI11 only here; the library stays std + fmt).
+add_executable(kvp-plan tools/kvp_plan.cc)
+target_link_libraries(kvp-plan PRIVATE kvp_knowledge)
+kvp_warnings(kvp-plan)
 
 # The contingent PDDL front end (kvp_pddl) builds on kvp_knowledge.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pddl/CMakeLists.txt)

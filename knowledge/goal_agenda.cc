@@ -1,0 +1,113 @@
+#include "knowledge/goal_agenda.h"
+
+#include <algorithm>
+#include <functional>
+#include <set>
+
+namespace kvp::knowledge {
+
+std::vector<std::vector<int>> goal_agenda(const RelaxedTask& r, const KnowledgeState& init) {
+  const auto& goals = r.goal_facts();
+  const int ng = static_cast<int>(goals.size());
+  if (ng == 0) return {{}};
+  // Relaxed reachability from the initial state: which operators can ever be used.
+  const auto& ops = r.ops();
+  std::vector<char> fact_ok(r.num_facts(), 0), op_ok(ops.size(), 0);
+  std::vector<int> unsat(ops.size());
+  std::vector<int> queue;
+  r.initial_facts(init, queue);
+  for (int f : queue) fact_ok[f] = 1;
+  std::vector<char> initially = fact_ok;
+  for (size_t o = 0; o < ops.size(); ++o) {
+    unsat[o] = static_cast<int>(ops[o].pre.size());
+    if (unsat[o] == 0) {
+      op_ok[o] = 1;
+      for (int g : ops[o].add)
+        if (!fact_ok[g]) {
+          fact_ok[g] = 1;
+          queue.push_back(g);
+        }
+    }
+  }
+  for (size_t qi = 0; qi < queue.size(); ++qi) {
+    int f = queue[qi];
+    for (int o : r.pre_of()[f])
+      if (--unsat[o] == 0) {
+        op_ok[o] = 1;
+        for (int g : ops[o].add)
+          if (!fact_ok[g]) {
+            fact_ok[g] = 1;
+            queue.push_back(g);
+          }
+      }
+  }
+  // Backchained landmarks: LM(f) = {f} ∪ ⋃ LM(p) for p in the intersection of the
+  // preconditions of f's reachable achievers. Memoized; cycles cut by an in-progress mark.
+  std::vector<std::vector<int>> lm(r.num_facts());
+  std::vector<char> state(r.num_facts(), 0);  // 0 new, 1 in progress, 2 done
+  std::function<const std::vector<int>&(int)> landmarks = [&](int f) -> const std::vector<int>& {
+    if (state[f] != 0) return lm[f];
+    state[f] = 1;
+    std::set<int> out{f};
+    if (!initially[f]) {
+      std::vector<int> shared;
+      bool first = true;
+      for (int o : r.achievers()[f]) {
+        if (!op_ok[o]) continue;
+        if (first) {
+          shared = ops[o].pre;
+          first = false;
+        } else {
+          std::vector<int> keep;
+          std::set_intersection(shared.begin(), shared.end(), ops[o].pre.begin(), ops[o].pre.end(),
+                                std::back_inserter(keep));
+          shared.swap(keep);
+        }
+        if (shared.empty()) break;
+      }
+      for (int p : shared) {
+        if (state[p] == 1) continue;
+        const auto& sub = landmarks(p);
+        out.insert(sub.begin(), sub.end());
+      }
+    }
+    lm[f].assign(out.begin(), out.end());
+    state[f] = 2;
+    return lm[f];
+  };
+  // before[j] = goals that must precede goal j.
+  std::vector<std::vector<int>> before(ng);
+  for (int j = 0; j < ng; ++j) {
+    if (goals[j] < 0) continue;
+    const auto& l = landmarks(goals[j]);
+    for (int i = 0; i < ng; ++i)
+      if (i != j && goals[i] >= 0 && goals[i] != goals[j] && !initially[goals[i]] &&
+          std::binary_search(l.begin(), l.end(), goals[i]))
+        before[j].push_back(i);
+  }
+  // Longest-path tiers; a cycle (mutual landmarks) merges into one tier via the iteration cap.
+  std::vector<int> tier(ng, 0);
+  bool changed = true;
+  for (int round = 0; changed && round <= ng; ++round) {
+    changed = false;
+    for (int j = 0; j < ng; ++j)
+      for (int i : before[j])
+        if (tier[i] + 1 > tier[j] && tier[i] + 1 <= ng) {
+          tier[j] = tier[i] + 1;
+          changed = true;
+        }
+  }
+  if (changed) std::fill(tier.begin(), tier.end(), 0);
+  int last = 0;
+  for (int j = 0; j < ng; ++j)
+    if (goals[j] >= 0) last = std::max(last, tier[j]);
+  for (int j = 0; j < ng; ++j)
+    if (goals[j] < 0) tier[j] = last;
+  std::vector<std::vector<int>> out(last + 1);
+  for (int j = 0; j < ng; ++j) out[tier[j]].push_back(j);
+  std::erase_if(out, [](const std::vector<int>& t) { return t.empty(); });
+  if (out.empty()) out.push_back({});
+  return out;
+}
+
+}  // namespace kvp::knowledge

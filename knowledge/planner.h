@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// The contingent planner: knowledge-level search producing plan trees (knowledge/README.md,
+/// "Design note").
+///
+/// @code
+///   auto compiled = compile_files("domain.kvp", "problem.kvp");
+///   SymbolicOracle oracle(compiled->oracle);
+///   PlannerOptions opt;
+///   opt.time_limit_s = 10;
+///   PlanResult r = plan(compiled->task, oracle, opt);
+///   if (r.status == PlanStatus::kSolved) fmt::print("{}", to_text(compiled->task, r.plan));
+/// @endcode
+///
+/// Thread safety: plan() uses only its arguments; several plan() calls may run concurrently on
+/// one Task with distinct oracles. The cancel flag may be set from any thread.
+
+#include <atomic>
+#include <string>
+#include <string_view>
+
+#include "knowledge/extern_oracle.h"
+#include "knowledge/plan_tree.h"
+#include "knowledge/task.h"
+
+namespace kvp::knowledge {
+
+enum class PlanStatus {
+  kSolved,        ///< every branch of the returned tree reaches the goal
+  kUnsolvable,    ///< the search space was exhausted: no plan exists (see the design note)
+  kLimitReached,  ///< time limit, node limit or cancellation
+  kInvalidInput,  ///< inconsistent initial knowledge
+};
+std::string_view to_string(PlanStatus s);
+
+struct PlannerOptions {
+  double time_limit_s = 60.0;                 ///< wall-clock seconds
+  long node_limit = 20'000'000;               ///< generated search states, summed over all searches
+  const std::atomic<bool>* cancel = nullptr;  ///< checked once per expansion
+  bool goal_agenda = true;          ///< order goals by landmarks (off: one search for all)
+  bool hill_climbing = true;        ///< enforced hill-climbing with helpful actions first
+  bool eliminate_redundant = true;  ///< greedy action elimination on linear segments
+  bool reuse_subplans = true;       ///< reuse solved sub-plans across branches
+};
+
+struct PlannerStats {
+  double search_time_s = 0;
+  long expanded = 0;
+  long generated = 0;
+  long evaluated = 0;
+  long searches = 0;        ///< linear searches run (per goal tier and branch)
+  long gbfs_fallbacks = 0;  ///< hill-climbing failures handed to best-first search
+  long reused = 0;          ///< sub-plans reused across branches
+  long extern_calls = 0;    ///< oracle evaluations (cache misses)
+  long extern_cache_hits = 0;
+  int goal_tiers = 0;
+  long plan_steps = 0;           ///< step nodes stored (the DAG)
+  long branch_points = 0;        ///< branch nodes stored
+  double tree_steps = 0;         ///< step nodes of the unfolded tree
+  double tree_leaves = 0;        ///< goal leaves of the unfolded tree
+  size_t peak_memory_bytes = 0;  ///< peak bytes of search states held (estimate, see README)
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kUnsolvable;
+  std::string reason;  ///< for kLimitReached / kInvalidInput / kUnsolvable
+  PlanTree plan;
+  PlannerStats stats;
+};
+
+PlanResult plan(const Task& task, ExternOracle& oracle, const PlannerOptions& options = {});
+
+}  // namespace kvp::knowledge

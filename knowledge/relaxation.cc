@@ -1,0 +1,300 @@
+#include "knowledge/relaxation.h"
+
+#include <algorithm>
+#include <queue>
+
+#include "knowledge/semantics.h"
+
+namespace kvp::knowledge {
+
+RelaxedTask::RelaxedTask(const Task& task) : task_(task) {
+  const int na = task.num_atoms(), nt = task.num_terms();
+  num_facts_ = 3 * na;
+  val_.assign(nt, {});
+  kv_.assign(nt, -1);
+  for (int t = 0; t < nt; ++t) kv_[t] = new_fact();
+  dw_.assign(na, -1);
+  dv_.assign(nt, -1);
+  // Values that can occur: initial, set by effects, queried.
+  for (auto [t, v] : task.initial().kf_values) val_fact(t, v, true);
+  for (const auto& a : task.actions()) {
+    for (const auto& e : a.effects)
+      if (e.kind == EffectKind::kSetValue) val_fact(e.id, e.value, true);
+    for (const auto& ce : a.conditional)
+      for (const auto& e : ce.effects)
+        if (e.kind == EffectKind::kSetValue) val_fact(e.id, e.value, true);
+  }
+  auto need_derived = [&](const Condition& c) {
+    if (c.kind == CondKind::kKw && dw_[c.id] < 0) dw_[c.id] = new_fact();
+    bool rt = c.kind == CondKind::kKEq && task.objects()[c.value].runtime_of &&
+              *task.objects()[c.value].runtime_of == c.id;
+    if ((c.kind == CondKind::kKv || rt) && dv_[c.id] < 0) dv_[c.id] = new_fact();
+  };
+  auto scan = [&](const std::vector<Condition>& cs) {
+    for (const auto& c : cs) need_derived(c);
+  };
+  for (const auto& a : task.actions()) {
+    scan(a.pre);
+    for (const auto& i : a.foralls) scan(i.consequent);
+    for (const auto& ce : a.conditional) scan(ce.condition);
+  }
+  scan(task.goal());
+  for (const auto& i : task.goal_foralls()) scan(i.consequent);
+
+  // Axioms for derived facts.
+  for (int a = 0; a < na; ++a)
+    if (dw_[a] >= 0)
+      for (int f : {3 * a, 3 * a + 1, 3 * a + 2}) ops_.push_back(Op{{f}, {dw_[a]}, 0, -1, -1});
+  for (int t = 0; t < nt; ++t) {
+    if (dv_[t] < 0) continue;
+    ops_.push_back(Op{{kv_[t]}, {dv_[t]}, 0, -1, -1});
+    for (auto [v, f] : val_[t]) ops_.push_back(Op{{f}, {dv_[t]}, 0, -1, -1});
+  }
+  auto effect_facts = [&](const std::vector<Effect>& es, std::vector<int>& add) {
+    for (const auto& e : es) {
+      switch (e.kind) {
+        case EffectKind::kAddKf:
+          add.push_back(3 * e.id);
+          break;
+        case EffectKind::kAddKfNot:
+          add.push_back(3 * e.id + 1);
+          break;
+        case EffectKind::kAddKw:
+          add.push_back(3 * e.id + 2);
+          break;
+        case EffectKind::kSetValue:
+          add.push_back(val_fact(e.id, e.value, true));
+          break;
+        case EffectKind::kAddKv:
+          add.push_back(kv_[e.id]);
+          break;
+        default:
+          break;
+      }
+    }
+  };
+  auto pre_facts = [&](const std::vector<Condition>& cs, std::vector<int>& pre) {
+    for (const auto& c : cs) {
+      int f = fact(c);
+      if (f == kImpossible) return false;
+      if (f >= 0) pre.push_back(f);
+    }
+    return true;
+  };
+  std::vector<char> branchable(na, 0);
+  for (AtomId a : task.initial().kw) branchable[a] = 1;
+  for (ActionId id = 0; id < static_cast<ActionId>(task.actions().size()); ++id) {
+    const auto& a = task.actions()[id];
+    Op op;
+    op.action = id;
+    op.cost = a.cost;
+    if (!pre_facts(a.pre, op.pre)) continue;
+    for (const auto& i : a.foralls) op.pre.push_back(add_implication(i));
+    for (const auto& e : a.effects)
+      if (e.kind == EffectKind::kAddKw) branchable[e.id] = 1;
+    for (const auto& ce : a.conditional) {
+      Op cop = op;
+      cop.add.clear();
+      if (!pre_facts(ce.condition, cop.pre)) continue;
+      effect_facts(ce.effects, cop.add);
+      for (const auto& e : ce.effects)
+        if (e.kind == EffectKind::kAddKw) branchable[e.id] = 1;
+      ops_.push_back(std::move(cop));
+    }
+    effect_facts(a.effects, op.add);
+    ops_.push_back(std::move(op));
+  }
+  for (int a = 0; a < na; ++a)
+    if (branchable[a]) ops_.push_back(Op{{3 * a + 2}, {3 * a, 3 * a + 1}, 1, -1, a});
+  for (const auto& c : task.goal()) goal_facts_.push_back(fact(c));
+  for (const auto& i : task.goal_foralls()) goal_forall_facts_.push_back(add_implication(i));
+
+  pre_of_.assign(num_facts_, {});
+  achievers_.assign(num_facts_, {});
+  for (int o = 0; o < static_cast<int>(ops_.size()); ++o) {
+    auto& op = ops_[o];
+    std::sort(op.pre.begin(), op.pre.end());
+    op.pre.erase(std::unique(op.pre.begin(), op.pre.end()), op.pre.end());
+    for (int f : op.pre) pre_of_[f].push_back(o);
+    for (int f : op.add) achievers_[f].push_back(o);
+  }
+}
+
+int RelaxedTask::val_fact(TermId t, ObjectId v, bool create) {
+  for (auto [w, f] : val_[t])
+    if (w == v) return f;
+  if (!create) return kIgnored;
+  int f = new_fact();
+  val_[t].push_back({v, f});
+  return f;
+}
+
+int RelaxedTask::add_implication(const Implication& imp) {
+  int f = new_fact();
+  imps_.push_back(Imp{&imp, f});
+  Op ax;
+  ax.cost = 0;
+  ax.add = {f};
+  bool possible = true;
+  for (const auto& c : imp.consequent) {
+    int g = fact(c);
+    if (g == kImpossible) possible = false;
+    if (g >= 0) ax.pre.push_back(g);
+  }
+  if (possible) ops_.push_back(std::move(ax));
+  return f;
+}
+
+int RelaxedTask::fact(const Condition& c) const {
+  switch (c.kind) {
+    case CondKind::kK:
+      return 3 * c.id;
+    case CondKind::kKNot:
+      return 3 * c.id + 1;
+    case CondKind::kKw:
+      return dw_[c.id] >= 0 ? dw_[c.id] : kIgnored;
+    case CondKind::kKEq: {
+      const auto& rt = task_.objects()[c.value].runtime_of;
+      if (rt && *rt == c.id) return dv_[c.id] >= 0 ? dv_[c.id] : kIgnored;
+      for (auto [w, f] : val_[c.id])
+        if (w == c.value) return f;
+      return kImpossible;  // no effect or initial value can give it
+    }
+    case CondKind::kKv:
+      return dv_[c.id] >= 0 ? dv_[c.id] : kIgnored;
+    case CondKind::kFalse:
+      return kImpossible;
+    default:
+      return kIgnored;
+  }
+}
+
+void RelaxedTask::initial_facts(const KnowledgeState& s, std::vector<int>& out) const {
+  out.clear();
+  for (AtomId a = 0; a < task_.num_atoms(); ++a) {
+    Truth t = s.kf(a);
+    if (t == Truth::kTrue) out.push_back(3 * a);
+    if (t == Truth::kFalse) out.push_back(3 * a + 1);
+    if (s.kw(a)) out.push_back(3 * a + 2);
+  }
+  for (TermId t = 0; t < task_.num_terms(); ++t) {
+    if (s.kv(t)) out.push_back(kv_[t]);
+    ObjectId v = s.value(t);
+    if (v != kNoObject)
+      for (auto [w, f] : val_[t])
+        if (w == v) out.push_back(f);
+  }
+  for (const Imp& i : imps_)
+    if (!holds_all(task_, i.imp->antecedent, s, nullptr)) out.push_back(i.fact);
+}
+
+FFHeuristic::FFHeuristic(const RelaxedTask& r)
+    : r_(r),
+      cost_(r.num_facts()),
+      supporter_(r.num_facts()),
+      unsat_(r.ops().size()),
+      op_cost_(r.ops().size()),
+      action_mark_(r.task().actions().size(), 0),
+      op_mark_(r.ops().size(), 0),
+      fact_mark_(r.num_facts(), 0) {}
+
+int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal, Helpful* helpful) {
+  ++evaluations_;
+  const auto& ops = r_.ops();
+  std::fill(cost_.begin(), cost_.end(), kInfinity);
+  for (size_t o = 0; o < ops.size(); ++o) {
+    unsat_[o] = static_cast<int>(ops[o].pre.size());
+    op_cost_[o] = 0;
+  }
+  using Entry = std::pair<int, int>;  // cost, fact
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  r_.initial_facts(s, init_);
+  for (int f : init_) {
+    if (cost_[f] == 0) continue;
+    cost_[f] = 0;
+    supporter_[f] = -1;
+    queue.push({0, f});
+  }
+  auto fire = [&](int o) {
+    const auto& op = ops[o];
+    int c = op_cost_[o] + op.cost;
+    for (int g : op.add)
+      if (c < cost_[g]) {
+        cost_[g] = c;
+        supporter_[g] = o;
+        queue.push({c, g});
+      }
+  };
+  for (size_t o = 0; o < ops.size(); ++o)
+    if (unsat_[o] == 0) fire(static_cast<int>(o));
+  size_t goals_left = 0;
+  for (int g : goal)
+    if (g >= 0) ++goals_left;
+  ++stamp_;
+  std::vector<int>& seen = fact_mark_;
+  while (!queue.empty() && goals_left > 0) {
+    auto [c, f] = queue.top();
+    queue.pop();
+    if (c > cost_[f] || seen[f] == stamp_) continue;
+    seen[f] = stamp_;
+    for (int g : goal)
+      if (g == f) --goals_left;
+    for (int o : r_.pre_of()[f]) {
+      // h_add: an operator costs the sum of its preconditions' costs (saturating).
+      op_cost_[o] = std::min(op_cost_[o] + c, kInfinity / 4);
+      if (--unsat_[o] == 0) fire(o);
+    }
+  }
+  for (int g : goal)
+    if (g == RelaxedTask::kImpossible || (g >= 0 && cost_[g] == kInfinity)) return kInfinity;
+  // Relaxed plan extraction from best supporters.
+  ++stamp_;
+  std::vector<int> open;
+  for (int g : goal)
+    if (g >= 0) open.push_back(g);
+  int h = 0;
+  std::vector<int> plan_ops;
+  while (!open.empty()) {
+    int f = open.back();
+    open.pop_back();
+    if (fact_mark_[f] == stamp_) continue;
+    fact_mark_[f] = stamp_;
+    int o = supporter_[f];
+    if (cost_[f] == 0 && o < 0) continue;
+    if (o < 0 || op_mark_[o] == stamp_) continue;
+    op_mark_[o] = stamp_;
+    plan_ops.push_back(o);
+    const auto& op = ops[o];
+    if (op.action >= 0) {
+      if (action_mark_[op.action] != stamp_) {
+        action_mark_[op.action] = stamp_;
+        h += op.cost;
+      }
+    } else if (op.branch >= 0) {
+      h += op.cost;
+    }
+    for (int p : op.pre) open.push_back(p);
+  }
+  if (helpful) {
+    helpful->actions.clear();
+    helpful->branches.clear();
+    for (int o : plan_ops) {
+      const auto& op = ops[o];
+      if (op.action < 0 && op.branch < 0) continue;
+      bool now = true;
+      for (int p : op.pre)
+        if (cost_[p] != 0) now = false;
+      if (!now) continue;
+      if (op.action >= 0)
+        helpful->actions.push_back(op.action);
+      else
+        helpful->branches.push_back(op.branch);
+    }
+    std::sort(helpful->actions.begin(), helpful->actions.end());
+    helpful->actions.erase(std::unique(helpful->actions.begin(), helpful->actions.end()),
+                           helpful->actions.end());
+  }
+  return h;
+}
+
+}  // namespace kvp::knowledge

@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// The knowledge-level delete relaxation of a Task, and the FF heuristic over it.
+///
+/// Relaxed facts are knowledge facts: "p known true" KT(p), "p known false" KF(p), "p in Kw"
+/// KW(p), "t known to be v" VAL(t, v), "t in Kv" KV(t), plus derived facts for the queries
+/// Kw(p) (KT or KF or KW) and Kv(t) (some VAL or KV), and one fact per forallK instance (true in
+/// a state where its antecedent does not hold, else derived from its consequent). Each ground
+/// action is a relaxed operator (conditional effects are operators of their own); a branch on
+/// p is an operator KW(p) → KT(p), KF(p) of cost 1. Negative queries (!K, !Kw, !Kv) and externs
+/// are treated as satisfiable, deletions are ignored.
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "knowledge/state.h"
+#include "knowledge/task.h"
+
+namespace kvp::knowledge {
+
+class RelaxedTask {
+ public:
+  static constexpr int kIgnored = -1;     ///< query not represented (always satisfiable)
+  static constexpr int kImpossible = -2;  ///< query never satisfiable
+
+  explicit RelaxedTask(const Task& task);
+
+  struct Op {
+    std::vector<int> pre;
+    std::vector<int> add;
+    int cost = 1;
+    ActionId action = -1;  ///< -1 for axioms and branches
+    AtomId branch = -1;    ///< the branch atom for branch operators
+  };
+
+  int num_facts() const { return num_facts_; }
+  const std::vector<Op>& ops() const { return ops_; }
+  const std::vector<std::vector<int>>& pre_of() const { return pre_of_; }
+  const std::vector<std::vector<int>>& achievers() const { return achievers_; }
+  /// Fact of a query, kIgnored or kImpossible.
+  int fact(const Condition& c) const;
+  /// Facts of the task's goal (goal foralls included), one per goal condition (kIgnored
+  /// entries kept so indices match Task::goal()).
+  const std::vector<int>& goal_facts() const { return goal_facts_; }
+  const std::vector<int>& goal_forall_facts() const { return goal_forall_facts_; }
+  /// Marks the facts true in `s` (before axioms).
+  void initial_facts(const KnowledgeState& s, std::vector<int>& out) const;
+  const Task& task() const { return task_; }
+
+ private:
+  int val_fact(TermId t, ObjectId v, bool create);
+  int new_fact() { return num_facts_++; }
+  int add_implication(const Implication& imp);
+
+  const Task& task_;
+  int num_facts_ = 0;
+  std::vector<std::vector<std::pair<ObjectId, int>>> val_;  // per term
+  std::vector<int> kv_;                                     // per term
+  std::vector<int> dw_;                                     // per atom, -1 none
+  std::vector<int> dv_;                                     // per term, -1 none
+  struct Imp {
+    const Implication* imp;
+    int fact;
+  };
+  std::vector<Imp> imps_;
+  std::vector<Op> ops_;
+  std::vector<std::vector<int>> pre_of_;
+  std::vector<std::vector<int>> achievers_;
+  std::vector<int> goal_facts_;
+  std::vector<int> goal_forall_facts_;
+};
+
+/// FF heuristic (relaxed plan from h_add best supporters). Not thread safe (scratch buffers).
+class FFHeuristic {
+ public:
+  static constexpr int kInfinity = std::numeric_limits<int>::max();
+  explicit FFHeuristic(const RelaxedTask& relaxed);
+
+  struct Helpful {
+    std::vector<ActionId> actions;
+    std::vector<AtomId> branches;
+  };
+  /// Relaxed plan length to reach all `goal` facts from `s` (kInfinity if unreachable in the
+  /// relaxation); fills `helpful` (relaxed-plan operators applicable in s) if not null.
+  int evaluate(const KnowledgeState& s, const std::vector<int>& goal, Helpful* helpful);
+  long evaluations() const { return evaluations_; }
+
+ private:
+  const RelaxedTask& r_;
+  std::vector<int> cost_, supporter_, unsat_, op_cost_, init_;
+  std::vector<int> action_mark_, op_mark_, fact_mark_;
+  int stamp_ = 0;
+  long evaluations_ = 0;
+};
+
+}  // namespace kvp::knowledge
