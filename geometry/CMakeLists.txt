@@ -45,6 +45,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/kvp_geometry_main.cc)
 endif()
 
 # Robot models, kinematics, IK, path planning and trajectories (kvp_motion) build on kvp_geometry.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/motion/CMakeLists.txt)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/motion/CMakeLists.txt AND NOT KVP_GEOMETRY_WITHOUT_MOTION)
   add_subdirectory(motion)
 endif()

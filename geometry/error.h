@@ -23,6 +23,7 @@ enum class ErrorCode {
   kDuplicateName,  // a name already in the scene
   kDecompositionFailed,  // HACD or a hull of a piece failed
   kInternal,             // a library failed in a way the caller cannot fix
+  kParseError,           // a file in a known format whose content cannot be read
 };
 
 std::string_view to_string(ErrorCode code);

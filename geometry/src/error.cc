@@ -32,6 +32,8 @@ std::string_view to_string(ErrorCode code) {
       return "decomposition failed";
     case ErrorCode::kInternal:
       return "internal error";
+    case ErrorCode::kParseError:
+      return "parse error";
   }
   return "unknown error";
 }
