@@ -1,0 +1,316 @@
+#include "client/cli/commands.h"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "client/monitor_view.h"
+#include "client/names.h"
+#include "client/render.h"
+
+namespace kvp::client::cli {
+namespace {
+
+using namespace std::chrono_literals;
+
+Result<std::string> read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(ErrorCode::kIo, fmt::format("cannot read {}", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Result<void> write_output(const std::string& path, const std::string& text, std::ostream& out) {
+  if (path.empty() || path == "-") {
+    out << text;
+    return {};
+  }
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f << text;
+  if (!f.good()) return fail(ErrorCode::kIo, fmt::format("cannot write {}", path));
+  return {};
+}
+
+Result<std::string> render(const msg::Plan& plan, const std::string& format,
+                           const std::string& dot_program = "dot") {
+  if (format == "json") return plan_to_json(plan).dump(2) + "\n";
+  if (format == "dot") return render_dot(plan);
+  if (format == "svg") return render_svg(plan, dot_program);
+  return render_text(plan);
+}
+
+std::string describe_step(const msg::Plan* plan, uint32_t step_id) {
+  if (plan) {
+    for (const auto& n : plan->nodes) {
+      if (n.step_id == step_id) return fmt::format("[{}] {}", step_id, node_label(n));
+    }
+  }
+  return fmt::format("[{}]", step_id);
+}
+
+// One line per status update of `kvp execute`.
+std::string status_line(const msg::ExecutionStatus& s, const msg::Plan* plan) {
+  std::string line =
+      fmt::format("[{}] revision {} {:3.0f}%", to_string(s.state), s.revision, s.progress * 100.0f);
+  for (auto id : s.active_steps) line += "  running " + describe_step(plan, id);
+  if (!s.branches.empty()) {
+    line += "  branches:";
+    for (const auto& b : s.branches) {
+      line += fmt::format(" [{}]={}", b.step_id, outcome_label(b.outcome));
+    }
+  }
+  if (!s.reason.empty()) line += "  (" + s.reason + ")";
+  return line + "\n";
+}
+
+int finish(const Result<Outcome>& outcome, std::ostream& out, std::ostream& err) {
+  if (!outcome) return report(err, outcome.error());
+  out << "result: " << to_string(outcome->state);
+  if (!outcome->reason.empty()) out << ": " << outcome->reason;
+  out << "\n";
+  if (!outcome->succeeded()) {
+    err << "kvp: request " << outcome->status.request_id << " ended " << to_string(outcome->state)
+        << (outcome->reason.empty() ? "" : ": " + outcome->reason) << "\n";
+  }
+  return exit_code(outcome->state);
+}
+
+}  // namespace
+
+int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, std::ostream& out,
+             std::ostream& err) {
+  msg::PlanRequest req;
+  req.request_id = args.request_id;
+  req.domain = args.domain;
+  req.goal = args.goal;
+  req.robot_ids = args.robots;
+  req.options.time_limit = args.time_limit;
+  req.options.max_replans = args.max_replans;
+  req.options.mode = execute ? msg::Mode::kPlanAndExecute : msg::Mode::kPlanOnly;
+  if (!args.problem_file.empty()) {
+    auto text = read_file(args.problem_file);
+    if (!text) return report(err, text.error());
+    req.problem = std::move(*text);
+  }
+  auto client = make_client(common);
+  if (!client) return report(err, client.error());
+  Timeouts timeouts;
+  timeouts.answer = to_ms(common.timeout);
+  timeouts.total = to_ms(args.deadline);
+  auto handle = (*client)->request(req, {}, timeouts);
+  if (!handle) return report(err, handle.error());
+
+  // The main thread prints; the client's thread only collects (no interleaved output).
+  uint32_t printed_revision = 0;
+  uint64_t next_status = 0, seen = 0;
+  auto print_plan = [&](const msg::Plan& plan) -> int {
+    if (plan.revision <= printed_revision) return kExitOk;
+    printed_revision = plan.revision;
+    if (plan.revision > 1) out << fmt::format("replanned: revision {}\n", plan.revision);
+    auto text = render(plan, args.format);
+    if (!text) return report(err, text.error());
+    if (auto ok = write_output(args.output, *text, out); !ok) return report(err, ok.error());
+    if (!args.output.empty())
+      out << fmt::format("plan revision {} written to {}\n", plan.revision, args.output);
+    return kExitOk;
+  };
+  out << fmt::format("request {} sent to domain {}\n", handle->request_id(), common.domain_id);
+  for (;;) {
+    seen = handle->wait_for_update(seen, 200ms);
+    const auto plan = handle->latest_plan();
+    if (plan) {
+      if (int rc = print_plan(*plan); rc != kExitOk) return rc;
+    }
+    if (execute) {
+      for (const auto& s : handle->statuses_since(next_status, next_status)) {
+        out << status_line(s, plan ? &*plan : nullptr);
+      }
+    }
+    out.flush();
+    if (handle->result().wait_for(0s) == std::future_status::ready) break;
+  }
+  const auto& outcome = handle->result().get();
+  if (outcome && outcome->plan) {
+    if (int rc = print_plan(*outcome->plan); rc != kExitOk) return rc;
+  }
+  return finish(outcome, out, err);
+}
+
+int run_cancel(const CommonOptions& common, const std::string& request_id,
+               const std::string& reason, std::ostream& out, std::ostream& err) {
+  auto client = make_client(common);
+  if (!client) return report(err, client.error());
+  Timeouts timeouts;
+  timeouts.answer = to_ms(common.timeout);
+  timeouts.total = to_ms(common.timeout);
+  auto handle = (*client)->follow(request_id, {}, timeouts);
+  if (!handle) return report(err, handle.error());
+  if (auto ok = (*client)->cancel(request_id, reason, to_ms(common.timeout)); !ok) {
+    return report(err, ok.error());
+  }
+  const auto& outcome = handle->result().get();
+  if (!outcome) {
+    const auto last = handle->latest_status();
+    if (last && last->state == msg::RequestState::kCanceling) {
+      out << fmt::format("request {} is canceling (not confirmed within {:.1f} s)\n", request_id,
+                         common.timeout);
+      return kExitTimeout;
+    }
+    return report(err,
+                  last ? outcome.error() : classify_missing(**client, request_id, outcome.error()));
+  }
+  if (outcome->state == msg::RequestState::kCanceled) {
+    out << fmt::format("request {} canceled\n", request_id);
+    return kExitOk;
+  }
+  out << fmt::format("request {} had already ended: {}\n", request_id, to_string(outcome->state));
+  return exit_code(outcome->state);
+}
+
+int run_status(const CommonOptions& common, const std::string& request_id, std::ostream& out,
+               std::ostream& err) {
+  auto client = make_client(common);
+  if (!client) return report(err, client.error());
+  if (!request_id.empty()) {
+    auto handle = (*client)->follow(request_id);
+    if (!handle) return report(err, handle.error());
+    auto s = handle->wait_for_status([](const msg::ExecutionStatus&) { return true; },
+                                     to_ms(common.timeout));
+    if (!s) {
+      Error e{ErrorCode::kTimeout,
+              fmt::format("no status of request {} within {:.1f} s", request_id, common.timeout)};
+      return report(err, classify_missing(**client, request_id, e));
+    }
+    out << fmt::format(
+        "request:  {}\nclient:   {}\nstate:    {}\nrevision: {}\nprogress: {:.0f}%\n",
+        s->request_id, s->client_id, to_string(s->state), s->revision, s->progress * 100.0f);
+    if (!s->reason.empty()) out << "reason:   " << s->reason << "\n";
+    const auto plan = handle->latest_plan();
+    for (auto id : s->active_steps) {
+      out << "running:  " << describe_step(plan ? &*plan : nullptr, id) << "\n";
+    }
+    for (const auto& b : s->branches) {
+      out << fmt::format("branch:   {} -> {}\n", describe_step(plan ? &*plan : nullptr, b.step_id),
+                         outcome_label(b.outcome));
+    }
+    return kExitOk;
+  }
+  if (!(*client)->wait_for_server(to_ms(common.timeout))) {
+    return report(err,
+                  Error{ErrorCode::kTimeout, fmt::format("no server on domain {} within {:.1f} s",
+                                                         common.domain_id, common.timeout)});
+  }
+  // Transient-local history arrives right after matching; give it a moment.
+  std::this_thread::sleep_for(500ms);
+  const auto list = (*client)->requests();
+  if (list.empty()) {
+    out << "no requests\n";
+    return kExitOk;
+  }
+  out << fmt::format("{:<40} {:<10} {:>3} {:>5}  {}\n", "REQUEST", "STATE", "REV", "DONE",
+                     "CLIENT / REASON");
+  for (const auto& r : list) {
+    out << fmt::format("{:<40} {:<10} {:>3} {:>4.0f}%  {}{}\n", r.request_id, to_string(r.state),
+                       r.revision, r.progress * 100.0f, r.client_id,
+                       r.reason.empty() ? "" : " / " + r.reason);
+  }
+  return kExitOk;
+}
+
+int run_monitor(const CommonOptions& common, const MonitorArgs& args, bool stdout_is_tty,
+                std::ostream& out, std::ostream& err) {
+  auto client = make_client(common);
+  if (!client) return report(err, client.error());
+  std::string id = args.request_id;
+  if (id.empty()) {
+    // The most recent running request; wait for one to appear up to the time-out.
+    const auto end = std::chrono::steady_clock::now() + to_ms(common.timeout);
+    std::optional<RequestInfo> latest;
+    while (std::chrono::steady_clock::now() < end) {
+      const auto list = (*client)->requests();
+      auto running = std::find_if(list.begin(), list.end(),
+                                  [](const RequestInfo& r) { return !msg::is_terminal(r.state); });
+      if (running != list.end()) {
+        id = running->request_id;
+        break;
+      }
+      if (!list.empty()) latest = list.front();
+      std::this_thread::sleep_for(50ms);
+    }
+    if (id.empty() && latest) id = latest->request_id;
+    if (id.empty()) {
+      return report(err, Error{ErrorCode::kNotFound,
+                               fmt::format("no request heard of on domain {} within {:.1f} s",
+                                           common.domain_id, common.timeout)});
+    }
+  }
+  auto handle = (*client)->follow(id);
+  if (!handle) return report(err, handle.error());
+  MonitorStyle style;
+  style.color = args.color == "always" || (args.color == "auto" && stdout_is_tty);
+  const int max_frames = args.once ? 1 : args.frames;
+  int frames = 0;
+  uint64_t seen = 0;
+  for (;;) {
+    const uint64_t now_seen = handle->wait_for_update(seen, 500ms);
+    const bool ended = handle->result().wait_for(0s) == std::future_status::ready;
+    if (now_seen == seen && !ended) continue;
+    seen = now_seen;
+    const auto plan = handle->latest_plan();
+    const auto status = handle->latest_status();
+    // --once waits for a complete picture: the plan and a status of its revision.
+    if (args.once && !ended && !(plan && status && status->revision <= plan->revision)) continue;
+    if (ended && !handle->result().get()) {
+      const auto& e = handle->result().get().error();
+      return report(err, status ? e : classify_missing(**client, id, e));
+    }
+    if (stdout_is_tty) {
+      out << "\x1b[H\x1b[2J";
+    } else if (frames > 0) {
+      out << "\n";
+    }
+    out << fmt::format("--- kvp monitor, frame {} ---\n", frames + 1);
+    out << render_monitor_frame(id, plan ? &*plan : nullptr, status ? &*status : nullptr, style);
+    out.flush();
+    ++frames;
+    if (max_frames > 0 && frames >= max_frames) return kExitOk;
+    if (ended) return exit_code(handle->result().get()->state);
+  }
+}
+
+int run_export(const CommonOptions& common, const ExportArgs& args, std::ostream& out,
+               std::ostream& err) {
+  auto client = make_client(common);
+  if (!client) return report(err, client.error());
+  auto handle = (*client)->follow(args.request_id);
+  if (!handle) return report(err, handle.error());
+  const auto deadline = std::chrono::steady_clock::now() + to_ms(common.timeout);
+  std::optional<msg::Plan> plan;
+  uint64_t seen = 0;
+  while (!(plan = handle->latest_plan())) {
+    if (std::chrono::steady_clock::now() >= deadline ||
+        handle->result().wait_for(0s) == std::future_status::ready) {
+      break;
+    }
+    seen = handle->wait_for_update(seen, 100ms);
+  }
+  if (!plan) {
+    Error e{ErrorCode::kTimeout,
+            fmt::format("no plan of request {} within {:.1f} s", args.request_id, common.timeout)};
+    return report(err, classify_missing(**client, args.request_id, e));
+  }
+  auto text = render(*plan, args.format, args.dot_program);
+  if (!text) return report(err, text.error());
+  if (auto ok = write_output(args.output, *text, out); !ok) return report(err, ok.error());
+  if (!args.output.empty() && args.output != "-") {
+    err << fmt::format("plan {} revision {} written to {} ({})\n", args.request_id, plan->revision,
+                       args.output, args.format);
+  }
+  return kExitOk;
+}
+
+}  // namespace kvp::client::cli

@@ -1,0 +1,34 @@
+#pragma once
+// One frame of the live monitor (`kvp monitor`): a header with the request's state, revision,
+// progress bar and reason, then the plan tree with each node's execution state, the current
+// step(s) highlighted, and the branch taken at each sensing node. Pure function; thread-safe.
+//
+//   request r1   executing   revision 1   [##########----------]  50%
+//   [x] [100] move robot1 hall kitchen  (robot1/base)
+//   [x] [101] sense-spillable robot1 cup1  (robot1/force_sensor)
+//         true: (taken)
+//   [>]     [102] pour-carefully cup1  (robot1/arm)  <== current
+//   [ ]     [103] Goal!
+//         false:
+//   [-]     [104] pour cup1  (robot1/arm)
+//   [-]     [105] Goal!
+
+#include <string>
+
+#include "idl/msg/types.h"
+
+namespace kvp::client {
+
+struct MonitorStyle {
+  bool color = false;       // ANSI: current step in reverse video, failures red, done green
+  int progress_width = 20;  // characters of the progress bar
+};
+
+/// `plan` and `status` may be null when not (yet) known.
+std::string render_monitor_frame(const std::string& request_id, const msg::Plan* plan,
+                                 const msg::ExecutionStatus* status, const MonitorStyle& style);
+
+/// The marker of a node state: "[ ]", "[>]", "[x]", "[!]", "[-]".
+const char* node_marker(msg::NodeState state);
+
+}  // namespace kvp::client

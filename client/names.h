@@ -1,0 +1,28 @@
+#pragma once
+// Readable names of the wire enumerations (lower case, as the CLI prints them and JSON holds
+// them), and their inverses for reading JSON back.
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "idl/msg/types.h"
+
+namespace kvp::client {
+
+std::string_view to_string(msg::RequestState s);  // "accepted", ..., "succeeded", "failed"
+std::string_view to_string(msg::PlanStatus s);    // "pending", "solved", "unsolvable", ...
+std::string_view to_string(msg::NodeState s);     // "pending", "active", "done", ...
+std::string_view to_string(msg::NodeKind k);      // "action", "goal"
+std::string_view to_string(msg::Role r);          // "none", "base", "arm", "force_sensor"
+std::string_view to_string(msg::OutcomeKind k);   // "none", "bool", "value"
+
+std::optional<msg::PlanStatus> plan_status_from_string(std::string_view s);
+std::optional<msg::NodeKind> node_kind_from_string(std::string_view s);
+std::optional<msg::Role> role_from_string(std::string_view s);
+std::optional<msg::OutcomeKind> outcome_kind_from_string(std::string_view s);
+
+/// The label of an edge's outcome: "true"/"false", the constant, or "" for OUTCOME_NONE.
+std::string outcome_label(const msg::Outcome& o);
+
+}  // namespace kvp::client

@@ -1,0 +1,49 @@
+#pragma once
+// Renderings of a plan tree (msg::Plan, the flat tree of idl/README.md "Plans on the wire"):
+// an indented text tree with branch labels, JSON, Graphviz DOT in the PO-PRP / CPOR form, and
+// SVG through Graphviz's `dot`. Pure functions of their input (render_svg runs a process);
+// thread-safe.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "client/error.h"
+#include "idl/msg/types.h"
+
+namespace kvp::client {
+
+/// The text of an action node: "action arg1 arg2".
+std::string node_label(const msg::PlanNode& node);
+
+/// True for a node whose edges carry outcomes (a sensing/branching node).
+bool is_branching(const msg::PlanNode& node);
+
+/// An indented tree: one line per node ("[step] action args  (robot/role)"), straight chains at
+/// one indentation, each branch introduced by its outcome label ("true:", "false:", a constant)
+/// and indented; goal leaves print "Goal!". A node reached twice is printed once, then referred
+/// to ("-> [step]"). Starts with a header line naming request, revision and status.
+std::string render_text(const msg::Plan& plan);
+
+/// Everything in the plan, motions included, as JSON (enumerations by name, see names.h).
+nlohmann::json plan_to_json(const msg::Plan& plan);
+/// The inverse of plan_to_json; kInvalidArgument names the first bad field.
+Result<msg::Plan> plan_from_json(const nlohmann::json& json);
+
+/// Graphviz DOT, PO-PRP / CPOR form:
+///   digraph plan {
+///     0 [label="move robot1 hall kitchen"];
+///     1 [label="sense-spillable robot1 cup1", shape=box];
+///     2 [label="Goal!", peripheries=2];
+///     0 -> 1;
+///     1 -> 2 [label="true"];
+///   }
+/// Node ids are indices into plan.nodes; branching nodes are boxes; edges of a branching node
+/// are labelled with their outcome; goal leaves are labelled "Goal!" with peripheries=2.
+std::string render_dot(const msg::Plan& plan);
+
+/// SVG of render_dot's graph, made by running `<dot_program> -Tsvg` (found on PATH when it has
+/// no slash). kTool with an install hint when Graphviz is missing or fails.
+Result<std::string> render_svg(const msg::Plan& plan, const std::string& dot_program = "dot");
+
+}  // namespace kvp::client

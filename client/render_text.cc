@@ -1,0 +1,79 @@
+#include <set>
+
+#include <fmt/format.h>
+
+#include "client/names.h"
+#include "client/render.h"
+
+namespace kvp::client {
+namespace {
+
+struct TextWriter {
+  const msg::Plan& plan;
+  std::string out;
+  std::set<uint32_t> printed;
+
+  void line(int depth, const std::string& text) {
+    out.append(static_cast<size_t>(depth) * 2, ' ');
+    out += text;
+    out += '\n';
+  }
+
+  // Prints the chain starting at `index`, recursing into branches.
+  void chain(uint32_t index, int depth) {
+    for (;;) {
+      if (index >= plan.nodes.size()) return;
+      const auto& node = plan.nodes[index];
+      if (!printed.insert(index).second) {
+        line(depth, fmt::format("-> [{}]", node.step_id));
+        return;
+      }
+      if (node.kind == msg::NodeKind::kGoal) {
+        line(depth, fmt::format("[{}] Goal!", node.step_id));
+        return;
+      }
+      std::string text = fmt::format("[{}] {}", node.step_id, node_label(node));
+      if (!node.robot_id.empty() || node.role != msg::Role::kNone) {
+        text += fmt::format("  ({}/{})", node.robot_id, to_string(node.role));
+      }
+      line(depth, text);
+      if (node.edges.empty()) return;
+      if (!is_branching(node)) {
+        index = node.edges.front().child;
+        continue;
+      }
+      for (const auto& edge : node.edges) {
+        const std::string label = outcome_label(edge.outcome);
+        line(depth + 1, (label.empty() ? std::string("otherwise") : label) + ":");
+        chain(edge.child, depth + 2);
+      }
+      return;
+    }
+  }
+};
+
+}  // namespace
+
+std::string node_label(const msg::PlanNode& node) {
+  if (node.kind == msg::NodeKind::kGoal) return "Goal!";
+  std::string s = node.action;
+  for (const auto& a : node.arguments) s += " " + a;
+  return s;
+}
+
+bool is_branching(const msg::PlanNode& node) {
+  if (node.edges.size() > 1) return true;
+  return !node.edges.empty() && node.edges.front().outcome.kind != msg::OutcomeKind::kNone;
+}
+
+std::string render_text(const msg::Plan& plan) {
+  TextWriter w{plan, {}, {}};
+  w.out =
+      fmt::format("plan for {} (revision {}, {}, {} nodes, planned in {:.3f} s)\n", plan.request_id,
+                  plan.revision, to_string(plan.status), plan.nodes.size(), plan.planning_time);
+  if (!plan.reason.empty()) w.out += fmt::format("reason: {}\n", plan.reason);
+  if (!plan.nodes.empty()) w.chain(0, 0);
+  return w.out;
+}
+
+}  // namespace kvp::client
