@@ -165,6 +165,13 @@ class Reader {
   /// Takes up to `max` samples. Invalid samples are dropped and logged; instance-state changes
   /// (valid_data false) are returned so callers see disposals and lost writers.
   Result<std::vector<Sample<M>>> take(uint32_t max = 64) {
+    return take(max, [](const M&, const std::string&) {});
+  }
+
+  /// As take(), and calls `on_reject(sample, reason)` for each invalid sample, so that a
+  /// receiver can answer a bad request (its key fields may still identify it).
+  template <class OnReject>
+  Result<std::vector<Sample<M>>> take(uint32_t max, OnReject&& on_reject) {
     std::vector<void*> ptrs(max, nullptr);
     std::vector<dds_sample_info_t> infos(max);
     const dds_return_t n = dds_take(reader_.get(), ptrs.data(), infos.data(), max, max);
@@ -179,6 +186,7 @@ class Reader {
         if (auto ok = msg::validate(s.data); !ok) {
           rejected_->fetch_add(1);
           spdlog::warn("{}: rejected a sample: {}", msg::Topic<M>::kName, ok.error());
+          on_reject(s.data, ok.error());
           continue;
         }
       }

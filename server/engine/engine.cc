@@ -1,0 +1,537 @@
+#include "server/engine/engine.h"
+
+#include <algorithm>
+#include <atomic>
+#include <set>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "idl/msg/time.h"
+
+namespace kvp::server {
+namespace {
+
+std::string describe(const msg::PlanNode& n) {
+  std::string s = n.action + "(";
+  for (size_t i = 0; i < n.arguments.size(); ++i) s += (i ? ", " : "") + n.arguments[i];
+  return s + ")";
+}
+
+bool outcome_matches(const msg::Outcome& edge, const msg::Outcome& got) {
+  if (edge.kind != got.kind) return false;
+  if (edge.kind == msg::OutcomeKind::kBool) return edge.flag == got.flag;
+  if (edge.kind == msg::OutcomeKind::kValue) return edge.value == got.value;
+  return true;
+}
+
+std::string outcome_text(const msg::Outcome& o) {
+  switch (o.kind) {
+    case msg::OutcomeKind::kNone:
+      return "no outcome";
+    case msg::OutcomeKind::kBool:
+      return o.flag ? "true" : "false";
+    case msg::OutcomeKind::kValue:
+      return "'" + o.value + "'";
+  }
+  return "?";
+}
+
+// Longest number of action nodes from `node` to a leaf.
+int remaining_depth(const msg::Plan& plan, uint32_t node) {
+  std::vector<int> depth(plan.nodes.size(), 0);
+  for (size_t i = plan.nodes.size(); i-- > node;) {
+    const auto& n = plan.nodes[i];
+    int best = 0;
+    for (const auto& e : n.edges) best = std::max(best, depth[e.child]);
+    depth[i] = best + (n.kind == msg::NodeKind::kAction ? 1 : 0);
+  }
+  return depth[node];
+}
+
+}  // namespace
+
+struct Engine::Record {
+  msg::PlanRequest request;
+  msg::ExecutionStatus status;
+  std::optional<msg::Plan> plan;
+  uint32_t revision = 0;
+  uint32_t replans_left = 0;
+  std::string robot;
+  std::vector<ExecutedStep> history;
+  std::shared_ptr<std::atomic<bool>> cancel = std::make_shared<std::atomic<bool>>(false);
+  bool planning = false;
+  bool canceling = false;
+  TimePoint cancel_started{};
+  TimePoint accepted_at{};
+  bool waiting_for_robot = false;
+  std::set<msg::Role> roles;
+  // The step being executed.
+  std::optional<uint32_t> node;
+  uint64_t command_id = 0;
+  TimePoint sent_at{};
+  int resends = 0;
+  bool acked = false;
+  std::optional<TimePoint> idle_since;
+  std::vector<msg::NodeState> node_states;
+  int done_steps = 0;
+
+  bool executes() const { return request.options.mode == msg::Mode::kPlanAndExecute; }
+};
+
+Engine::Engine(Outbox& outbox, EngineConfig config, std::vector<std::string> known_robots)
+    : out_(outbox),
+      config_(config),
+      known_robots_(std::move(known_robots)),
+      agents_(std::chrono::duration<double>(config.agent_stale_after)) {}
+
+Engine::~Engine() = default;
+
+Engine::Record* Engine::find_active(const std::string& request_id) {
+  auto it = active_.find(request_id);
+  return it == active_.end() ? nullptr : it->second.get();
+}
+
+std::optional<msg::ExecutionStatus> Engine::status(const std::string& request_id) const {
+  if (auto it = active_.find(request_id); it != active_.end()) return it->second->status;
+  if (auto it = finished_.find(request_id); it != finished_.end()) return it->second;
+  return std::nullopt;
+}
+
+void Engine::publish(Record& r) {
+  auto& s = r.status;
+  s.revision = r.revision;
+  s.active_steps.clear();
+  s.nodes.clear();
+  if (r.plan) {
+    for (size_t i = 0; i < r.plan->nodes.size(); ++i) {
+      s.nodes.push_back({r.plan->nodes[i].step_id, r.node_states[i]});
+    }
+    if (r.node) s.active_steps.push_back(r.plan->nodes[*r.node].step_id);
+    const int left = r.node ? remaining_depth(*r.plan, *r.node) : 0;
+    const int total = r.done_steps + left;
+    s.progress = msg::is_terminal(s.state) && s.state == msg::RequestState::kSucceeded
+                     ? 1.0f
+                     : (total > 0 ? static_cast<float>(r.done_steps) / total : 0.0f);
+  }
+  s.stamp = msg::now();
+  out_.publish_status(s);
+}
+
+void Engine::on_request(const msg::PlanRequest& request, TimePoint now) {
+  if (active_.contains(request.request_id) || finished_.contains(request.request_id)) {
+    spdlog::debug("request {}: already known, ignored", request.request_id);
+    return;
+  }
+  auto record = std::make_unique<Record>();
+  Record& r = *record;
+  r.request = request;
+  r.accepted_at = now;
+  r.replans_left =
+      request.options.max_replans > 0 ? request.options.max_replans : config_.default_max_replans;
+  r.status.request_id = request.request_id;
+  r.status.client_id = request.client_id;
+  r.status.state = msg::RequestState::kAccepted;
+  active_.emplace(request.request_id, std::move(record));
+  publish(r);
+
+  if (r.executes() && !request.robot_ids.empty()) {
+    const auto& robot = request.robot_ids.front();
+    const auto seen = agents_.robots();
+    if (!seen.contains(robot) &&
+        std::find(known_robots_.begin(), known_robots_.end(), robot) == known_robots_.end()) {
+      r.revision = 1;
+      msg::Plan plan;
+      plan.request_id = request.request_id;
+      plan.revision = 1;
+      plan.status = msg::PlanStatus::kInvalid;
+      plan.reason = fmt::format("unknown robot '{}'", robot);
+      plan.stamp = msg::now();
+      out_.publish_plan(plan);
+      finish(r, msg::RequestState::kFailed, plan.reason);
+      return;
+    }
+  }
+  start_planning(r, now);
+}
+
+void Engine::start_planning(Record& r, TimePoint) {
+  r.revision += 1;
+  r.planning = true;
+  r.node.reset();
+  r.status.state = msg::RequestState::kPlanning;
+  publish(r);
+  PlanJob job;
+  job.request_id = r.request.request_id;
+  job.revision = r.revision;
+  job.request = r.request;
+  job.robot_id = r.robot;
+  job.history = r.history;
+  job.cancel = r.cancel;
+  out_.start_planning(std::move(job));
+}
+
+void Engine::on_plan(PlanJobResult result, TimePoint now) {
+  Record* rp = find_active(result.request_id);
+  if (rp == nullptr || result.revision != rp->revision || !rp->planning) return;  // stale
+  Record& r = *rp;
+  r.planning = false;
+  msg::Plan& plan = result.plan;
+  plan.request_id = r.request.request_id;
+  plan.revision = r.revision;
+  plan.stamp = msg::now();
+  if (r.canceling) {
+    if (plan.status == msg::PlanStatus::kSolved || plan.status == msg::PlanStatus::kLimit) {
+      plan.status = msg::PlanStatus::kCanceled;
+      plan.reason = "canceled while planning";
+      plan.nodes.clear();
+    }
+    out_.publish_plan(plan);
+    finish(r, msg::RequestState::kCanceled, "canceled while planning");
+    return;
+  }
+  out_.publish_plan(plan);
+  if (plan.status != msg::PlanStatus::kSolved) {
+    const std::string why = plan.reason.empty() ? "no plan" : plan.reason;
+    finish(r, msg::RequestState::kFailed,
+           r.revision > 1 ? fmt::format("replanning failed: {}", why) : why);
+    return;
+  }
+  r.plan = std::move(plan);
+  r.node_states.assign(r.plan->nodes.size(), msg::NodeState::kPending);
+  r.roles.clear();
+  for (const auto& n : r.plan->nodes) {
+    if (n.kind == msg::NodeKind::kAction) r.roles.insert(n.role);
+  }
+  if (!r.executes()) {
+    finish(r, msg::RequestState::kSucceeded, "");
+    return;
+  }
+  start_execution(r, now);
+}
+
+std::optional<std::string> Engine::choose_robot(const Record& r, TimePoint now, bool* wait) const {
+  *wait = false;
+  std::vector<std::string> candidates;
+  if (!r.request.robot_ids.empty()) {
+    candidates = r.request.robot_ids;
+  } else {
+    for (const auto& robot : agents_.robots()) candidates.push_back(robot);
+  }
+  bool any_able = false;
+  for (const auto& robot : candidates) {
+    if (!agents_.able(robot, r.roles)) continue;
+    any_able = true;
+    auto holder = robot_holder_.find(robot);
+    if (holder == robot_holder_.end() || holder->second == r.request.request_id) return robot;
+  }
+  // Able but busy robots: wait for one. None able: wait a little for agents to appear.
+  *wait = any_able || now - r.accepted_at < std::chrono::duration<double>(config_.robot_wait);
+  return std::nullopt;
+}
+
+void Engine::start_execution(Record& r, TimePoint now) {
+  if (r.robot.empty() || !agents_.able(r.robot, r.roles)) {
+    if (!r.robot.empty()) robot_holder_.erase(r.robot);
+    bool wait = false;
+    auto robot = choose_robot(r, now, &wait);
+    if (!robot) {
+      if (wait) {
+        r.waiting_for_robot = true;
+        r.status.state = msg::RequestState::kExecuting;
+        r.status.reason = "waiting for a robot able to execute the plan";
+        publish(r);
+        return;
+      }
+      finish(r, msg::RequestState::kFailed,
+             r.request.robot_ids.empty()
+                 ? "no robot has alive agents for every role the plan needs"
+                 : fmt::format("robot '{}' has no alive agent for some role the plan needs",
+                               r.request.robot_ids.front()));
+      return;
+    }
+    r.robot = *robot;
+  }
+  r.waiting_for_robot = false;
+  robot_holder_[r.robot] = r.request.request_id;
+  r.status.state = msg::RequestState::kExecuting;
+  r.status.reason = r.revision > 1 ? r.status.reason : "";
+  dispatch(r, 0, now);
+}
+
+void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
+  const auto& n = r.plan->nodes[node];
+  if (n.kind == msg::NodeKind::kGoal) {
+    r.node_states[node] = msg::NodeState::kDone;
+    r.node.reset();
+    finish(r, msg::RequestState::kSucceeded, "");
+    return;
+  }
+  r.node = node;
+  r.command_id = next_command_id_++;
+  command_owner_[r.command_id] = r.request.request_id;
+  r.resends = 0;
+  r.acked = false;
+  r.idle_since.reset();
+  r.node_states[node] = msg::NodeState::kActive;
+  if (!agents_.alive(r.robot, n.role)) {
+    step_failed(r, fmt::format("agent {}/{} is not alive", r.robot, static_cast<int>(n.role)), true,
+                now);
+    return;
+  }
+  send_current(r, now);
+  publish(r);
+}
+
+void Engine::send_current(Record& r, TimePoint now) {
+  const auto& n = r.plan->nodes[*r.node];
+  msg::StepCommand c;
+  c.robot_id = r.robot;
+  c.role = n.role;
+  c.command_id = r.command_id;
+  c.kind = msg::CommandKind::kExecute;
+  c.request_id = r.request.request_id;
+  c.revision = r.revision;
+  c.step_id = n.step_id;
+  c.action = n.action;
+  c.arguments = n.arguments;
+  c.motion = n.motion;
+  c.stamp = msg::now();
+  r.sent_at = now;
+  out_.send_command(c);
+}
+
+void Engine::on_step_result(const msg::StepResult& result, TimePoint now) {
+  auto owner = command_owner_.find(result.command_id);
+  if (owner == command_owner_.end()) return;
+  Record* rp = find_active(owner->second);
+  if (rp == nullptr || !rp->node || rp->command_id != result.command_id) return;  // stale
+  Record& r = *rp;
+  switch (result.state) {
+    case msg::StepState::kAccepted:
+      r.acked = true;
+      break;
+    case msg::StepState::kRunning:
+      r.acked = true;
+      r.idle_since.reset();
+      break;
+    case msg::StepState::kSucceeded:
+      step_succeeded(r, result, now);
+      break;
+    case msg::StepState::kFailed:
+    case msg::StepState::kRejected:
+      if (r.canceling) {
+        finish(r, msg::RequestState::kCanceled, "canceled");
+      } else {
+        step_failed(r,
+                    fmt::format("step {} {} {}: {}", r.plan->nodes[*r.node].step_id,
+                                describe(r.plan->nodes[*r.node]),
+                                result.state == msg::StepState::kFailed ? "failed" : "rejected",
+                                result.reason.empty() ? "no reason given" : result.reason),
+                    true, now);
+      }
+      break;
+    case msg::StepState::kCanceled:
+      if (r.canceling) {
+        finish(r, msg::RequestState::kCanceled, "canceled");
+      } else {
+        step_failed(r, "step canceled by the agent: " + result.reason, true, now);
+      }
+      break;
+  }
+}
+
+void Engine::step_succeeded(Record& r, const msg::StepResult& result, TimePoint now) {
+  const uint32_t node = *r.node;
+  const auto& n = r.plan->nodes[node];
+  r.node_states[node] = msg::NodeState::kDone;
+  r.done_steps += 1;
+  r.history.push_back({n.action, n.arguments, result.outcome});
+  command_owner_.erase(r.command_id);
+  if (r.canceling) {
+    r.node.reset();
+    finish(r, msg::RequestState::kCanceled, "canceled");
+    return;
+  }
+  std::optional<uint32_t> next;
+  if (n.edges.size() == 1 && n.edges[0].outcome.kind == msg::OutcomeKind::kNone) {
+    next = n.edges[0].child;
+  } else {
+    for (const auto& e : n.edges) {
+      if (outcome_matches(e.outcome, result.outcome)) {
+        next = e.child;
+        r.status.branches.push_back({n.step_id, result.outcome});
+      }
+    }
+    for (const auto& e : n.edges) {
+      if (!next || e.child != *next) r.node_states[e.child] = msg::NodeState::kSkipped;
+    }
+  }
+  if (!next) {
+    step_failed(r,
+                fmt::format("step {} {}: outcome {} has no branch in the plan", n.step_id,
+                            describe(n), outcome_text(result.outcome)),
+                true, now);
+    return;
+  }
+  dispatch(r, *next, now);
+}
+
+void Engine::step_failed(Record& r, const std::string& reason, bool can_replan, TimePoint now) {
+  if (r.node) {
+    r.node_states[*r.node] = msg::NodeState::kFailed;
+    command_owner_.erase(r.command_id);
+  }
+  r.node.reset();
+  spdlog::info("request {}: {}", r.request.request_id, reason);
+  if (can_replan && r.replans_left > 0 && !r.canceling) {
+    r.replans_left -= 1;
+    r.status.reason = fmt::format("replanning (revision {}): {}", r.revision + 1, reason);
+    start_planning(r, now);
+    return;
+  }
+  finish(r, msg::RequestState::kFailed,
+         r.replans_left == 0 && can_replan ? reason + " (no replanning attempt left)" : reason);
+}
+
+void Engine::on_cancel(const msg::Cancel& cancel, TimePoint now) {
+  Record* rp = find_active(cancel.request_id);
+  if (rp == nullptr || rp->canceling) return;
+  Record& r = *rp;
+  r.canceling = true;
+  r.cancel->store(true);
+  r.cancel_started = now;
+  const std::string reason = cancel.reason.empty() ? "canceled" : "canceled: " + cancel.reason;
+  if (r.planning) {  // on_plan() finishes it when the planner returns (it polls the flag)
+    r.status.state = msg::RequestState::kCanceling;
+    r.status.reason = reason;
+    publish(r);
+    return;
+  }
+  if (!r.node) {
+    finish(r, msg::RequestState::kCanceled, reason);
+    return;
+  }
+  r.status.state = msg::RequestState::kCanceling;
+  r.status.reason = reason;
+  const auto& n = r.plan->nodes[*r.node];
+  msg::StepCommand stop;
+  stop.robot_id = r.robot;
+  stop.role = n.role;
+  stop.command_id = r.command_id;
+  stop.kind = msg::CommandKind::kStop;
+  stop.request_id = r.request.request_id;
+  stop.revision = r.revision;
+  stop.step_id = n.step_id;
+  stop.stamp = msg::now();
+  out_.send_command(stop);
+  publish(r);
+}
+
+void Engine::on_agent_status(const msg::AgentStatus& status, TimePoint now) {
+  agents_.heartbeat(status, now);
+  if (status.state == msg::AgentState::kShutdown) {
+    on_agent_lost(status.robot_id, status.role, now);
+    return;
+  }
+  // An agent that reports idle (or another command) while it should run our acknowledged step
+  // has lost it, e.g. after a restart.
+  for (auto& [id, rec] : active_) {
+    Record& r = *rec;
+    if (!r.node || !r.acked || r.robot != status.robot_id) continue;
+    if (r.plan->nodes[*r.node].role != status.role) continue;
+    if (status.current_command_id == r.command_id) {
+      r.idle_since.reset();
+    } else if (!r.idle_since) {
+      r.idle_since = now;
+    }
+  }
+}
+
+void Engine::on_agent_lost(const std::string& robot, msg::Role role, TimePoint now) {
+  agents_.lost(robot, role);
+  std::vector<Record*> affected;
+  for (auto& [id, rec] : active_) {
+    if (rec->node && rec->robot == robot && rec->plan->nodes[*rec->node].role == role) {
+      affected.push_back(rec.get());
+    }
+  }
+  for (Record* r : affected) {
+    if (r->canceling) {
+      finish(*r, msg::RequestState::kCanceled, r->status.reason + " (agent lost while stopping)");
+    } else {
+      // Replanning for the same robot cannot help while its agent is gone; another robot may.
+      robot_holder_.erase(robot);
+      r->robot.clear();
+      step_failed(*r,
+                  fmt::format("agent {}/{} lost during step {}", robot, static_cast<int>(role),
+                              r->plan->nodes[*r->node].step_id),
+                  r->request.robot_ids.empty(), now);
+    }
+  }
+}
+
+void Engine::on_tick(TimePoint now) {
+  for (const auto& [robot, role] : agents_.expire(now)) on_agent_lost(robot, role, now);
+  std::vector<Record*> records;
+  for (auto& [id, rec] : active_) records.push_back(rec.get());
+  for (Record* rp : records) {
+    Record& r = *rp;
+    if (r.waiting_for_robot && !r.canceling) {
+      start_execution(r, now);
+      continue;
+    }
+    if (!r.node) continue;
+    if (r.canceling) {
+      if (now - r.cancel_started > std::chrono::duration<double>(config_.stop_timeout)) {
+        finish(r, msg::RequestState::kCanceled,
+               r.status.reason + " (the agent did not confirm the stop in time)");
+      }
+      continue;
+    }
+    if (!r.acked && now - r.sent_at > std::chrono::duration<double>(config_.ack_timeout)) {
+      if (r.resends >= config_.max_resends) {
+        step_failed(r, "the agent did not acknowledge the step", true, now);
+        continue;
+      }
+      r.resends += 1;
+      send_current(r, now);  // same command id: the agent runs it at most once
+      continue;
+    }
+    if (r.idle_since && now - *r.idle_since > std::chrono::duration<double>(config_.idle_grace)) {
+      step_failed(r, "the agent stopped reporting the step as running", true, now);
+    }
+  }
+}
+
+void Engine::finish(Record& r, msg::RequestState state, const std::string& reason) {
+  if (r.node) command_owner_.erase(r.command_id);
+  r.node.reset();
+  r.cancel->store(true);  // a planning job still running may stop
+  r.status.state = state;
+  r.status.reason = reason;
+  publish(r);
+  if (!r.robot.empty()) {
+    auto holder = robot_holder_.find(r.robot);
+    if (holder != robot_holder_.end() && holder->second == r.request.request_id) {
+      robot_holder_.erase(holder);
+    }
+  }
+  const std::string id = r.request.request_id;
+  spdlog::info("request {}: {} {}", id, static_cast<int>(state), reason);
+  finished_[id] = r.status;
+  finished_order_.push_back(id);
+  while (finished_order_.size() > config_.finished_kept) {
+    finished_.erase(finished_order_.front());
+    finished_order_.pop_front();
+  }
+  active_.erase(id);  // r is gone after this line
+}
+
+void Engine::abort_all(const std::string& reason, TimePoint) {
+  std::vector<Record*> records;
+  for (auto& [id, rec] : active_) records.push_back(rec.get());
+  for (Record* r : records) finish(*r, msg::RequestState::kAborted, reason);
+}
+
+}  // namespace kvp::server

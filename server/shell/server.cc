@@ -1,0 +1,239 @@
+#include "server/shell/server.h"
+
+#include <deque>
+#include <mutex>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "idl/dds/typed.h"
+#include "idl/dds/waitset.h"
+#include "idl/msg/time.h"
+#include "server/shell/worker_pool.h"
+
+namespace kvp::server {
+
+struct Server::Impl final : Outbox {
+  Impl(ServerConfig cfg, std::shared_ptr<Planner> p, dds::Participant part)
+      : config(std::move(cfg)),
+        planner(std::move(p)),
+        participant(std::move(part)),
+        engine(*this, config.engine, config.robots),
+        pool(config.workers) {}
+
+  ServerConfig config;
+  std::shared_ptr<Planner> planner;
+  dds::Participant participant;
+  Engine engine;
+  std::optional<dds::Reader<msg::PlanRequest>> requests;
+  std::optional<dds::Reader<msg::Cancel>> cancels;
+  std::optional<dds::Reader<msg::WorldState>> worlds;
+  std::optional<dds::Reader<msg::StepResult>> results;
+  std::optional<dds::Reader<msg::AgentStatus>> agents;
+  std::optional<dds::Writer<msg::Plan>> plans;
+  std::optional<dds::Writer<msg::StepCommand>> commands;
+  std::optional<dds::Writer<msg::ExecutionStatus>> statuses;
+  std::optional<dds::WaitSet> waitset;
+  ServerCounters* counters = nullptr;
+
+  WorldView world;  // owned by the I/O thread; jobs get a copy
+  std::mutex done_mutex;
+  std::deque<PlanJobResult> done;        // finished jobs, handed from workers to the I/O thread
+  std::deque<std::string> finished_ids;  // for unregistering old plan/status instances
+  // WorkerPool last: destroyed first, so no job outlives the members it uses.
+  WorkerPool pool;
+
+  // --- Outbox (called on the I/O thread by the engine)
+  void send_command(const msg::StepCommand& c) override {
+    counters->commands.fetch_add(1);
+    if (auto ok = commands->write(c); !ok) spdlog::error("step command: {}", ok.error().message);
+  }
+  void publish_plan(const msg::Plan& p) override {
+    counters->plans.fetch_add(1);
+    if (auto ok = plans->write(p); !ok) spdlog::error("plan: {}", ok.error().message);
+  }
+  void publish_status(const msg::ExecutionStatus& s) override {
+    if (auto ok = statuses->write(s); !ok) spdlog::error("status: {}", ok.error().message);
+    if (msg::is_terminal(s.state)) forget_old(s.request_id);
+  }
+  void start_planning(PlanJob job) override {
+    auto snapshot = std::make_shared<WorldView>(world);
+    pool.post([this, job = std::move(job), snapshot] {
+      PlanJobResult result;
+      try {
+        result = planner->plan(job, *snapshot);
+      } catch (const std::exception& e) {
+        result.plan.status = msg::PlanStatus::kInvalid;
+        result.plan.reason = fmt::format("internal error while planning: {}", e.what());
+      }
+      result.request_id = job.request_id;
+      result.revision = job.revision;
+      {
+        std::lock_guard lock(done_mutex);
+        done.push_back(std::move(result));
+      }
+      waitset->wake();
+    });
+  }
+
+  // Keeps the last `instances_kept` finished requests on the wire for late joiners and lets
+  // the writers forget older ones, so memory stays flat however many requests come.
+  void forget_old(const std::string& id) {
+    finished_ids.push_back(id);
+    while (finished_ids.size() > config.instances_kept) {
+      msg::Plan p;
+      p.request_id = finished_ids.front();
+      (void)plans->unregister(p);
+      msg::ExecutionStatus s;
+      s.request_id = finished_ids.front();
+      (void)statuses->unregister(s);
+      finished_ids.pop_front();
+    }
+  }
+
+  void answer_invalid(const msg::PlanRequest& r, const std::string& reason) {
+    counters->rejected_requests.fetch_add(1);
+    if (r.request_id.empty() || r.request_id.size() > 256) return;  // nothing to answer to
+    if (engine.status(r.request_id)) return;  // a duplicate of a request already answered
+    msg::Plan plan;
+    plan.request_id = r.request_id;
+    plan.revision = 1;
+    plan.status = msg::PlanStatus::kInvalid;
+    plan.reason = "invalid request: " + reason;
+    plan.stamp = msg::now();
+    publish_plan(plan);
+    msg::ExecutionStatus s;
+    s.request_id = r.request_id;
+    s.client_id = r.client_id;
+    s.revision = 1;
+    s.state = msg::RequestState::kFailed;
+    s.reason = plan.reason;
+    s.stamp = msg::now();
+    publish_status(s);
+  }
+
+  void drain(Engine::TimePoint now) {
+    if (auto got = requests->take(64, [&](const msg::PlanRequest& r, const std::string& why) {
+          answer_invalid(r, why);
+        })) {
+      for (auto& s : *got) {
+        if (!s.info.valid_data) continue;
+        counters->requests.fetch_add(1);
+        engine.on_request(s.data, now);
+      }
+    }
+    if (auto got = cancels->take()) {
+      for (auto& s : *got) {
+        if (s.info.valid_data) engine.on_cancel(s.data, now);
+      }
+    }
+    if (auto got = worlds->take(16, [&](const msg::WorldState&, const std::string&) {
+          counters->rejected_world_states.fetch_add(1);
+        })) {
+      for (auto& s : *got) {
+        if (!s.info.valid_data) continue;
+        const auto& src = config.world_sources;
+        if (std::find(src.begin(), src.end(), s.data.source_id) != src.end()) {
+          world[s.data.source_id] = std::move(s.data);
+        }
+      }
+    }
+    if (auto got = agents->take()) {
+      for (auto& s : *got) {
+        if (s.info.valid_data) {
+          engine.on_agent_status(s.data, now);
+        } else if (s.info.instance_state != DDS_IST_ALIVE) {
+          // Disposed (clean shutdown) or no live writer left (killed): the agent is gone.
+          engine.on_agent_lost(s.data.robot_id, s.data.role, now);
+        }
+      }
+    }
+    if (auto got = results->take()) {
+      for (auto& s : *got) {
+        if (s.info.valid_data) engine.on_step_result(s.data, now);
+      }
+    }
+    std::deque<PlanJobResult> finished;
+    {
+      std::lock_guard lock(done_mutex);
+      finished.swap(done);
+    }
+    for (auto& r : finished) engine.on_plan(std::move(r), now);
+  }
+};
+
+Server::Server(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {
+  impl_->counters = &counters_;
+}
+
+Server::~Server() { stop(); }
+
+dds::Result<std::unique_ptr<Server>> Server::create(ServerConfig config,
+                                                    std::shared_ptr<Planner> planner) {
+  auto participant = dds::Participant::create(config.dds);
+  if (!participant) return std::unexpected(participant.error());
+  auto impl =
+      std::make_unique<Impl>(std::move(config), std::move(planner), std::move(*participant));
+  auto& p = impl->participant;
+#define KVP_OPEN(member, Kind, Type)           \
+  {                                            \
+    auto e = dds::Kind<msg::Type>::create(p);  \
+    if (!e) return std::unexpected(e.error()); \
+    impl->member.emplace(std::move(*e));       \
+  }
+  KVP_OPEN(requests, Reader, PlanRequest)
+  KVP_OPEN(cancels, Reader, Cancel)
+  KVP_OPEN(worlds, Reader, WorldState)
+  KVP_OPEN(results, Reader, StepResult)
+  KVP_OPEN(agents, Reader, AgentStatus)
+  KVP_OPEN(plans, Writer, Plan)
+  KVP_OPEN(commands, Writer, StepCommand)
+  KVP_OPEN(statuses, Writer, ExecutionStatus)
+#undef KVP_OPEN
+  auto ws = dds::WaitSet::create(p);
+  if (!ws) return std::unexpected(ws.error());
+  impl->waitset.emplace(std::move(*ws));
+  const dds_entity_t readers[] = {impl->requests->handle(), impl->cancels->handle(),
+                                  impl->worlds->handle(), impl->results->handle(),
+                                  impl->agents->handle()};
+  for (intptr_t i = 0; i < 5; ++i) {
+    if (auto ok = impl->waitset->attach_reader(readers[i], i); !ok) {
+      return std::unexpected(ok.error());
+    }
+  }
+  return std::unique_ptr<Server>(new Server(std::move(impl)));
+}
+
+void Server::start() {
+  if (running_.exchange(true)) return;
+  io_ = std::jthread([this](std::stop_token stop) {
+    Impl& s = *impl_;
+    const auto tick = std::chrono::duration<double>(s.config.tick_period);
+    auto next_tick = std::chrono::steady_clock::now();
+    while (!stop.stop_requested()) {
+      (void)s.waitset->wait(std::chrono::duration_cast<std::chrono::nanoseconds>(tick));
+      s.waitset->reset_wake();
+      const auto now = std::chrono::steady_clock::now();
+      try {
+        s.drain(now);
+        if (now >= next_tick) {
+          s.engine.on_tick(now);
+          next_tick = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(tick);
+        }
+      } catch (const std::exception& e) {
+        spdlog::error("server loop: {}", e.what());  // keep serving the others
+      }
+    }
+    s.engine.abort_all("server shutting down", std::chrono::steady_clock::now());
+  });
+  spdlog::info("kvp-server up on DDS domain {}", impl_->participant.domain_id());
+}
+
+void Server::stop() {
+  if (!running_.exchange(false)) return;
+  io_.request_stop();
+  impl_->waitset->wake();
+  io_.join();
+}
+
+}  // namespace kvp::server

@@ -1,0 +1,67 @@
+#pragma once
+// kvp-server's DDS shell, usable in-process: subscribes to world state, plan requests, cancels,
+// step results and agent status; publishes plans, step commands and execution status. Planning
+// runs on a worker pool; one I/O thread owns the readers, the writers and the execution engine.
+//
+//   auto server = kvp::server::Server::create(config, planner);
+//   if (!server) return fail(server.error().message);
+//   (*server)->start();
+//   ...
+//   (*server)->stop();  // active requests end ABORTED; returns when the threads have joined
+//
+// Thread safety: create/start/stop from one thread; counters from any thread.
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "idl/dds/error.h"
+#include "idl/dds/participant.h"
+#include "server/engine/engine.h"
+#include "server/shell/planner.h"
+
+namespace kvp::server {
+
+struct ServerConfig {
+  dds::DomainConfig dds;
+  size_t workers = 2;  ///< planning threads
+  EngineConfig engine;
+  std::vector<std::string> world_sources = {"simulator"};  ///< WorldState sources planned from
+  std::vector<std::string> robots;  ///< robots expected (others when they appear)
+  double tick_period = 0.05;        ///< s between engine clock ticks
+  size_t instances_kept = 1000;     ///< finished requests' plan/status kept on the wire
+};
+
+struct ServerCounters {
+  std::atomic<uint64_t> requests{0};
+  std::atomic<uint64_t> rejected_requests{0};
+  std::atomic<uint64_t> plans{0};
+  std::atomic<uint64_t> commands{0};
+  std::atomic<uint64_t> rejected_world_states{0};
+};
+
+class Server {
+ public:
+  static dds::Result<std::unique_ptr<Server>> create(ServerConfig config,
+                                                     std::shared_ptr<Planner> planner);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  void start();
+  void stop();
+  bool running() const { return running_.load(); }
+  const ServerCounters& counters() const { return counters_; }
+
+ private:
+  struct Impl;
+  explicit Server(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+  std::jthread io_;
+  std::atomic<bool> running_{false};
+  ServerCounters counters_;
+};
+
+}  // namespace kvp::server
