@@ -11,6 +11,7 @@ add_library(kvp_pddl
   load.cc
   parser.cc
   plan_tree.cc
+  translate.cc
   types.cc
   validator.cc
 )

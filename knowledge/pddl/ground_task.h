@@ -16,6 +16,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "knowledge/pddl/error.h"
+
 namespace kvp::pddl {
 
 struct GroundLiteral {
@@ -66,15 +68,33 @@ struct GroundingStats {
   std::size_t reachability_passes = 0;
 };
 
+/// An object of the task with its declared type.
+struct GroundObject {
+  std::string name;
+  std::string type;
+};
+
+/// The parts of a ground atom: predicate and argument names.
+struct GroundAtomParts {
+  std::string predicate;
+  std::vector<std::string> args;
+};
+
 struct GroundTask {
   std::string domain_name;
   std::string problem_name;
+  std::string domain_file;  ///< As given to the loader; used in messages.
+  std::string problem_file;
+  std::vector<GroundObject> objects;    ///< Domain constants, then problem objects.
   std::vector<std::string> atom_names;  ///< "(pred a b)", indexed by atom id.
+  std::vector<GroundAtomParts> atoms;   ///< Same atoms, as parts.
   std::vector<GroundAction> actions;
   std::vector<int> init_true;                       ///< Atoms known true initially.
   std::vector<int> unknown;                         ///< Atoms whose initial value is unknown.
   std::vector<std::vector<GroundLiteral>> oneof;    ///< Exactly one literal of each holds.
   std::vector<std::vector<GroundLiteral>> clauses;  ///< At least one literal of each holds.
+  std::vector<Location> oneof_where;                ///< Source position of each oneof.
+  std::vector<Location> clause_where;               ///< Source position of each clause.
   GroundFormula goal;
   GroundingStats stats;
 

@@ -434,6 +434,9 @@ int Grounder::task_atom(int id) {
   std::string name = "(" + predicate_names_[a.key[0]];
   for (std::size_t k = 1; k < a.key.size(); ++k) name += " " + object_names_[a.key[k]];
   task_.atom_names.push_back(name + ")");
+  GroundAtomParts parts{predicate_names_[a.key[0]], {}};
+  for (std::size_t k = 1; k < a.key.size(); ++k) parts.args.push_back(object_names_[a.key[k]]);
+  task_.atoms.push_back(std::move(parts));
   return a.task_id;
 }
 
@@ -538,6 +541,8 @@ std::expected<GroundTask, Error> Grounder::run() {
   const Problem& p = in_.problem;
   task_.domain_name = d.name;
   task_.problem_name = p.name;
+  task_.domain_file = d.file;
+  task_.problem_file = p.file;
   // Objects: domain constants, then problem objects (a repeated name keeps its first entry).
   for (const auto* list : {&d.constants, &p.objects}) {
     for (const TypedName& o : *list) {
@@ -546,6 +551,9 @@ std::expected<GroundTask, Error> Grounder::run() {
         object_types_.push_back(o.type);
       }
     }
+  }
+  for (std::size_t o = 0; o < object_names_.size(); ++o) {
+    task_.objects.push_back(GroundObject{object_names_[o], object_types_[o]});
   }
   // Types: every type named anywhere (declared or implicit), each with its objects.
   auto add_type = [&](const std::string& t) {
@@ -606,7 +614,9 @@ std::expected<GroundTask, Error> Grounder::run() {
       const int id = *find_atom(ground_key(compile_atom(l.atom, {}), {}));
       lits.push_back(GroundLiteral{task_atom(id), l.positive});
     }
-    (e.kind == InitElement::Kind::kOneOf ? task_.oneof : task_.clauses).push_back(std::move(lits));
+    const bool oneof = e.kind == InitElement::Kind::kOneOf;
+    (oneof ? task_.oneof : task_.clauses).push_back(std::move(lits));
+    (oneof ? task_.oneof_where : task_.clause_where).push_back(e.where);
   }
 
   std::sort(ground_actions_.begin(), ground_actions_.end());

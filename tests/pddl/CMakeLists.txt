@@ -5,6 +5,7 @@ add_executable(kvp_pddl_tests
   initial_states_test.cc
   parser_test.cc
   suite_test.cc
+  translate_test.cc
   validator_test.cc
 )
 target_link_libraries(kvp_pddl_tests PRIVATE kvp_pddl GTest::gtest_main)

@@ -8,7 +8,9 @@
 #include <string>
 
 #include "knowledge/pddl/grounder.h"
+#include "knowledge/pddl/initial_states.h"
 #include "knowledge/pddl/load.h"
+#include "knowledge/pddl/translate.h"
 
 namespace {
 
@@ -29,7 +31,8 @@ int main(int argc, char** argv) {
   std::getline(in, line);
   fmt::print(
       "| family | instance | load ms | ground ms | atoms | actions | sensing | unknown | "
-      "oneof | or | status |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "oneof | or | init states | knowledge level "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   while (std::getline(in, line)) {
     std::istringstream f(line);
     std::string suite, family, name, dom, prob;
@@ -42,23 +45,36 @@ int main(int argc, char** argv) {
     auto input = kvp::pddl::load_pddl(dir + "/" + dom, dir + "/" + prob);
     const double load_ms = ms_since(t0);
     if (!input) {
-      fmt::print("| {} | {} | {:.1f} | - | - | - | - | - | - | - | {} |\n", family, name, load_ms,
-                 input.error().to_string());
+      fmt::print("| {} | {} | {:.1f} | - | - | - | - | - | - | - | - | {} |\n", family, name,
+                 load_ms, input.error().to_string());
       continue;
     }
     t0 = std::chrono::steady_clock::now();
     auto task = kvp::pddl::ground(*input);
     const double ground_ms = ms_since(t0);
     if (!task) {
-      fmt::print("| {} | {} | {:.1f} | {:.1f} | - | - | - | - | - | - | {} |\n", family, name,
+      fmt::print("| {} | {} | {:.1f} | {:.1f} | - | - | - | - | - | - | - | {} |\n", family, name,
                  load_ms, ground_ms, task.error().to_string());
       continue;
     }
     std::size_t sensing = 0;
     for (const auto& a : task->actions) sensing += a.observe.has_value();
-    fmt::print("| {} | {} | {:.1f} | {:.1f} | {} | {} | {} | {} | {} | {} | grounded |\n", family,
+    // Initial states, counted up to a bound (">N" beyond it).
+    const std::size_t bound = 100'000;
+    const std::size_t states = kvp::pddl::InitialStates(*task).count(bound + 1);
+    const std::string states_text =
+        states > bound ? fmt::format(">{}", bound) : fmt::format("{}", states);
+    std::string knowledge;
+    if (auto t = kvp::pddl::to_knowledge_task(*task); t) {
+      knowledge = "translated";
+      for (const std::string& n : t->notes) knowledge += "; " + n;
+    } else {
+      knowledge = "rejected: " + t.error().message;
+    }
+    fmt::print("| {} | {} | {:.1f} | {:.1f} | {} | {} | {} | {} | {} | {} | {} | {} |\n", family,
                name, load_ms, ground_ms, task->num_atoms(), task->actions.size(), sensing,
-               task->unknown.size(), task->oneof.size(), task->clauses.size());
+               task->unknown.size(), task->oneof.size(), task->clauses.size(), states_text,
+               knowledge);
   }
   return 0;
 }

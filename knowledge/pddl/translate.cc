@@ -1,0 +1,423 @@
+#include "knowledge/pddl/translate.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <set>
+#include <unordered_map>
+
+namespace kvp::pddl {
+namespace {
+
+namespace kn = kvp::knowledge;
+
+using Term = std::vector<GroundLiteral>;  // a conjunction of literals
+using Dnf = std::vector<Term>;
+
+// DNF of a ground formula, or nullopt when it would exceed `limit` terms.
+std::optional<Dnf> to_dnf(const GroundFormula& f, std::size_t limit) {
+  using K = GroundFormula::Kind;
+  switch (f.kind) {
+    case K::kTrue:
+      return Dnf{Term{}};
+    case K::kFalse:
+      return Dnf{};
+    case K::kLiteral:
+      return Dnf{Term{f.literal}};
+    case K::kOr: {
+      Dnf out;
+      for (const GroundFormula& c : f.children) {
+        auto d = to_dnf(c, limit);
+        if (!d) return std::nullopt;
+        out.insert(out.end(), d->begin(), d->end());
+        if (out.size() > limit) return std::nullopt;
+      }
+      return out;
+    }
+    case K::kAnd: {
+      Dnf out{Term{}};
+      for (const GroundFormula& c : f.children) {
+        auto d = to_dnf(c, limit);
+        if (!d) return std::nullopt;
+        Dnf next;
+        for (const Term& a : out) {
+          for (const Term& b : *d) {
+            Term t = a;
+            t.insert(t.end(), b.begin(), b.end());
+            next.push_back(std::move(t));
+            if (next.size() > limit) return std::nullopt;
+          }
+        }
+        out = std::move(next);
+      }
+      return out;
+    }
+  }
+  return std::nullopt;
+}
+
+kn::Condition k_of(const GroundLiteral& l, const std::vector<kn::AtomId>& atom) {
+  const kn::AtomId a = atom[static_cast<std::size_t>(l.atom)];
+  return l.positive ? kn::Condition::k(a) : kn::Condition::k_not(a);
+}
+// "l may hold": its negation is not known.
+kn::Condition maybe_of(const GroundLiteral& l, const std::vector<kn::AtomId>& atom) {
+  const kn::AtomId a = atom[static_cast<std::size_t>(l.atom)];
+  return l.positive ? kn::Condition::not_k_not(a) : kn::Condition::not_k(a);
+}
+
+int literal_code(const GroundLiteral& l) { return 2 * l.atom + (l.positive ? 1 : 0); }
+GroundLiteral negate(GroundLiteral l) {
+  l.positive = !l.positive;
+  return l;
+}
+
+class Translator {
+ public:
+  Translator(const GroundTask& task, const TranslateOptions& options)
+      : t_(task), options_(options) {}
+
+  std::expected<Translation, Error> run();
+
+ private:
+  Error error(Location where, std::string message) const {
+    return make_error(t_.problem_file, where, std::move(message));
+  }
+  std::string literal_text(const GroundLiteral& l) const {
+    const std::string& n = t_.atom_names[static_cast<std::size_t>(l.atom)];
+    return l.positive ? n : "(not " + n + ")";
+  }
+  std::string clause_text(const std::vector<GroundLiteral>& c) const {
+    std::string s = "(or";
+    for (const GroundLiteral& l : c) s += " " + literal_text(l);
+    return s + ")";
+  }
+  std::expected<std::vector<kn::Condition>, Error> conjunction(const GroundFormula& f,
+                                                               const std::string& what) const;
+  std::expected<void, Error> clauses();
+  std::expected<void, Error> action(std::size_t index);
+  void analyse_unknown();
+  enum class TermStatus { kContradicted, kImplied, kOpen };
+  static TermStatus status(const Term& term, const std::set<int>& pre);
+  bool needs_loss(const Term& term, const std::set<int>& pre) const;
+  static std::set<int> precondition_codes(const GroundAction& g);
+
+  const GroundTask& t_;
+  TranslateOptions options_;
+  kn::TaskBuilder b_;
+  std::vector<kn::AtomId> atom_;
+  std::vector<bool> known_init_;  // atom fixed by a unit clause
+  std::vector<bool> init_value_;
+  std::vector<kn::KxSet> extra_kx_;
+  // Atoms that may be unknown in some reachable knowledge state: initially unknown, or the
+  // target of a knowledge-loss effect (fixpoint in analyse_unknown()).
+  std::vector<bool> may_be_unknown_;
+  Translation out_;
+  std::size_t approximated_effects_ = 0;
+  std::string first_approximated_;
+};
+
+std::expected<std::vector<kn::Condition>, Error> Translator::conjunction(
+    const GroundFormula& f, const std::string& what) const {
+  std::vector<kn::Condition> out;
+  if (f.kind == GroundFormula::Kind::kFalse)
+    return std::vector<kn::Condition>{kn::Condition::never()};
+  if (!f.is_conjunction_of_literals()) {
+    return std::unexpected(
+        error({}, fmt::format("{} is not a conjunction of literals; the knowledge level has no "
+                              "disjunctive queries",
+                              what)));
+  }
+  std::vector<GroundLiteral> lits;
+  f.collect_literals(lits);
+  for (const GroundLiteral& l : lits) out.push_back(k_of(l, atom_));
+  return out;
+}
+
+std::expected<void, Error> Translator::clauses() {
+  std::set<std::pair<int, int>> binary;
+  for (const auto& c : t_.clauses) {
+    if (c.size() == 2) {
+      const int x = literal_code(c[0]), y = literal_code(c[1]);
+      binary.emplace(std::min(x, y), std::max(x, y));
+    }
+  }
+  auto exclusive = [&](const GroundLiteral& a, const GroundLiteral& b) {
+    const int x = literal_code(negate(a)), y = literal_code(negate(b));
+    return binary.contains({std::min(x, y), std::max(x, y)});
+  };
+  // Exactly-one sets known so far (oneofs, then Kx sets made from clauses), to recognise the
+  // clauses they imply. Exactly one of {x, y} is also exactly one of {not x, not y}.
+  std::vector<std::set<int>> exactly_one;
+  auto add_exactly_one = [&](const std::vector<GroundLiteral>& lits) {
+    std::set<int> set;
+    for (const GroundLiteral& l : lits) set.insert(literal_code(l));
+    exactly_one.push_back(set);
+    if (lits.size() == 2) {
+      exactly_one.push_back({literal_code(negate(lits[0])), literal_code(negate(lits[1]))});
+    }
+  };
+  for (const auto& o : t_.oneof) add_exactly_one(o);
+  auto implied_by_exactly_one = [&](const std::vector<GroundLiteral>& c) {
+    std::set<int> lits;
+    for (const GroundLiteral& l : c) lits.insert(literal_code(l));
+    for (const auto& set : exactly_one) {
+      // "at least one of" a superset of the set's literals is implied by it ...
+      if (std::includes(lits.begin(), lits.end(), set.begin(), set.end())) return true;
+      // ... and so is "not both" of two of its literals.
+      if (c.size() == 2 && set.contains(literal_code(negate(c[0]))) &&
+          set.contains(literal_code(negate(c[1])))) {
+        return true;
+      }
+    }
+    return false;
+  };
+  std::vector<bool> used(t_.clauses.size(), false);
+  std::size_t as_kx = 0, as_known = 0, implied = 0;
+  for (std::size_t i = 0; i < t_.clauses.size(); ++i) {
+    const auto& c = t_.clauses[i];
+    if (c.size() == 1) {
+      const auto a = static_cast<std::size_t>(c[0].atom);
+      known_init_[a] = true;
+      init_value_[a] = c[0].positive;
+      used[i] = true;
+      ++as_known;
+      continue;
+    }
+    if (implied_by_exactly_one(c)) {
+      used[i] = true;
+      ++implied;
+      continue;
+    }
+    bool pairwise = true;
+    for (std::size_t x = 0; x < c.size() && pairwise; ++x) {
+      for (std::size_t y = x + 1; y < c.size() && pairwise; ++y) pairwise = exclusive(c[x], c[y]);
+    }
+    if (!pairwise) continue;
+    kn::KxSet kx;
+    for (const GroundLiteral& l : c) {
+      kx.literals.emplace_back(atom_[static_cast<std::size_t>(l.atom)], l.positive);
+    }
+    extra_kx_.push_back(std::move(kx));
+    add_exactly_one(c);
+    used[i] = true;
+    ++as_kx;
+  }
+  // Binary "not both" clauses seen before the Kx set that implies them.
+  for (std::size_t i = 0; i < t_.clauses.size(); ++i) {
+    if (!used[i] && implied_by_exactly_one(t_.clauses[i])) {
+      used[i] = true;
+      ++implied;
+    }
+  }
+  if (as_kx + as_known + implied > 0) {
+    out_.notes.push_back(fmt::format(
+        "{} :init clauses expressed exactly: {} as Kx sets, {} as known literals, {} implied "
+        "by oneof/Kx",
+        as_kx + as_known + implied, as_kx, as_known, implied));
+  }
+  std::size_t left = 0;
+  std::size_t first = 0;
+  for (std::size_t i = 0; i < t_.clauses.size(); ++i) {
+    if (used[i]) continue;
+    if (left++ == 0) first = i;
+  }
+  if (left == 0) return {};
+  const std::string first_text = clause_text(t_.clauses[first]);
+  if (options_.clauses == TranslateOptions::Clauses::kReject) {
+    return std::unexpected(error(
+        t_.clause_where[first],
+        fmt::format("{} of the {} :init clauses are general disjunctions, which the knowledge "
+                    "level cannot express (first: {}); rerun with clauses weakened to drop them "
+                    "(sound, incomplete)",
+                    left, t_.clauses.size(), first_text)));
+  }
+  const Location w = t_.clause_where[first];
+  out_.notes.push_back(
+      fmt::format("{} :init clauses dropped (weakened: sound, incomplete), first {} at {}:{}:{}",
+                  left, first_text, t_.problem_file, w.line, w.column));
+  return {};
+}
+
+std::set<int> Translator::precondition_codes(const GroundAction& g) {
+  std::set<int> out;
+  if (!g.precondition.is_conjunction_of_literals()) return out;
+  std::vector<GroundLiteral> lits;
+  g.precondition.collect_literals(lits);
+  for (const GroundLiteral& l : lits) out.insert(literal_code(l));
+  return out;
+}
+
+Translator::TermStatus Translator::status(const Term& term, const std::set<int>& pre) {
+  bool implied = true;
+  for (const GroundLiteral& l : term) {
+    if (pre.contains(literal_code(negate(l)))) return TermStatus::kContradicted;
+    if (!pre.contains(literal_code(l))) implied = false;
+  }
+  return implied ? TermStatus::kImplied : TermStatus::kOpen;
+}
+
+// A term needs the knowledge-loss effect only when the action may apply while the term is
+// neither known true nor known false: not decided by the precondition, and over an atom that
+// can be unknown at all.
+bool Translator::needs_loss(const Term& term, const std::set<int>& pre) const {
+  if (status(term, pre) != TermStatus::kOpen) return false;
+  for (const GroundLiteral& l : term) {
+    if (may_be_unknown_[static_cast<std::size_t>(l.atom)]) return true;
+  }
+  return false;
+}
+
+void Translator::analyse_unknown() {
+  may_be_unknown_.assign(t_.num_atoms(), false);
+  for (std::size_t a = 0; a < t_.num_atoms(); ++a) may_be_unknown_[a] = !known_init_[a];
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const GroundAction& g : t_.actions) {
+      const std::set<int> pre = precondition_codes(g);
+      for (const GroundEffect& e : g.effects) {
+        if (e.condition.kind == GroundFormula::Kind::kTrue) continue;
+        auto dnf = to_dnf(e.condition, options_.max_dnf_terms);
+        if (!dnf) continue;  // reported by action()
+        bool loss = false;
+        for (const Term& term : *dnf) loss = loss || needs_loss(term, pre);
+        if (!loss) continue;
+        for (const auto* list : {&e.add, &e.del}) {
+          for (int atom : *list) {
+            if (!may_be_unknown_[static_cast<std::size_t>(atom)]) {
+              may_be_unknown_[static_cast<std::size_t>(atom)] = true;
+              changed = true;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+std::expected<void, Error> Translator::action(std::size_t index) {
+  const GroundAction& g = t_.actions[index];
+  kn::GroundAction a;
+  a.name = g.name;
+  for (const std::string& arg : g.args) a.args.push_back(*b_.find_object(arg));
+  auto pre = conjunction(g.precondition, "the precondition of " + g.label());
+  if (!pre) return std::unexpected(pre.error());
+  a.pre = std::move(*pre);
+  const std::set<int> pre_codes = precondition_codes(g);
+  for (const GroundEffect& e : g.effects) {
+    std::vector<kn::Effect> exact;
+    std::vector<kn::Effect> loss;
+    for (int d : e.del) {
+      const kn::AtomId at = atom_[static_cast<std::size_t>(d)];
+      // PDDL: an atom both added and deleted ends up true.
+      if (std::find(e.add.begin(), e.add.end(), d) != e.add.end()) continue;
+      exact.push_back(kn::Effect::add_kf_not(at));
+      loss.push_back(kn::Effect::del_kf(at));
+    }
+    for (int ad : e.add) {
+      const kn::AtomId at = atom_[static_cast<std::size_t>(ad)];
+      exact.push_back(kn::Effect::add_kf(at));
+      loss.push_back(kn::Effect::del_kf_not(at));
+    }
+    if (e.condition.kind == GroundFormula::Kind::kTrue) {
+      a.effects.insert(a.effects.end(), exact.begin(), exact.end());
+      continue;
+    }
+    auto dnf = to_dnf(e.condition, options_.max_dnf_terms);
+    if (!dnf) {
+      return std::unexpected(
+          error({}, fmt::format("a conditional effect of {} has a condition with more than {} "
+                                "disjunctive terms",
+                                g.label(), options_.max_dnf_terms)));
+    }
+    bool approximated = false;
+    for (const Term& term : *dnf) {
+      if (status(term, pre_codes) == TermStatus::kContradicted) continue;
+      kn::ConditionalEffect known;
+      for (const GroundLiteral& l : term) known.condition.push_back(k_of(l, atom_));
+      known.effects = exact;
+      a.conditional.push_back(std::move(known));
+      if (!needs_loss(term, pre_codes)) continue;
+      if (options_.uncertain_effects == TranslateOptions::UncertainEffects::kReject) {
+        return std::unexpected(error(
+            {}, fmt::format("{} has a conditional effect whose condition may be unknown at plan "
+                            "time; the knowledge level cannot express its outcome exactly",
+                            g.label())));
+      }
+      kn::ConditionalEffect maybe;
+      for (const GroundLiteral& l : term) maybe.condition.push_back(maybe_of(l, atom_));
+      maybe.effects = loss;
+      a.conditional.push_back(std::move(maybe));
+      approximated = true;
+    }
+    if (!approximated) continue;
+    if (approximated_effects_++ == 0) first_approximated_ = g.label();
+  }
+  if (g.observe)
+    a.effects.push_back(kn::Effect::add_kw(atom_[static_cast<std::size_t>(*g.observe)]));
+  b_.add_action(std::move(a));
+  out_.source_action.push_back(index);
+  return {};
+}
+
+std::expected<Translation, Error> Translator::run() {
+  b_.set_name(t_.problem_name);
+  std::unordered_map<std::string, kn::TypeId> types;
+  for (const GroundObject& o : t_.objects) {
+    auto it = types.find(o.type);
+    if (it == types.end()) it = types.emplace(o.type, b_.add_type(o.type)).first;
+    b_.add_object(o.name, it->second);
+  }
+  for (const GroundAtomParts& p : t_.atoms) {
+    std::vector<kn::ObjectId> args;
+    for (const std::string& a : p.args) args.push_back(*b_.find_object(a));
+    atom_.push_back(b_.atom(p.predicate, args));
+  }
+  known_init_.assign(t_.num_atoms(), false);
+  init_value_.assign(t_.num_atoms(), false);
+  for (int a : t_.init_true) {
+    known_init_[static_cast<std::size_t>(a)] = true;
+    init_value_[static_cast<std::size_t>(a)] = true;
+  }
+  std::vector<bool> unknown(t_.num_atoms(), false);
+  for (int a : t_.unknown) unknown[static_cast<std::size_t>(a)] = true;
+  for (std::size_t a = 0; a < t_.num_atoms(); ++a) {
+    if (!unknown[a]) known_init_[a] = true;  // not mentioned as uncertain: known (true/false)
+  }
+  if (auto c = clauses(); !c) return std::unexpected(c.error());
+  analyse_unknown();
+  for (std::size_t a = 0; a < t_.num_atoms(); ++a) {
+    if (known_init_[a]) b_.init_atom(atom_[a], init_value_[a]);
+  }
+  for (const auto& o : t_.oneof) {
+    kn::KxSet kx;
+    for (const GroundLiteral& l : o) {
+      kx.literals.emplace_back(atom_[static_cast<std::size_t>(l.atom)], l.positive);
+    }
+    b_.add_kx(std::move(kx));
+  }
+  for (kn::KxSet& kx : extra_kx_) b_.add_kx(std::move(kx));
+  for (std::size_t i = 0; i < t_.actions.size(); ++i) {
+    if (auto r = action(i); !r) return std::unexpected(r.error());
+  }
+  if (approximated_effects_ > 0) {
+    out_.notes.push_back(fmt::format(
+        "{} conditional effects whose condition may be unknown approximated by knowledge loss "
+        "(sound, incomplete; first in {})",
+        approximated_effects_, first_approximated_));
+  }
+  auto goal = conjunction(t_.goal, "the goal");
+  if (!goal) return std::unexpected(goal.error());
+  for (const kn::Condition& c : *goal) b_.add_goal(c);
+  out_.task = std::move(b_).build();
+  return std::move(out_);
+}
+
+}  // namespace
+
+std::expected<Translation, Error> to_knowledge_task(const GroundTask& task,
+                                                    const TranslateOptions& options) {
+  return Translator(task, options).run();
+}
+
+}  // namespace kvp::pddl

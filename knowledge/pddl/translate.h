@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// Translation of a ground contingent PDDL task (ground_task.h) onto the knowledge level
+/// (knowledge/task.h, PKS semantics).
+///
+/// The mapping:
+/// - every atom not true and not unknown initially is known false (CLG's closed world for
+///   known atoms): K(!p); initially true atoms: K(p); unknown atoms: no Kf entry;
+/// - `oneof` -> a Kx set (exactly one literal holds);
+/// - `(:observe p)` -> add(Kw, p); the action's other effects are kept;
+/// - a precondition or goal that is a conjunction of literals -> K(l) for each literal;
+/// - an unconditional effect p / (not p) -> add(Kf, p) / add(Kf, !p);
+/// - `(when c e)`, c in disjunctive normal form T1 | ... | Tm: for each Ti, one conditional
+///   effect `K(l) for l in Ti => e` (exact when c is known), plus, with
+///   UncertainEffects::kKnowledgeLoss, one `!K(!l) for l in Ti => forget` (when Ti may hold but
+///   is not known, the affected atoms become unknown: del(Kf, !p) for an added p, del(Kf, p)
+///   for a deleted p). Deletions apply before additions, so when Ti is known the exact effect
+///   wins. This is sound (the knowledge state never claims more than the belief state) but
+///   incomplete: the correlation between c and e is lost;
+/// - `or` clauses of :init: a unit clause is a known literal; a clause whose literals are
+///   pairwise exclusive by binary clauses `(or (not li) (not lj))` is a Kx set with them;
+///   a clause implied by a oneof over the same literals is dropped. Any other clause is beyond
+///   PKS (no general disjunction): rejected, or with Clauses::kWeaken dropped, which is sound
+///   (less initial knowledge) but incomplete.
+/// Nothing is dropped silently: every approximation is listed in Translation::notes, and a
+/// rejection names the construct and its source position.
+
+#include <expected>
+#include <string>
+#include <vector>
+
+#include "knowledge/pddl/error.h"
+#include "knowledge/pddl/ground_task.h"
+#include "knowledge/task.h"
+
+namespace kvp::pddl {
+
+struct TranslateOptions {
+  enum class Clauses { kReject, kWeaken };
+  enum class UncertainEffects { kKnowledgeLoss, kReject };
+  Clauses clauses = Clauses::kReject;
+  UncertainEffects uncertain_effects = UncertainEffects::kKnowledgeLoss;
+  /// Conditions whose disjunctive normal form has more terms than this are rejected.
+  std::size_t max_dnf_terms = 64;
+};
+
+struct Translation {
+  knowledge::Task task;
+  /// knowledge action id -> GroundTask action index (the same order: identity today).
+  std::vector<std::size_t> source_action;
+  /// One line per approximation, e.g. "12 conditional effects on possibly unknown conditions
+  /// approximated by knowledge loss (first: (switch-on left))".
+  std::vector<std::string> notes;
+};
+
+/// Translates `task`. Fails with a located Error when a construct cannot be expressed under
+/// the chosen options (disjunctive precondition or goal, a clause beyond PKS, ...).
+/// Pure function; thread-safe.
+[[nodiscard]] std::expected<Translation, Error> to_knowledge_task(
+    const GroundTask& task, const TranslateOptions& options = {});
+
+}  // namespace kvp::pddl
