@@ -807,7 +807,10 @@ class Compiler {
       // Parameters that may take a run-time variable: ?v in a top-level K(f(...) = ?v).
       runtime_vars_.clear();
       std::vector<const ast::Formula*> rt_sources;
-      if (runtime) collect_runtime_sources(a.pre, rt_sources);
+      if (runtime) {
+        collect_runtime_sources(a.pre, rt_sources);
+        collect_runtime_effect_vars(a.effects);
+      }
       Binding b;
       enumerate(a.params, gens, b, 0, runtime, [&](Binding& full) {
         if (runtime && !runtime_binding_ok(full, rt_sources)) return;
@@ -832,25 +835,36 @@ class Compiler {
       for (const auto& c : f.children) collect_runtime_sources(c, out);
       return;
     }
-    if (f.kind == K::kK && f.lit.value && f.lit.value->is_var &&
-        funcs_.at(f.lit.atom.name).kv_capable) {
+    if (f.kind == K::kK && f.lit.value && f.lit.value->is_var) {
       runtime_vars_.insert(f.lit.value->name);
-      out.push_back(&f);
+      if (funcs_.at(f.lit.atom.name).kv_capable) out.push_back(&f);
     }
   }
 
-  // A parameter bound to the run-time variable [t] needs a K(f(args) = ?v) with f(args) = t.
+  // Parameters assigned as a function value by an effect (add(Kf, f = ?v)) may also take a
+  // run-time variable: moving to "wherever the object turns out to be".
+  void collect_runtime_effect_vars(const std::vector<ast::Effect>& effects) {
+    for (const auto& e : effects) {
+      if (e.kind == ast::Effect::Kind::kAdd && e.db == "Kf" && e.lit.value && e.lit.value->is_var)
+        runtime_vars_.insert(e.lit.value->name);
+      collect_runtime_effect_vars(e.body);
+    }
+  }
+
+  // A parameter bound to the run-time variable [t] that a K(f(args) = ?v) with a Kv-capable f
+  // constrains needs f(args) = t (other values of such a term are never known).
   bool runtime_binding_ok(const Binding& b, const std::vector<const ast::Formula*>& sources) {
     const auto& objs = b_.peek().objects();
     for (const auto& [var, o] : b) {
       if (!objs[o].runtime_of) continue;
-      bool ok = false;
+      bool constrained = false, ok = false;
       for (const ast::Formula* f : sources) {
         if (f->lit.value->name != var) continue;
+        constrained = true;
         auto t = b_.find_term(f->lit.atom.name, ground_args(f->lit.atom, b));
         if (t && *t == *objs[o].runtime_of) ok = true;
       }
-      if (!ok) return false;
+      if (constrained && !ok) return false;
     }
     return true;
   }

@@ -1,5 +1,8 @@
 add_executable(kvp_knowledge_tests
   language_test.cc
+  planner_test.cc
+  semantics_test.cc
+  plan_tree_test.cc
 )
 target_link_libraries(kvp_knowledge_tests PRIVATE kvp_knowledge GTest::gtest_main)
 target_compile_definitions(kvp_knowledge_tests PRIVATE
