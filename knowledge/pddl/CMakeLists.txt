@@ -17,3 +17,8 @@ add_library(kvp_pddl
 )
 target_link_libraries(kvp_pddl PUBLIC kvp_knowledge fmt::fmt)
 kvp_warnings(kvp_pddl)
+
+# Command-line validator of DOT plans against PDDL (see README.md).
+add_executable(kvp-pddl-validate tools/validate_main.cc)
+target_link_libraries(kvp-pddl-validate PRIVATE kvp_pddl)
+kvp_warnings(kvp-pddl-validate)

@@ -44,12 +44,15 @@ InitialStates::InitialStates(const GroundTask& task) : task_(task) {
 class InitialStates::Search {
  public:
   Search(const InitialStates& owner, std::mt19937_64* rng)
-      : o_(owner), rng_(rng), values_(owner.vars_.size(), -1) {}
+      : o_(owner),
+        rng_(rng),
+        values_(owner.vars_.size(), -1),
+        queued_(owner.constraints_.size(), 0) {}
 
   // Runs the search; `emit` returns false to stop.
   void run(const std::function<bool(const State&)>& emit) {
     emit_ = &emit;
-    for (std::size_t c = 0; c < o_.constraints_.size(); ++c) queue_.push_back(static_cast<int>(c));
+    for (std::size_t c = 0; c < o_.constraints_.size(); ++c) enqueue(static_cast<int>(c));
     if (!propagate()) return;
     descend();
   }
@@ -63,13 +66,21 @@ class InitialStates::Search {
   void assign(int var, bool value) {
     values_[var] = value ? 1 : 0;
     trail_.push_back(var);
-    for (int c : o_.watch_[var]) queue_.push_back(c);
+    for (int c : o_.watch_[var]) enqueue(c);
+  }
+  // A constraint waits in the queue at most once: forcing many literals of one long oneof
+  // must not rescan it once per literal.
+  void enqueue(int c) {
+    if (queued_[static_cast<std::size_t>(c)]) return;
+    queued_[static_cast<std::size_t>(c)] = 1;
+    queue_.push_back(c);
   }
   void undo(std::size_t to) {
     while (trail_.size() > to) {
       values_[trail_.back()] = -1;
       trail_.pop_back();
     }
+    for (int c : queue_) queued_[static_cast<std::size_t>(c)] = 0;
     queue_.clear();
   }
   // Makes literal `e` take truth value `truth` by assigning its variable.
@@ -77,8 +88,10 @@ class InitialStates::Search {
 
   bool propagate() {
     while (!queue_.empty()) {
-      const Constraint& c = o_.constraints_[queue_.back()];
+      const int index = queue_.back();
       queue_.pop_back();
+      queued_[static_cast<std::size_t>(index)] = 0;
+      const Constraint& c = o_.constraints_[static_cast<std::size_t>(index)];
       int n_true = 0;
       int n_open = 0;
       const Entry* open = nullptr;
@@ -131,6 +144,7 @@ class InitialStates::Search {
   std::vector<int> values_;
   std::vector<int> trail_;
   std::vector<int> queue_;
+  std::vector<char> queued_;
   std::size_t next_ = 0;
   bool stopped_ = false;
   const std::function<bool(const State&)>* emit_ = nullptr;

@@ -4,3 +4,14 @@ target_link_libraries(kvp_pddl_suite_bench PRIVATE kvp_pddl)
 target_compile_definitions(kvp_pddl_suite_bench PRIVATE
   KVP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 kvp_warnings(kvp_pddl_suite_bench)
+
+# Validator throughput on sense-then-dunk plans (ebtcs and generated larger instances).
+add_executable(kvp_pddl_validate_bench validate_bench.cc)
+target_link_libraries(kvp_pddl_validate_bench PRIVATE kvp_pddl)
+target_compile_definitions(kvp_pddl_validate_bench PRIVATE
+  KVP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+kvp_warnings(kvp_pddl_validate_bench)
+
+# Smoke run of the suite table (a few seconds), labelled "bench".
+add_test(NAME kvp_pddl_suite_bench_smoke COMMAND kvp_pddl_suite_bench)
+set_tests_properties(kvp_pddl_suite_bench_smoke PROPERTIES LABELS "bench;pddl")
