@@ -4,6 +4,7 @@ find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Ceres REQUIRED)
+find_package(ompl REQUIRED)
 
 add_library(kvp_motion
   robot_model.cc
@@ -12,12 +13,16 @@ add_library(kvp_motion
   inverse_kinematics.cc
   robot_geometry.cc
   robot_collision.cc
+  ompl_support.cc
+  arm_planner.cc
+  base_planner.cc
+  trajectory.cc
 )
 target_link_libraries(kvp_motion
   PUBLIC kvp_geometry Eigen3::Eigen fmt::fmt
-  PRIVATE yaml-cpp Ceres::ceres ${urdfdom_LIBRARIES}
+  PRIVATE yaml-cpp Ceres::ceres ${OMPL_LIBRARIES} ${urdfdom_LIBRARIES}
 )
-target_include_directories(kvp_motion SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_include_directories(kvp_motion SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 kvp_warnings(kvp_motion)
 # Models shipped with the project, for tests, benchmarks and tools.
 target_compile_definitions(kvp_motion PUBLIC
