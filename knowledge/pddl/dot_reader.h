@@ -10,6 +10,7 @@
 /// - observation: `shape=box` (also rect/rectangle/square); exactly one or two out-edges,
 ///   whose labels say which outcome they follow: true/t/yes/1/+ or false/f/no/0/-; a label
 ///   starting with not/!/~/¬ is the false outcome and any other label the true one;
+///   the box's label names the sensing action (PO-PRP) or the sensed atom (knowledge layer);
 /// - action: anything else, at most one out-edge.
 /// A label is an action with arguments: parentheses and commas are
 /// handled as `(name a b)`, `name(a,b)` or `name a b`; case is folded. The root is the only

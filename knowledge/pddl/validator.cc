@@ -32,11 +32,16 @@ std::string why_false(const GroundTask& task, const GroundFormula& f, const Stat
 class Simulator {
  public:
   Simulator(const GroundTask& task, const PlanTree& plan, const ValidationOptions& options)
-      : task_(task), plan_(plan), options_(options), resolved_(plan.nodes.size(), -2) {}
+      : task_(task),
+        plan_(plan),
+        options_(options),
+        resolved_(plan.nodes.size(), -2),
+        atom_of_(plan.nodes.size(), -2) {}
 
   // Runs one initial state; returns the failure, if any.
   std::optional<ValidationFailure> run(const State& initial) {
     State s = initial;
+    observed_.assign(task_.num_atoms(), false);
     std::vector<std::string> trace;
     int node = plan_.root;
     auto fail = [&](std::string reason) {
@@ -65,6 +70,27 @@ class Simulator {
         if (task_.goal.holds(s)) return std::nullopt;
         return fail(fmt::format("goal leaf '{}' reached but the goal is not: {}", n.id,
                                 why_false(task_, task_.goal, s)));
+      }
+      if (n.kind == PlanNode::Kind::kObserve && resolve(node) < 0 && branch_atom(node) >= 0) {
+        // A branch on an atom (the knowledge layer's DOT form: the sensing step comes first).
+        const int atom = branch_atom(node);
+        if (!observed_[static_cast<std::size_t>(atom)]) {
+          return fail(
+              fmt::format("node '{}' branches on {}, which no earlier step observed (or "
+                          "it changed since)",
+                          n.id, task_.atom_names[static_cast<std::size_t>(atom)]));
+        }
+        const bool value = s[static_cast<std::size_t>(atom)];
+        trace.push_back(fmt::format("{} = {}", task_.atom_names[static_cast<std::size_t>(atom)],
+                                    value ? "true" : "false"));
+        const int child = value ? n.if_true : n.if_false;
+        if (child < 0) {
+          return fail(fmt::format("node '{}': the plan has no branch for {} = {}", n.id,
+                                  task_.atom_names[static_cast<std::size_t>(atom)],
+                                  value ? "true" : "false"));
+        }
+        node = child;
+        continue;
       }
       const int a = resolve(node);
       if (a < 0) {
@@ -110,6 +136,18 @@ class Simulator {
     }
     return r;
   }
+  // For an observation node naming an atom rather than a sensing action: that atom, else -1.
+  int branch_atom(int node) {
+    int& r = atom_of_[static_cast<std::size_t>(node)];
+    if (r == -2) {
+      const PlanNode& n = plan_.nodes[static_cast<std::size_t>(node)];
+      std::string name = "(" + n.action;
+      for (const std::string& a : n.args) name += " " + a;
+      auto atom = task_.find_atom(name + ")");
+      r = atom ? *atom : -1;
+    }
+    return r;
+  }
   void apply(const GroundAction& act, State& s) {
     adds_.clear();
     dels_.clear();
@@ -118,14 +156,24 @@ class Simulator {
       adds_.insert(adds_.end(), e.add.begin(), e.add.end());
       dels_.insert(dels_.end(), e.del.begin(), e.del.end());
     }
-    for (int d : dels_) s[static_cast<std::size_t>(d)] = false;
-    for (int a : adds_) s[static_cast<std::size_t>(a)] = true;
+    // An observation stays usable for a later branch until the atom's value changes.
+    for (int d : dels_) {
+      if (s[static_cast<std::size_t>(d)]) observed_[static_cast<std::size_t>(d)] = false;
+      s[static_cast<std::size_t>(d)] = false;
+    }
+    for (int a : adds_) {
+      if (!s[static_cast<std::size_t>(a)]) observed_[static_cast<std::size_t>(a)] = false;
+      s[static_cast<std::size_t>(a)] = true;
+    }
+    if (act.observe) observed_[static_cast<std::size_t>(*act.observe)] = true;
   }
 
   const GroundTask& task_;
   const PlanTree& plan_;
   const ValidationOptions& options_;
-  std::vector<int> resolved_;  // -2 unresolved, -1 missing, else action index
+  std::vector<int> resolved_;   // -2 unresolved, -1 missing, else action index
+  std::vector<int> atom_of_;    // -2 unresolved, -1 not an atom, else atom id
+  std::vector<bool> observed_;  // atoms observed on this run and unchanged since
   std::vector<int> adds_, dels_;
 };
 

@@ -6,7 +6,11 @@
 /// with :init (initial_states.h) is simulated through the plan. At an action node the
 /// precondition must hold; conditional effects are evaluated in the state before the action;
 /// deletes are applied before adds. At an observation node the sensing action is applied and
-/// the sensed atom's value in the resulting state selects the branch. Every run must end at a
+/// the sensed atom's value in the resulting state selects the branch. An observation node may
+/// instead name an atom (the knowledge layer's form: a sensing step, then a box on the atom):
+/// the branch then follows that atom's value, which must have been observed earlier on the
+/// same run and not changed since (else the plan would peek at hidden state). Every run must
+/// end at a
 /// goal leaf (or at the end of a linear segment) with the goal true. When there are more
 /// consistent initial states than `max_enumerated`, the first `max_enumerated` (in search
 /// order) are checked and then `samples` more are drawn with a seeded generator; the result

@@ -4,6 +4,7 @@ add_executable(kvp_pddl_tests
   grounder_test.cc
   initial_states_test.cc
   parser_test.cc
+  planner_integration_test.cc
   suite_test.cc
   translate_test.cc
   validator_test.cc
