@@ -24,6 +24,14 @@ add_executable(kvp-plan tools/kvp_plan.cc)
 target_link_libraries(kvp-plan PRIVATE kvp_knowledge)
 kvp_warnings(kvp-plan)
 
+# libFuzzer target for the parser (clang only, on request): see knowledge/README.md.
+if(KVP_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_executable(kvp_knowledge_parser_fuzz fuzz/parser_fuzz.cc)
+  target_compile_options(kvp_knowledge_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(kvp_knowledge_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(kvp_knowledge_parser_fuzz PRIVATE kvp_knowledge)
+endif()
+
 # The contingent PDDL front end (kvp_pddl) builds on kvp_knowledge.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pddl/CMakeLists.txt)
   add_subdirectory(pddl)

@@ -61,7 +61,9 @@ class Planner {
 
   PlanResult run() {
     PlanResult result;
-    std::optional<KnowledgeState> init = consistent_initial_state();
+    std::optional<KnowledgeState> init = opt_.start != nullptr
+                                             ? std::optional<KnowledgeState>(*opt_.start)
+                                             : consistent_initial_state();
     if (!init) {
       result.status = PlanStatus::kInvalidInput;
       result.reason = "the initial knowledge contradicts a Kx (exclusive-or) set";

@@ -37,6 +37,9 @@ struct PlannerOptions {
   double time_limit_s = 60.0;                 ///< wall-clock seconds
   long node_limit = 20'000'000;               ///< generated search states, summed over all searches
   const std::atomic<bool>* cancel = nullptr;  ///< checked once per expansion
+  /// Plan from this state instead of the task's initial state (not owned; must outlive plan()).
+  /// The server uses it to replan from the knowledge reached during execution.
+  const KnowledgeState* start = nullptr;
   bool goal_agenda = true;          ///< order goals by landmarks (off: one search for all)
   bool hill_climbing = true;        ///< enforced hill-climbing with helpful actions first
   bool eliminate_redundant = true;  ///< greedy action elimination on linear segments

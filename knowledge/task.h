@@ -30,7 +30,9 @@
 ///   ObjectId l1 = b.add_object("l1", loc_t), l2 = b.add_object("l2", loc_t);
 ///   TermId close = b.term("isCloseTo", {});          // 0-ary function term
 ///   AtomId empty = b.atom("handEmpty", {});
-///   GroundAction move{.name = "moveCloseTo", .args = {l2}};
+///   GroundAction move;
+///   move.name = "moveCloseTo";
+///   move.args = {l2};
 ///   move.pre = {Condition::not_k_eq(close, l2)};       // !K(isCloseTo = l2)
 ///   move.effects = {Effect::set_value(close, l2)};     // add(Kf, isCloseTo = l2)
 ///   b.add_action(std::move(move));

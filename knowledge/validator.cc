@@ -52,7 +52,8 @@ ValidationResult validate(const Task& task, const PlanTree& plan, ExternOracle& 
     return r;
   };
   std::unordered_set<VisitKey, VisitHash> done;
-  std::vector<Visit> stack{{plan.root(), task.initial_state(), 0, {}}};
+  std::vector<Visit> stack{
+      {plan.root(), options.start != nullptr ? *options.start : task.initial_state(), 0, {}}};
   while (!stack.empty()) {
     Visit v = std::move(stack.back());
     stack.pop_back();

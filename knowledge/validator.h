@@ -24,6 +24,9 @@ struct ValidationResult {
 
 struct ValidatorOptions {
   long max_steps = 100'000'000;  ///< give up (ok = false, message says so) beyond this
+  /// Validate from this state instead of the task's initial state (not owned). The server uses
+  /// it for plans made from the knowledge reached during execution.
+  const KnowledgeState* start = nullptr;
 };
 
 ValidationResult validate(const Task& task, const PlanTree& plan, ExternOracle& oracle,

@@ -19,6 +19,13 @@ struct Fixture {
   ActionId set_p, del_p, sense_q, move;
 };
 
+GroundAction named(std::string name, std::vector<ObjectId> args = {}) {
+  GroundAction a;
+  a.name = std::move(name);
+  a.args = std::move(args);
+  return a;
+}
+
 Fixture make() {
   TaskBuilder b;
   TypeId t = b.add_type("location");
@@ -29,16 +36,16 @@ Fixture make() {
   f.q = b.atom("q", {});
   f.r = b.atom("r", {});
   f.loc = b.term("at", {}, t);
-  GroundAction a{.name = "setP"};
+  GroundAction a = named("setP");
   a.effects = {Effect::add_kf(f.p)};
   f.set_p = b.add_action(a);
-  GroundAction d{.name = "delP"};
+  GroundAction d = named("delP");
   d.effects = {Effect::del_kf(f.p)};
   f.del_p = b.add_action(d);
-  GroundAction s{.name = "senseQ"};
+  GroundAction s = named("senseQ");
   s.effects = {Effect::add_kw(f.q)};
   f.sense_q = b.add_action(s);
-  GroundAction m{.name = "move", .args = {f.l2}};
+  GroundAction m = named("move", {f.l2});
   m.pre = {Condition::not_k_eq(f.loc, f.l2)};
   m.effects = {Effect::set_value(f.loc, f.l2)};
   m.conditional = {ConditionalEffect{{Condition::k(f.p)}, {Effect::add_kf_not(f.r)}}};

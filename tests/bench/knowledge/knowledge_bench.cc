@@ -1,0 +1,91 @@
+// Knowledge-level planner benchmark: the stacking family (MOBILE MANIPULATION, n = 1..30) and
+// FORCE SENSING (n = 1..20), with the symbolic oracle. Prints two tables (tests/bench/README.md).
+// Usage: kvp_knowledge_bench [--max-stacking N] [--max-force N] [--validate-force-up-to N]
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "knowledge/compile.h"
+#include "knowledge/planner.h"
+#include "knowledge/validator.h"
+
+using namespace kvp::knowledge;
+
+namespace {
+
+int count_named(const Task& task, const PlanTree& plan, const char* name) {
+  int n = 0;
+  for (const auto& node : plan.nodes())
+    if (node.kind == PlanNode::Kind::kStep && task.actions()[node.action].name == name) ++n;
+  return n;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int max_stacking = 30, max_force = 20, validate_force = 12;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--max-stacking"))
+      max_stacking = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--max-force"))
+      max_force = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--validate-force-up-to"))
+      validate_force = std::atoi(argv[i + 1]);
+  }
+  const std::string dir = KVP_DOMAINS_DIR;
+  int failures = 0;
+  fmt::print("MOBILE MANIPULATION stacking (symbolic oracle)\n");
+  fmt::print("{:>3} {:>10} {:>9} {:>10} {:>6} {:>8} {:>6} {:>11} {:>8} {:>6}\n", "n", "search_s",
+             "expanded", "generated", "steps", "pick-ups", "2n-1", "memory_B", "actions", "valid");
+  for (int n = 1; n <= max_stacking; ++n) {
+    auto c = compile_files(dir + "/mobile_manipulation.kvp",
+                           dir + fmt::format("/problems/stacking-{:02d}.kvp", n));
+    if (!c) {
+      fmt::print("{}\n", c.error().to_string());
+      return 2;
+    }
+    SymbolicOracle oracle(c->oracle);
+    PlanResult r = plan(c->task, oracle);
+    bool valid = false;
+    int picks = -1;
+    if (r.status == PlanStatus::kSolved) {
+      SymbolicOracle check(c->oracle);
+      valid = validate(c->task, r.plan, check).ok;
+      picks = count_named(c->task, r.plan, "pickUp");
+    }
+    if (!valid || picks != 2 * n - 1) ++failures;
+    fmt::print("{:>3} {:>10.4f} {:>9} {:>10} {:>6} {:>8} {:>6} {:>11} {:>8} {:>6}\n", n,
+               r.stats.search_time_s, r.stats.expanded, r.stats.generated, r.stats.plan_steps,
+               picks, 2 * n - 1, r.stats.peak_memory_bytes, c->task.actions().size(),
+               r.status == PlanStatus::kSolved ? (valid ? "yes" : "NO") : to_string(r.status));
+  }
+  fmt::print("\nFORCE SENSING (symbolic oracle; tree = unfolded plan tree, DAG = stored)\n");
+  fmt::print("{:>3} {:>10} {:>9} {:>10} {:>9} {:>9} {:>12} {:>10} {:>11} {:>6}\n", "n", "search_s",
+             "expanded", "generated", "DAG_steps", "branches", "tree_steps", "tree_leaves",
+             "memory_B", "valid");
+  for (int n = 1; n <= max_force; ++n) {
+    auto c = compile_files(dir + "/force_sensing.kvp",
+                           dir + fmt::format("/problems/force-{:02d}.kvp", n));
+    if (!c) {
+      fmt::print("{}\n", c.error().to_string());
+      return 2;
+    }
+    SymbolicOracle oracle(c->oracle);
+    PlanResult r = plan(c->task, oracle);
+    std::string valid = r.status == PlanStatus::kSolved ? "-" : std::string(to_string(r.status));
+    if (r.status == PlanStatus::kSolved && n <= validate_force) {
+      SymbolicOracle check(c->oracle);
+      bool ok = validate(c->task, r.plan, check).ok;
+      valid = ok ? "yes" : "NO";
+      if (!ok) ++failures;
+    }
+    if (r.status != PlanStatus::kSolved) ++failures;
+    fmt::print("{:>3} {:>10.4f} {:>9} {:>10} {:>9} {:>9} {:>12.0f} {:>10.0f} {:>11} {:>6}\n", n,
+               r.stats.search_time_s, r.stats.expanded, r.stats.generated, r.stats.plan_steps,
+               r.stats.branch_points, r.stats.tree_steps, r.stats.tree_leaves,
+               r.stats.peak_memory_bytes, valid);
+  }
+  return failures == 0 ? 0 : 1;
+}
