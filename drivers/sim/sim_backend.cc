@@ -76,6 +76,8 @@ StepOutcome SimBackend::execute(const StepRequest& step, const ProgressFn& progr
     if (wall.count() > 0) {
       done = std::min(1.0, (std::chrono::steady_clock::now() - start) / wall);
     }
+    // A fault strikes at its fraction exactly, whatever the sleep granularity.
+    if (fault && done >= fail_at) done = fail_at;
     progress(static_cast<float>(done));
     if (fault && done >= fail_at) {
       spdlog::info("sim {}: injected fault in {} (execution {}): {}", config_.robot_id, spec.name,
