@@ -1,14 +1,25 @@
 # kvp_server_core: the planning core (knowledge + geometry joined through the extern interface;
 # no DDS), callable in-process. kvp_server: the execution engine and the DDS shell around it.
 
-add_library(kvp_server_core INTERFACE)
-target_link_libraries(kvp_server_core INTERFACE kvp_knowledge kvp_geometry)
+add_library(kvp_server_core STATIC
+  core/planning_core.cc
+  core/plan_export.cc)
+target_link_libraries(kvp_server_core PUBLIC kvp_knowledge kvp_geometry fmt::fmt)
 kvp_expose_headers(kvp_server_core server)
+kvp_warnings(kvp_server_core)
 
 add_library(kvp_server STATIC
   engine/agent_registry.cc
   engine/engine.cc
+  shell/config.cc
+  shell/core_planner.cc
   shell/server.cc
   shell/worker_pool.cc)
-target_link_libraries(kvp_server PUBLIC kvp_server_core kvp_idl)
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(kvp_server PUBLIC kvp_server_core kvp_idl PRIVATE yaml-cpp)
 kvp_warnings(kvp_server)
+
+find_package(CLI11 REQUIRED)
+add_executable(kvp-server tools/kvp_server_main.cc)
+target_link_libraries(kvp-server PRIVATE kvp_server CLI11::CLI11)
+kvp_warnings(kvp-server)

@@ -153,6 +153,7 @@ void to_c_el(const PlanNode& in, kvp_msgs_msg_dds__PlanNode_& out) {
   out.role = static_cast<uint8_t>(in.role);
   to_c_el(in.motion, out.motion);
   seq_to_c(in.edges, out.edges);
+  out.sensed = to_c_str(in.sensed);
 }
 PlanNode from_c_el(const kvp_msgs_msg_dds__PlanNode_& in) {
   PlanNode n;
@@ -164,6 +165,7 @@ PlanNode from_c_el(const kvp_msgs_msg_dds__PlanNode_& in) {
   n.role = static_cast<Role>(in.role);
   n.motion = from_c_el(in.motion);
   n.edges = seq_from_c<PlanEdge>(in.edges);
+  n.sensed = from_c_str(in.sensed);
   return n;
 }
 

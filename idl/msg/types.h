@@ -133,8 +133,8 @@ enum class PlanStatus : uint8_t {
   kCanceled = 5
 };
 inline constexpr uint8_t kPlanStatusMax = 5;
-enum class NodeKind : uint8_t { kAction = 0, kGoal = 1 };
-inline constexpr uint8_t kNodeKindMax = 1;
+enum class NodeKind : uint8_t { kAction = 0, kGoal = 1, kBranch = 2 };
+inline constexpr uint8_t kNodeKindMax = 2;
 struct PlanEdge {
   Outcome outcome;
   uint32_t child = 0;
@@ -149,6 +149,7 @@ struct PlanNode {
   Role role = Role::kNone;
   Motion motion;
   std::vector<PlanEdge> edges;
+  std::string sensed;  ///< what a sensing step senses / what a branch node decides on
   bool operator==(const PlanNode&) const = default;
 };
 struct Plan {

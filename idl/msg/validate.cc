@@ -149,6 +149,13 @@ Valid validate(const Plan& m) {
     KVP_TRY(check_enum(n.kind, kNodeKindMax, where + ".kind"));
     KVP_TRY(check_enum(n.role, kRoleMax, where + ".role"));
     KVP_TRY(check_motion(n.motion, where + ".motion"));
+    if (n.kind == NodeKind::kGoal && !n.edges.empty()) return bad(where, "a goal has no edges");
+    if (n.kind == NodeKind::kAction && n.edges.size() != 1) {
+      return bad(where, fmt::format("an action has one edge, not {}", n.edges.size()));
+    }
+    if (n.kind == NodeKind::kBranch && (n.edges.empty() || n.sensed.empty())) {
+      return bad(where, "a branch needs edges and the sensed formula it decides on");
+    }
     for (size_t e = 0; e < n.edges.size(); ++e) {
       KVP_TRY(check_outcome(n.edges[e].outcome, fmt::format("{}.edges[{}].outcome", where, e)));
       // Children come after their parent: the tree is acyclic by construction.

@@ -75,6 +75,8 @@ struct Engine::Record {
   std::optional<TimePoint> idle_since;
   std::vector<msg::NodeState> node_states;
   int done_steps = 0;
+  std::vector<std::string> sent_arguments;     // of the current step, run-time values filled
+  std::map<std::string, msg::Outcome> sensed;  // sensed formula -> outcome, on this path
 
   bool executes() const { return request.options.mode == msg::Mode::kPlanAndExecute; }
 };
@@ -260,6 +262,35 @@ void Engine::start_execution(Record& r, TimePoint now) {
 }
 
 void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
+  // Branch nodes decide on a value sensed earlier on this path; they are not sent anywhere.
+  while (r.plan->nodes[node].kind == msg::NodeKind::kBranch) {
+    const auto& b = r.plan->nodes[node];
+    r.node_states[node] = msg::NodeState::kDone;
+    auto sensed = r.sensed.find(b.sensed);
+    std::optional<uint32_t> next;
+    if (sensed != r.sensed.end()) {
+      for (const auto& e : b.edges) {
+        if (!next && outcome_matches(e.outcome, sensed->second)) next = e.child;
+      }
+    }
+    if (!next) {
+      r.node = node;
+      step_failed(r,
+                  sensed == r.sensed.end()
+                      ? fmt::format("branch on {}: its value was never sensed", b.sensed)
+                      : fmt::format("branch on {}: outcome {} has no branch in the plan", b.sensed,
+                                    outcome_text(sensed->second)),
+                  true, now);
+      return;
+    }
+    r.status.branches.push_back({b.step_id, sensed->second});
+    for (const auto& e : b.edges) {
+      if (e.child != *next && r.node_states[e.child] == msg::NodeState::kPending) {
+        r.node_states[e.child] = msg::NodeState::kSkipped;
+      }
+    }
+    node = *next;
+  }
   const auto& n = r.plan->nodes[node];
   if (n.kind == msg::NodeKind::kGoal) {
     r.node_states[node] = msg::NodeState::kDone;
@@ -274,6 +305,14 @@ void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
   r.acked = false;
   r.idle_since.reset();
   r.node_states[node] = msg::NodeState::kActive;
+  // Run-time arguments "[f(a)]" take the value sensed for f(a).
+  r.sent_arguments = n.arguments;
+  for (auto& arg : r.sent_arguments) {
+    if (arg.size() > 2 && arg.front() == '[' && arg.back() == ']') {
+      auto v = r.sensed.find(arg.substr(1, arg.size() - 2));
+      if (v != r.sensed.end() && v->second.kind == msg::OutcomeKind::kValue) arg = v->second.value;
+    }
+  }
   if (!agents_.alive(r.robot, n.role)) {
     step_failed(r, fmt::format("agent {}/{} is not alive", r.robot, static_cast<int>(n.role)), true,
                 now);
@@ -294,7 +333,7 @@ void Engine::send_current(Record& r, TimePoint now) {
   c.revision = r.revision;
   c.step_id = n.step_id;
   c.action = n.action;
-  c.arguments = n.arguments;
+  c.arguments = r.sent_arguments;
   c.motion = n.motion;
   c.stamp = msg::now();
   r.sent_at = now;
@@ -346,35 +385,17 @@ void Engine::step_succeeded(Record& r, const msg::StepResult& result, TimePoint 
   const auto& n = r.plan->nodes[node];
   r.node_states[node] = msg::NodeState::kDone;
   r.done_steps += 1;
-  r.history.push_back({n.action, n.arguments, result.outcome});
+  r.history.push_back({n.action, r.sent_arguments, result.outcome});
+  if (!n.sensed.empty() && result.outcome.kind != msg::OutcomeKind::kNone) {
+    r.sensed[n.sensed] = result.outcome;
+  }
   command_owner_.erase(r.command_id);
   if (r.canceling) {
     r.node.reset();
-    finish(r, msg::RequestState::kCanceled, "canceled");
+    finish(r, msg::RequestState::kCanceled, r.status.reason);
     return;
   }
-  std::optional<uint32_t> next;
-  if (n.edges.size() == 1 && n.edges[0].outcome.kind == msg::OutcomeKind::kNone) {
-    next = n.edges[0].child;
-  } else {
-    for (const auto& e : n.edges) {
-      if (outcome_matches(e.outcome, result.outcome)) {
-        next = e.child;
-        r.status.branches.push_back({n.step_id, result.outcome});
-      }
-    }
-    for (const auto& e : n.edges) {
-      if (!next || e.child != *next) r.node_states[e.child] = msg::NodeState::kSkipped;
-    }
-  }
-  if (!next) {
-    step_failed(r,
-                fmt::format("step {} {}: outcome {} has no branch in the plan", n.step_id,
-                            describe(n), outcome_text(result.outcome)),
-                true, now);
-    return;
-  }
-  dispatch(r, *next, now);
+  dispatch(r, n.edges.front().child, now);
 }
 
 void Engine::step_failed(Record& r, const std::string& reason, bool can_replan, TimePoint now) {

@@ -153,7 +153,7 @@ int invalid(const dds::Participant& p, const std::string& key) {
   w.wait_for_readers(1, 10s);
   c.wait_for_readers(1, 10s);
   auto bad_enum = test::sample_plan(key + "/bad-enum");
-  bad_enum.nodes[1].role = static_cast<msg::Role>(9);
+  bad_enum.nodes[2].role = static_cast<msg::Role>(9);
   auto empty_id = test::sample_command("");
   auto bad_status = test::sample_plan(key + "/bad-status");
   bad_status.status = static_cast<msg::PlanStatus>(200);

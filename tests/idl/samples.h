@@ -49,19 +49,27 @@ inline msg::Plan sample_plan(const std::string& key, uint32_t revision = 1) {
   p.revision = revision;
   p.status = msg::PlanStatus::kSolved;
   p.planning_time = 0.012;
-  msg::PlanNode sense{
-      1, msg::NodeKind::kAction, "senseWeight", {"cup1"}, "arm1", msg::Role::kForceSensor, {}, {}};
-  sense.edges = {{{msg::OutcomeKind::kBool, true, ""}, 1},
-                 {{msg::OutcomeKind::kBool, false, ""}, 2}};
-  msg::PlanNode upright{2,      msg::NodeKind::kAction, "transferUpright", {"cup1", "t2"},
-                        "arm1", msg::Role::kArm,        sample_motion(),   {{{}, 3}}};
-  msg::PlanNode fast{3,      msg::NodeKind::kAction, "transferFast",  {"cup1", "t2"},
-                     "arm1", msg::Role::kArm,        sample_motion(), {{{}, 4}}};
-  msg::PlanNode goal1{4, msg::NodeKind::kGoal, "", {}, "", msg::Role::kNone, {}, {}};
-  msg::PlanNode goal2{5, msg::NodeKind::kGoal, "", {}, "", msg::Role::kNone, {}, {}};
-  p.nodes = {sense, upright, fast, goal1, goal2};
-  p.nodes[2].edges = {{{}, 4}};
-  p.nodes[1].edges = {{{}, 3}};
+  // senseWeight -> branch on isSpillable(cup1) -> transferUpright | transferFast -> goal
+  msg::PlanNode sense{1,
+                      msg::NodeKind::kAction,
+                      "senseWeight",
+                      {"cup1"},
+                      "arm1",
+                      msg::Role::kForceSensor,
+                      {},
+                      {{{}, 1}}};
+  sense.sensed = "isSpillable(cup1)";
+  msg::PlanNode branch{2, msg::NodeKind::kBranch, "", {}, "", msg::Role::kNone, {}, {}};
+  branch.edges = {{{msg::OutcomeKind::kBool, true, ""}, 2},
+                  {{msg::OutcomeKind::kBool, false, ""}, 3}};
+  branch.sensed = "isSpillable(cup1)";
+  msg::PlanNode upright{3,      msg::NodeKind::kAction, "transferUpright", {"cup1", "t2"},
+                        "arm1", msg::Role::kArm,        sample_motion(),   {{{}, 4}}};
+  msg::PlanNode fast{4,      msg::NodeKind::kAction, "transferFast",  {"cup1", "t2"},
+                     "arm1", msg::Role::kArm,        sample_motion(), {{{}, 5}}};
+  msg::PlanNode goal1{5, msg::NodeKind::kGoal, "", {}, "", msg::Role::kNone, {}, {}};
+  msg::PlanNode goal2{6, msg::NodeKind::kGoal, "", {}, "", msg::Role::kNone, {}, {}};
+  p.nodes = {sense, branch, upright, fast, goal1, goal2};
   p.stamp = {3, 4};
   return p;
 }

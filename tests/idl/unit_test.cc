@@ -55,10 +55,10 @@ TEST(Validate, SamplesAreValid) {
 
 TEST(Validate, RejectsOutOfRangeEnumsWithTheField) {
   auto plan = test::sample_plan("p");
-  plan.nodes[1].role = static_cast<msg::Role>(9);
+  plan.nodes[2].role = static_cast<msg::Role>(9);
   auto v = msg::validate(plan);
   ASSERT_FALSE(v);
-  EXPECT_NE(v.error().find("plan.nodes[1].role"), std::string::npos) << v.error();
+  EXPECT_NE(v.error().find("plan.nodes[2].role"), std::string::npos) << v.error();
   EXPECT_NE(v.error().find("out of range"), std::string::npos) << v.error();
 
   auto status = test::sample_status("e");
@@ -97,13 +97,19 @@ TEST(Validate, RejectsNanAndNonUnitPoses) {
 
 TEST(Validate, RejectsBrokenTreesAndTrajectories) {
   auto plan = test::sample_plan("p");
-  plan.nodes[2].edges[0].child = 1;  // back edge: a cycle
+  plan.nodes[3].edges[0].child = 1;  // back edge: a cycle
   EXPECT_FALSE(msg::validate(plan));
   plan = test::sample_plan("p");
-  plan.nodes[1].motion.joints.points[1].positions.pop_back();
+  plan.nodes[2].motion.joints.points[1].positions.pop_back();
   EXPECT_FALSE(msg::validate(plan));
   plan = test::sample_plan("p");
-  plan.nodes[1].motion.joints.points[1].time_from_start = -1;
+  plan.nodes[2].motion.joints.points[1].time_from_start = -1;
+  EXPECT_FALSE(msg::validate(plan));
+  plan = test::sample_plan("p");
+  plan.nodes[1].sensed.clear();  // a branch must say what it decides on
+  EXPECT_FALSE(msg::validate(plan));
+  plan = test::sample_plan("p");
+  plan.nodes[0].edges.push_back({{}, 5});  // an action has exactly one successor
   EXPECT_FALSE(msg::validate(plan));
 }
 

@@ -62,16 +62,23 @@ msg::PlanEdge when(bool flag, uint32_t child) {
   return {{msg::OutcomeKind::kBool, flag, ""}, child};
 }
 
-// move -> sense -> (true: upright -> goal) (false: fast -> goal)
+// move -> sense -> branch on spillable (true: upright -> goal) (false: fast -> goal)
 PlanJobResult branching_plan(const PlanJob& job) {
   PlanJobResult r{job.request_id, job.revision, {}};
   r.plan.status = msg::PlanStatus::kSolved;
+  msg::PlanNode branch;
+  branch.step_id = 3;
+  branch.kind = msg::NodeKind::kBranch;
+  branch.sensed = "spillable(c)";
+  branch.edges = {when(true, 3), when(false, 4)};
   r.plan.nodes = {action(1, "move", msg::Role::kBase, {next(1)}),
-                  action(2, "sense", msg::Role::kForceSensor, {when(true, 2), when(false, 3)}),
-                  action(3, "upright", msg::Role::kArm, {next(4)}),
-                  action(4, "fast", msg::Role::kArm, {next(5)}),
-                  goal(5),
-                  goal(6)};
+                  action(2, "sense", msg::Role::kForceSensor, {next(2)}),
+                  branch,
+                  action(4, "upright", msg::Role::kArm, {next(5)}),
+                  action(5, "fast", msg::Role::kArm, {next(6)}),
+                  goal(6),
+                  goal(7)};
+  r.plan.nodes[1].sensed = "spillable(c)";
   return r;
 }
 
@@ -173,16 +180,16 @@ TEST_F(EngineTest, SensingOutcomeSelectsTheBranch) {
   EXPECT_EQ(out.last_state(), msg::RequestState::kSucceeded);
   EXPECT_FLOAT_EQ(out.statuses.back().progress, 1.0f);
   ASSERT_EQ(out.statuses.back().branches.size(), 1u);
-  EXPECT_EQ(out.statuses.back().branches[0].step_id, 2u);
+  EXPECT_EQ(out.statuses.back().branches[0].step_id, 3u);
   EXPECT_FALSE(out.statuses.back().branches[0].outcome.flag);
   EXPECT_EQ(out.commands.size(), 3u);
   EXPECT_EQ(out.terminal_count("q"), 1);
   // Node states: the branch not taken is skipped.
   for (const auto& n : out.statuses.back().nodes) {
-    if (n.step_id == 3) {
+    if (n.step_id == 4) {
       EXPECT_EQ(n.state, msg::NodeState::kSkipped);
     }
-    if (n.step_id == 4) {
+    if (n.step_id == 5) {
       EXPECT_EQ(n.state, msg::NodeState::kDone);
     }
   }
@@ -338,4 +345,34 @@ TEST_F(EngineTest, AbortAllEndsEveryActiveRequest) {
   EXPECT_EQ(engine->active_requests(), 0u);
   EXPECT_EQ(out.terminal_count("a"), 1);
   EXPECT_EQ(out.terminal_count("b"), 1);
+}
+
+TEST_F(EngineTest, RunTimeArgumentsTakeTheSensedValue) {
+  beat();
+  engine->on_request(request("q", true), now);
+  PlanJobResult r{out.jobs[0].request_id, out.jobs[0].revision, {}};
+  r.plan.status = msg::PlanStatus::kSolved;
+  r.plan.nodes = {action(1, "look", msg::Role::kBase, {next(1)}),
+                  action(2, "pick", msg::Role::kArm, {next(2)}), goal(3)};
+  r.plan.nodes[0].sensed = "where(b1)";
+  r.plan.nodes[1].arguments = {"b1", "[where(b1)]"};
+  engine->on_plan(r, now);
+  complete({msg::OutcomeKind::kValue, false, "loc7"});
+  ASSERT_EQ(out.commands.back().action, "pick");
+  EXPECT_EQ(out.commands.back().arguments, (std::vector<std::string>{"b1", "loc7"}));
+}
+
+TEST_F(EngineTest, BranchOnAValueNeverSensedFailsWithTheReason) {
+  beat();
+  config.default_max_replans = 0;
+  engine = std::make_unique<Engine>(out, config, std::vector<std::string>{"r1"});
+  beat();
+  engine->on_request(request("q", true), now);
+  auto r = branching_plan(out.jobs[0]);
+  r.plan.nodes[1].sensed.clear();  // the sensing step does not say what it senses
+  engine->on_plan(r, now);
+  complete();
+  complete({msg::OutcomeKind::kBool, true, ""});
+  EXPECT_EQ(out.last_state(), msg::RequestState::kFailed);
+  EXPECT_NE(out.statuses.back().reason.find("never sensed"), std::string::npos);
 }

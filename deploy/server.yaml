@@ -1,0 +1,18 @@
+# kvp-server configuration of the demo (format: server/shell/config.h).
+dds:
+  domain_id: 0
+  config: ""              # empty: the embedded loopback configuration
+workers: 2
+default_time_limit: 10    # s per planning attempt
+max_replans: 3
+world_sources: [simulator]
+robots: [robotino1, lwr1]
+domains:
+  - name: mobile_manipulation
+    file: domains/mobile_manipulation.kvp
+    roles: {moveCloseTo: base, perceive: base, pickUp: arm, putDown: arm,
+            checkFreeSpaceOnTable: arm, checkFreeSpaceOnObject: arm}
+  - name: force_sensing
+    file: domains/force_sensing.kvp
+    # lift is the force-sensor agent's: it lifts and weighs (see deploy/scenarios/force_sensing.yaml)
+    roles: {grasp: arm, lift: force, transferFast: arm, transferUpright: arm, putDown: arm}

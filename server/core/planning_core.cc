@@ -1,0 +1,204 @@
+#include "server/core/planning_core.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "knowledge/compile.h"
+#include "knowledge/parser.h"
+#include "knowledge/planner.h"
+#include "knowledge/semantics.h"
+#include "knowledge/validator.h"
+#include "server/core/plan_export.h"
+
+namespace kvp::server::core {
+
+namespace k = kvp::knowledge;
+
+std::expected<Role, std::string> parse_role(const std::string& name) {
+  if (name == "base") return Role::kBase;
+  if (name == "arm") return Role::kArm;
+  if (name == "force" || name == "force_sensor") return Role::kForceSensor;
+  return std::unexpected(fmt::format("unknown role '{}' (base, arm, force)", name));
+}
+
+struct PlanningCore::Impl {
+  struct LoadedDomain {
+    DomainSpec spec;
+    k::ast::Domain ast;
+  };
+  CoreConfig config;
+  std::map<std::string, LoadedDomain> domains;
+};
+
+PlanningCore::PlanningCore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+PlanningCore::PlanningCore(PlanningCore&&) noexcept = default;
+PlanningCore& PlanningCore::operator=(PlanningCore&&) noexcept = default;
+PlanningCore::~PlanningCore() = default;
+
+std::expected<PlanningCore, std::string> PlanningCore::create(const CoreConfig& config) {
+  auto impl = std::make_unique<Impl>();
+  impl->config = config;
+  for (const auto& spec : config.domains) {
+    auto text = k::read_text_file(spec.file);
+    if (!text) return std::unexpected(text.error().to_string());
+    auto ast = k::parse_domain(*text, spec.file);
+    if (!ast) return std::unexpected(ast.error().to_string());
+    if (auto ok = k::check_domain(*ast); !ok) return std::unexpected(ok.error().to_string());
+    for (const auto& action : ast->actions) {
+      if (!spec.roles.contains(action.name)) {
+        return std::unexpected(fmt::format("domain '{}' ({}): action '{}' has no agent role",
+                                           spec.name, spec.file, action.name));
+      }
+    }
+    impl->domains[spec.name] = {spec, std::move(*ast)};
+  }
+  return PlanningCore(std::move(impl));
+}
+
+bool PlanningCore::has_domain(const std::string& name) const {
+  return impl_->domains.contains(name);
+}
+
+std::vector<std::string> PlanningCore::domain_names() const {
+  std::vector<std::string> out;
+  for (const auto& [name, d] : impl_->domains) out.push_back(name);
+  return out;
+}
+
+namespace {
+
+Plan invalid(std::string reason) {
+  Plan p;
+  p.status = Status::kInvalid;
+  p.reason = std::move(reason);
+  return p;
+}
+
+// The ground action a history step names: same schema and arguments, where an argument of the
+// ground action may be a run-time variable (its value is the one the step ran with).
+std::optional<k::ActionId> find_action(const k::Task& task, const ExecutedStep& step) {
+  for (k::ActionId a = 0; a < static_cast<k::ActionId>(task.actions().size()); ++a) {
+    const auto& ga = task.actions()[a];
+    if (ga.name != step.action || ga.args.size() != step.arguments.size()) continue;
+    bool match = true;
+    for (size_t i = 0; i < ga.args.size() && match; ++i) {
+      const auto& obj = task.objects()[ga.args[i]];
+      match = obj.runtime_of.has_value() || obj.name == step.arguments[i];
+    }
+    if (match) return a;
+  }
+  return std::nullopt;
+}
+
+// The knowledge after the executed steps: each action applied, each sensing outcome known.
+std::expected<k::KnowledgeState, std::string> replay(const k::Task& task,
+                                                     const std::vector<ExecutedStep>& history,
+                                                     k::ExternCache& cache) {
+  k::KnowledgeState s = task.initial_state();
+  for (size_t i = 0; i < history.size(); ++i) {
+    const auto& step = history[i];
+    auto a = find_action(task, step);
+    if (!a)
+      return std::unexpected(
+          fmt::format("executed step {} {} is not an action of the problem", i, step.action));
+    s = k::apply(task, *a, s, &cache);
+    for (const auto& e : task.actions()[*a].effects) {
+      if (e.kind == k::EffectKind::kAddKw && step.outcome.kind == OutcomeKind::kBool &&
+          k::can_branch(s, e.id)) {
+        auto b = k::branch(task, s, e.id, step.outcome.flag);
+        if (!b) {
+          return std::unexpected(fmt::format("the sensed value of {} contradicts the knowledge",
+                                             task.atom_name(e.id)));
+        }
+        s = std::move(*b);
+      }
+      if (e.kind == k::EffectKind::kAddKv && step.outcome.kind == OutcomeKind::kValue) {
+        for (k::ObjectId o = 0; o < static_cast<k::ObjectId>(task.objects().size()); ++o) {
+          if (task.objects()[o].name == step.outcome.value) s.set_value(e.id, o);
+        }
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+Plan PlanningCore::plan(const Request& request) const {
+  const auto started = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
+  auto it = impl_->domains.find(request.domain);
+  if (it == impl_->domains.end()) {
+    return invalid(fmt::format("unknown domain '{}'", request.domain));
+  }
+  const auto& domain = it->second;
+  const std::string file = fmt::format("request:{}", request.request_id);
+  auto problem = k::parse_problem(request.problem, file);
+  if (!problem) return invalid(problem.error().to_string());
+  auto compiled = k::compile(domain.ast, *problem);
+  if (!compiled) return invalid(compiled.error().to_string());
+  const k::Task& task = compiled->task;
+
+  k::SymbolicOracle oracle(compiled->oracle);
+  std::optional<k::KnowledgeState> start;
+  if (!request.history.empty()) {
+    k::ExternCache replay_cache(task, oracle);
+    auto s = replay(task, request.history, replay_cache);
+    if (!s) return invalid("cannot replan: " + s.error());
+    start = std::move(*s);
+  }
+
+  k::PlannerOptions options;
+  options.time_limit_s =
+      request.time_limit > 0 ? request.time_limit : impl_->config.default_time_limit;
+  options.node_limit = impl_->config.node_limit;
+  options.cancel = request.cancel;
+  options.start = start ? &*start : nullptr;
+  k::PlanResult result = k::plan(task, oracle, options);
+
+  Plan out;
+  out.expanded = result.stats.expanded;
+  out.reason = result.reason;
+  switch (result.status) {
+    case k::PlanStatus::kSolved:
+      out.status = Status::kSolved;
+      break;
+    case k::PlanStatus::kUnsolvable:
+      out.status = Status::kUnsolvable;
+      break;
+    case k::PlanStatus::kLimitReached:
+      out.status =
+          request.cancel != nullptr && request.cancel->load() ? Status::kCanceled : Status::kLimit;
+      break;
+    case k::PlanStatus::kInvalidInput:
+      out.status = Status::kInvalid;
+      break;
+  }
+  if (out.status == Status::kSolved) {
+    if (impl_->config.validate) {
+      k::ValidatorOptions vopt;
+      vopt.start = options.start;
+      k::SymbolicOracle check_oracle(compiled->oracle);
+      auto v = k::validate(task, result.plan, check_oracle, vopt);
+      if (!v.ok) {
+        // A planner bug must not reach a robot: report it instead of executing.
+        out.status = Status::kInvalid;
+        out.reason = "internal error: the plan failed validation: " + v.message;
+        out.planning_time = seconds();
+        return out;
+      }
+    }
+    out.nodes = export_plan(task, result.plan, domain.spec.roles);
+    out.text = k::to_text(task, result.plan);
+    out.json = k::to_json(task, result.plan);
+    out.dot = k::to_dot(task, result.plan);
+  }
+  out.planning_time = seconds();
+  return out;
+}
+
+}  // namespace kvp::server::core

@@ -1,0 +1,58 @@
+#pragma once
+// The planning core: request + domain -> knowledge problem -> plan tree -> validated plan.
+// Embeddable: no DDS, no threads of its own; a program links kvp_server_core and calls plan().
+//
+//   auto core = kvp::server::core::PlanningCore::create(config);
+//   if (!core) return fail(core.error());
+//   core::Plan plan = core->plan({.request_id = "r1", .domain = "force_sensing",
+//                                 .problem = problem_text});
+//
+// Thread safety: plan() is const and may run concurrently from several threads (each call has
+// its own oracle and search state); the domains are parsed once at create().
+
+#include <expected>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "server/core/types.h"
+
+namespace kvp::server::core {
+
+struct DomainSpec {
+  std::string name;                   ///< the name requests use
+  std::string file;                   ///< path of the domain file
+  std::map<std::string, Role> roles;  ///< action name -> agent role; every action needs one
+};
+
+struct CoreConfig {
+  std::vector<DomainSpec> domains;
+  double default_time_limit = 10.0;  ///< s
+  long node_limit = 5'000'000;
+  bool validate = true;  ///< check every plan with the independent validator
+};
+
+class PlanningCore {
+ public:
+  /// Parses and checks every domain; the error names the file, line and column.
+  static std::expected<PlanningCore, std::string> create(const CoreConfig& config);
+
+  Plan plan(const Request& request) const;
+  bool has_domain(const std::string& name) const;
+  std::vector<std::string> domain_names() const;
+
+  PlanningCore(PlanningCore&&) noexcept;
+  PlanningCore& operator=(PlanningCore&&) noexcept;
+  ~PlanningCore();
+
+ private:
+  struct Impl;
+  explicit PlanningCore(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Parses a role name: "base", "arm", "force" / "force_sensor".
+std::expected<Role, std::string> parse_role(const std::string& name);
+
+}  // namespace kvp::server::core

@@ -1,0 +1,31 @@
+#pragma once
+// kvp-server's YAML configuration (deploy/server.yaml is the demo's):
+//
+//   dds: {domain_id: 0, config: ""}      # config: Cyclone XML or file:// URI; "" = loopback
+//   workers: 2                           # planning threads
+//   default_time_limit: 10               # s per planning attempt
+//   max_replans: 3
+//   world_sources: [simulator]
+//   robots: [robotino1]
+//   domains:
+//     - name: mobile_manipulation
+//       file: domains/mobile_manipulation.kvp    # relative to the configuration file
+//       roles: {moveCloseTo: base, pickUp: arm, putDown: arm, perceive: base}
+
+#include <expected>
+#include <string>
+
+#include "server/core/planning_core.h"
+#include "server/shell/server.h"
+
+namespace kvp::server {
+
+struct FullConfig {
+  ServerConfig server;
+  core::CoreConfig core;
+};
+
+/// Reads and checks a configuration file; errors name the file and the key.
+std::expected<FullConfig, std::string> load_config(const std::string& path);
+
+}  // namespace kvp::server

@@ -1,0 +1,26 @@
+#pragma once
+// The worker pool's Planner backed by the planning core: converts a wire request (and the
+// executed history) to a core request and the core's plan back to a wire plan.
+
+#include <memory>
+
+#include "server/core/planning_core.h"
+#include "server/shell/planner.h"
+
+namespace kvp::server {
+
+/// Thread-safe (the core's plan() is).
+class CorePlanner final : public Planner {
+ public:
+  explicit CorePlanner(std::shared_ptr<const core::PlanningCore> core) : core_(std::move(core)) {}
+  PlanJobResult plan(const PlanJob& job, const WorldView& world) override;
+
+ private:
+  std::shared_ptr<const core::PlanningCore> core_;
+};
+
+/// Conversions, exposed for tests.
+msg::Plan to_wire(const core::Plan& plan);
+core::Outcome to_core(const msg::Outcome& o);
+
+}  // namespace kvp::server

@@ -1,0 +1,181 @@
+// The planning core without DDS: the scenario domains from deploy/, plans exported with agent
+// roles, sensing steps and branch nodes, bad requests answered with reasons, replanning from an
+// executed history.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <fstream>
+#include <sstream>
+
+#include "server/core/planning_core.h"
+
+using namespace kvp::server::core;
+
+namespace {
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kDeploy = KVP_DEPLOY_DIR;
+
+CoreConfig config() {
+  CoreConfig c;
+  c.domains.push_back({"mobile_manipulation",
+                       kDeploy + "/domains/mobile_manipulation.kvp",
+                       {{"moveCloseTo", Role::kBase},
+                        {"perceive", Role::kBase},
+                        {"pickUp", Role::kArm},
+                        {"putDown", Role::kArm},
+                        {"checkFreeSpaceOnTable", Role::kArm},
+                        {"checkFreeSpaceOnObject", Role::kArm}}});
+  c.domains.push_back({"force_sensing",
+                       kDeploy + "/domains/force_sensing.kvp",
+                       {{"grasp", Role::kArm},
+                        {"lift", Role::kForceSensor},
+                        {"transferFast", Role::kArm},
+                        {"transferUpright", Role::kArm},
+                        {"putDown", Role::kArm}}});
+  return c;
+}
+
+const PlanningCore& core() {
+  static PlanningCore c = [] {
+    auto made = PlanningCore::create(config());
+    if (!made) throw std::runtime_error(made.error());
+    return std::move(*made);
+  }();
+  return c;
+}
+
+int count(const Plan& p, Node::Kind kind) {
+  int n = 0;
+  for (const auto& node : p.nodes) n += node.kind == kind;
+  return n;
+}
+
+// Every edge goes to a later node; every node but the root has a parent.
+void expect_well_formed(const Plan& p) {
+  std::vector<int> parents(p.nodes.size(), 0);
+  for (size_t i = 0; i < p.nodes.size(); ++i) {
+    for (const auto& e : p.nodes[i].edges) {
+      ASSERT_GT(e.child, i);
+      ASSERT_LT(e.child, p.nodes.size());
+      parents[e.child]++;
+    }
+    if (p.nodes[i].kind == Node::Kind::kAction) {
+      EXPECT_EQ(p.nodes[i].edges.size(), 1u);
+      EXPECT_NE(p.nodes[i].role, Role::kNone) << p.nodes[i].action;
+    }
+  }
+  for (size_t i = 1; i < p.nodes.size(); ++i) EXPECT_GT(parents[i], 0) << "node " << i;
+}
+
+}  // namespace
+
+TEST(PlanningCore, StackingPlanIsLinearWithRoles) {
+  auto plan = core().plan({.request_id = "s3",
+                           .domain = "mobile_manipulation",
+                           .problem = read(kDeploy + "/domains/problems/stacking-03.kvp")});
+  ASSERT_EQ(plan.status, Status::kSolved) << plan.reason;
+  expect_well_formed(plan);
+  EXPECT_EQ(count(plan, Node::Kind::kBranch), 0);
+  EXPECT_EQ(count(plan, Node::Kind::kGoal), 1);
+  int pickups = 0;
+  for (const auto& n : plan.nodes) pickups += n.action == "pickUp";
+  EXPECT_EQ(pickups, 5);  // 2n - 1
+  EXPECT_FALSE(plan.dot.empty());
+}
+
+TEST(PlanningCore, ForceSensingBranchesOnTheSensedSpillability) {
+  auto plan = core().plan({.request_id = "f2",
+                           .domain = "force_sensing",
+                           .problem = read(kDeploy + "/domains/problems/force-02.kvp")});
+  ASSERT_EQ(plan.status, Status::kSolved) << plan.reason;
+  expect_well_formed(plan);
+  EXPECT_GE(count(plan, Node::Kind::kBranch), 2);
+  for (const auto& n : plan.nodes) {
+    if (n.action == "lift") {
+      EXPECT_EQ(n.role, Role::kForceSensor);
+      EXPECT_EQ(n.sensed, "isSpillable(" + n.arguments[0] + ")");
+    }
+    if (n.kind == Node::Kind::kBranch) {
+      ASSERT_EQ(n.edges.size(), 2u);
+      EXPECT_EQ(n.edges[0].outcome.kind, OutcomeKind::kBool);
+      EXPECT_NE(n.sensed.find("isSpillable"), std::string::npos);
+    }
+  }
+}
+
+TEST(PlanningCore, BadRequestsAreAnsweredWithAReason) {
+  auto unknown = core().plan({.request_id = "x", .domain = "nope", .problem = "x"});
+  EXPECT_EQ(unknown.status, Status::kInvalid);
+  EXPECT_NE(unknown.reason.find("unknown domain 'nope'"), std::string::npos);
+
+  auto syntax = core().plan({.request_id = "bad-syntax",
+                             .domain = "force_sensing",
+                             .problem = "problem p for force_sensing\nobjects:\n  c1 : \n"});
+  EXPECT_EQ(syntax.status, Status::kInvalid);
+  EXPECT_NE(syntax.reason.find("request:bad-syntax:"), std::string::npos) << syntax.reason;
+
+  auto problem = read(kDeploy + "/domains/problems/force-02.kvp");
+  const auto pos = problem.find("K(on(c1, target))");
+  ASSERT_NE(pos, std::string::npos);
+  problem.replace(pos, 17, "K(on(c9, target))");
+  auto unknown_object =
+      core().plan({.request_id = "obj", .domain = "force_sensing", .problem = problem});
+  EXPECT_EQ(unknown_object.status, Status::kInvalid);
+  EXPECT_NE(unknown_object.reason.find("c9"), std::string::npos) << unknown_object.reason;
+}
+
+TEST(PlanningCore, CancelFlagStopsPlanning) {
+  std::atomic<bool> cancel{true};
+  auto plan = core().plan({.request_id = "c",
+                           .domain = "mobile_manipulation",
+                           .problem = read(kDeploy + "/domains/problems/stacking-08.kvp"),
+                           .cancel = &cancel});
+  EXPECT_EQ(plan.status, Status::kCanceled);
+}
+
+TEST(PlanningCore, ReplansFromTheExecutedHistory) {
+  const auto problem = read(kDeploy + "/domains/problems/force-02.kvp");
+  auto first = core().plan({.request_id = "f", .domain = "force_sensing", .problem = problem});
+  ASSERT_EQ(first.status, Status::kSolved);
+  // Run the first plan's steps up to and including the first lift, sensing "spillable".
+  std::vector<ExecutedStep> history;
+  uint32_t node = 0;
+  while (first.nodes[node].kind == Node::Kind::kAction) {
+    const auto& n = first.nodes[node];
+    Outcome o;
+    if (n.action == "lift") o = {OutcomeKind::kBool, true, ""};
+    history.push_back({n.action, n.arguments, o});
+    if (n.action == "lift") break;
+    node = n.edges[0].child;
+  }
+  ASSERT_EQ(history.back().action, "lift");
+  auto replan = core().plan(
+      {.request_id = "f", .domain = "force_sensing", .problem = problem, .history = history});
+  ASSERT_EQ(replan.status, Status::kSolved) << replan.reason;
+  expect_well_formed(replan);
+  // The lifted container is known spillable: it moves upright, with no branch on it.
+  const std::string lifted = history.back().arguments[0];
+  bool upright = false;
+  for (const auto& n : replan.nodes) {
+    EXPECT_FALSE(n.action == "grasp" && n.arguments[0] == lifted);
+    if (n.kind == Node::Kind::kBranch) EXPECT_NE(n.sensed, "isSpillable(" + lifted + ")");
+    upright |= n.action == "transferUpright" && n.arguments[0] == lifted;
+  }
+  EXPECT_TRUE(upright);
+}
+
+TEST(PlanningCore, RejectsADomainWithAnUnmappedAction) {
+  auto c = config();
+  c.domains[1].roles.erase("lift");
+  auto made = PlanningCore::create(c);
+  ASSERT_FALSE(made);
+  EXPECT_NE(made.error().find("lift"), std::string::npos);
+}
