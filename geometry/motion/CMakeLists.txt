@@ -17,6 +17,7 @@ add_library(kvp_motion
   arm_planner.cc
   base_planner.cc
   trajectory.cc
+  swept_check.cc
 )
 target_link_libraries(kvp_motion
   PUBLIC kvp_geometry Eigen3::Eigen fmt::fmt

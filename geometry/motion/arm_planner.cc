@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 
 #include <chrono>

@@ -1,5 +1,6 @@
 #include "geometry/motion/ompl_support.h"
 
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/kpiece/BKPIECE1.h>
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
@@ -98,6 +99,17 @@ ob::PlannerTerminationCondition make_termination(double seconds, const std::atom
   if (cancel == nullptr) return timed;
   return ob::plannerOrTerminationCondition(
       timed, ob::PlannerTerminationCondition([cancel] { return cancel->load(); }));
+}
+
+void shortcut(const ob::SpaceInformationPtr& si, og::PathGeometric& path,
+              const ob::PlannerTerminationCondition& ptc) {
+  // One pass each: further rounds rarely shorten RRTConnect paths much but cost as many motion
+  // checks again (measured: 2500 checks and 24 ms per plan with four rounds, Katana among boxes).
+  og::PathSimplifier simplifier(si);
+  // Five fruitless attempts in a row end a pass.
+  simplifier.reduceVertices(path, 0, 5);
+  if (!ptc) simplifier.shortcutPath(path, 0, 5);
+  if (!ptc) simplifier.reduceVertices(path, 0, 5);
 }
 
 PlanStatus to_status(ob::PlannerStatus status, bool exact, const std::atomic<bool>* cancel) {

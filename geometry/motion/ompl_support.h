@@ -5,6 +5,7 @@
 #include <ompl/base/PlannerStatus.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/geometric/PathGeometric.h>
 
 #include "geometry/motion/planning_types.h"
 
@@ -16,6 +17,12 @@ ompl::base::PlannerPtr make_planner(const ompl::base::SpaceInformationPtr& si,
 /// Timer or cancel flag, whichever comes first.
 ompl::base::PlannerTerminationCondition make_termination(double seconds,
                                                          const std::atomic<bool>* cancel);
+
+/// Shortcutting only (vertex reduction, shortcuts, vertex reduction; stops early at ptc):
+/// the result stays a few straight segments, which the rest-to-rest time parameterisation
+/// needs; OMPL's full simplify() adds B-spline smoothing that multiplies the waypoints.
+void shortcut(const ompl::base::SpaceInformationPtr& si, ompl::geometric::PathGeometric& path,
+              const ompl::base::PlannerTerminationCondition& ptc);
 
 PlanStatus to_status(ompl::base::PlannerStatus status, bool exact, const std::atomic<bool>* cancel);
 

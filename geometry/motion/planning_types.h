@@ -19,7 +19,7 @@ struct PlanOptions {
   /// for the base, metres of the SE(2) distance, in which yaw counts as metres).
   double max_check_step = 0.02;
   bool simplify = true;
-  double simplify_time_limit = 0.05;  ///< s
+  double simplify_time_limit = 0.02;  ///< s
   /// RRT-family range (longest edge added at once); 0 lets OMPL choose.
   double range = 0.0;
   /// Checked between planner iterations; setting it makes the call return kCancelled soon.

@@ -50,6 +50,12 @@ Result<void> RobotCollisionChecker::attach(AttachedObject object) {
   return {};
 }
 
+std::vector<std::pair<const AttachedObject*, int>> RobotCollisionChecker::attached() const {
+  std::vector<std::pair<const AttachedObject*, int>> out;
+  for (const Attached& a : attached_) out.emplace_back(&a.object, a.link);
+  return out;
+}
+
 bool RobotCollisionChecker::is_valid(const Eigen::VectorXd& q) const {
   return !check(X_WB_, q).in_collision;
 }
@@ -102,6 +108,11 @@ CollisionReport RobotCollisionChecker::check(const Pose& X_WB, const Eigen::Vect
   }
   if (check_self_) {
     for (const auto& [a, b] : self_pairs_) {
+      // Bounding spheres first: most pairs are far apart and the exact query costs ~0.5 us.
+      const Eigen::Vector3d ca = placed[a].pose() * geometry_->bounding_center(a);
+      const Eigen::Vector3d cb = placed[b].pose() * geometry_->bounding_center(b);
+      const double reach = geometry_->bounding_radius(a) + geometry_->bounding_radius(b);
+      if ((ca - cb).squaredNorm() > reach * reach) continue;
       if (collide(placed[a], placed[b])) return hit(model.link(a).name, model.link(b).name);
     }
     for (size_t i = 0; i < attached_.size(); ++i) {

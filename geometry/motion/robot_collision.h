@@ -77,6 +77,10 @@ class RobotCollisionChecker final : public ConfigurationValidity {
   void reset_check_count() { checks_.store(0, std::memory_order_relaxed); }
 
   const RobotGeometry& geometry() const { return *geometry_; }
+  const Scene* scene() const { return scene_; }
+  const Exclusions& scene_exclusions() const { return exclusions_; }
+  /// Attached objects with the link index each moves with.
+  std::vector<std::pair<const AttachedObject*, int>> attached() const;
 
  private:
   struct Attached {

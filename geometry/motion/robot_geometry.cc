@@ -33,10 +33,9 @@ Result<ConvexPolyhedron> shape_piece(const CollisionShape& shape, const std::str
       break;
     }
     case CollisionShape::Kind::kMesh:
-      return make_error(ErrorCode::kInvalidArgument,
-                        fmt::format("link '{}': collision mesh '{}' needs the geometry layer's "
-                                    "mesh pipeline, which kvp_motion does not have yet",
-                                    link, shape.mesh_path.string()));
+      return make_error(
+          ErrorCode::kInvalidArgument,
+          fmt::format("link '{}': collision '{}' is a mesh; use shape_pieces", link, shape.name));
   }
   if (!piece) {
     return make_error(piece.error().code, fmt::format("link '{}': collision '{}': {}", link,
@@ -50,6 +49,38 @@ Result<ConvexPolyhedron> shape_piece(const CollisionShape& shape, const std::str
   return moved;
 }
 
+Result<std::vector<ConvexPolyhedron>> shape_pieces(const CollisionShape& shape,
+                                                   const std::string& link,
+                                                   const RobotGeometryOptions& options) {
+  if (shape.kind != CollisionShape::Kind::kMesh) {
+    auto piece = shape_piece(shape, link, options);
+    if (!piece) return std::unexpected(piece.error());
+    return std::vector<ConvexPolyhedron>{std::move(*piece)};
+  }
+  if (std::abs(shape.size.x() - shape.size.y()) > 1e-12 ||
+      std::abs(shape.size.x() - shape.size.z()) > 1e-12) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      fmt::format("link '{}': mesh '{}' has a non-uniform scale", link,
+                                  shape.mesh_path.string()));
+  }
+  MeshLoadOptions load;
+  load.scale = shape.size.x();
+  auto decomposition =
+      decompose_file(shape.mesh_path.string(), options.decomposition, load, options.cache);
+  if (!decomposition) {
+    return make_error(decomposition.error().code,
+                      fmt::format("link '{}': mesh '{}': {}", link, shape.mesh_path.string(),
+                                  decomposition.error().message));
+  }
+  std::vector<ConvexPolyhedron> pieces;
+  for (const ConvexPolyhedron& piece : decomposition->set.pieces()) {
+    auto moved = piece.transformed(shape.X_LS);
+    if (!moved) return std::unexpected(moved.error());
+    pieces.push_back(std::move(*moved));
+  }
+  return pieces;
+}
+
 Result<RobotGeometry> RobotGeometry::create(const RobotModel& model,
                                             const RobotGeometryOptions& options) {
   RobotGeometry geometry;
@@ -58,11 +89,23 @@ Result<RobotGeometry> RobotGeometry::create(const RobotModel& model,
   for (int l = 0; l < static_cast<int>(model.links().size()); ++l) {
     const Link& link = model.link(l);
     for (const CollisionShape& shape : link.collision) {
-      auto piece = shape_piece(shape, link.name, options);
-      if (!piece) return std::unexpected(piece.error());
-      geometry.link_sets_[l].add(std::move(*piece));
+      auto pieces = shape_pieces(shape, link.name, options);
+      if (!pieces) return std::unexpected(pieces.error());
+      for (ConvexPolyhedron& piece : *pieces) geometry.link_sets_[l].add(std::move(piece));
     }
     if (!geometry.link_sets_[l].empty()) geometry.links_with_geometry_.push_back(l);
+  }
+  geometry.centers_.assign(model.links().size(), Eigen::Vector3d::Zero());
+  geometry.radii_.assign(model.links().size(), 0.0);
+  for (int l : geometry.links_with_geometry_) {
+    const ConvexSet& set = geometry.link_sets_[l];
+    const Eigen::Vector3d c = set.local_aabb().center();
+    double r = 0.0;
+    for (const ConvexPolyhedron& piece : set.pieces()) {
+      for (const Eigen::Vector3d& v : piece.vertices()) r = std::max(r, (v - c).norm());
+    }
+    geometry.centers_[l] = c;
+    geometry.radii_[l] = r;
   }
   return geometry;
 }

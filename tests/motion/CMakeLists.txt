@@ -5,7 +5,16 @@ add_executable(kvp_motion_tests
   robot_collision_test.cc
   planner_test.cc
   trajectory_test.cc
+  swept_check_test.cc
 )
 target_link_libraries(kvp_motion_tests PRIVATE kvp_motion GTest::gtest_main)
 kvp_warnings(kvp_motion_tests)
-gtest_discover_tests(kvp_motion_tests PROPERTIES LABELS "unit;motion")
+# gtest_discover_tests(... PROPERTIES LABELS "unit;motion") splits the list, leaving only
+# "unit" (CMake 3.25); so the labels are set after discovery by an include file of our own.
+gtest_discover_tests(kvp_motion_tests TEST_LIST kvp_motion_test_names)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kvp_motion_labels.cmake
+  "foreach(t IN LISTS kvp_motion_test_names)\n"
+  "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"unit;motion\")\n"
+  "endforeach()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/kvp_motion_labels.cmake)

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "geometry/mesh.h"
 #include "geometry/motion/inverse_kinematics.h"
 #include "geometry/motion/kinematics.h"
 #include "geometry/shapes.h"
+
+#include <filesystem>
+#include <fstream>
 #include "test_models.h"
 
 namespace kvp::geometry {
@@ -133,6 +137,65 @@ TEST_F(KatanaScene, CollisionFreeIkRejectsSolutionsInsideObstacles) {
   ASSERT_TRUE(blocked.has_value());
   EXPECT_EQ(blocked->status, IkStatus::kInCollision);
   EXPECT_GT(blocked->collision_rejections, 0);
+}
+
+}  // namespace
+}  // namespace kvp::geometry
+
+namespace kvp::geometry {
+namespace {
+
+TEST(RobotGeometryMesh, CollisionMeshGoesThroughTheDecompositionCache) {
+  // An L-shaped prism written as OBJ, used as a link's collision mesh (scaled by 0.5).
+  const auto dir = std::filesystem::temp_directory_path() / "kvp_motion_mesh_geometry";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "cache");
+  const TriangleMesh mesh = make_l_prism_mesh(0.4, 0.3, 0.08, 0.1);
+  {
+    std::ofstream obj(dir / "l.obj");
+    for (const auto& v : mesh.vertices)
+      obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+    for (const auto& t : mesh.triangles) {
+      obj << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+    }
+  }
+  auto model = parse_robot_model(R"(<robot name="m"><link name="a"/>
+    <link name="b"><collision><origin xyz="1 0 0"/>
+      <geometry><mesh filename="l.obj" scale="0.5 0.5 0.5"/></geometry></collision></link>
+    <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" velocity="1" effort="1"/></joint></robot>)",
+                                 dir);
+  ASSERT_TRUE(model.has_value()) << model.error().message;
+  const DecompositionCache cache(dir / "cache");
+  RobotGeometryOptions options;
+  options.cache = &cache;
+  auto geometry = RobotGeometry::create(*model, options);
+  ASSERT_TRUE(geometry.has_value()) << geometry.error().message;
+  const ConvexSet& set = geometry->link_set(*model->find_link("b"));
+  ASSERT_GE(set.size(), 1u);
+  // Every mesh vertex, scaled and moved by the collision origin, is covered by the pieces.
+  for (const auto& v : mesh.vertices) {
+    const Eigen::Vector3d p = Eigen::Vector3d(1, 0, 0) + 0.5 * v;
+    bool covered = false;
+    for (const auto& piece : set.pieces()) covered |= piece.contains(p, 0.01);
+    EXPECT_TRUE(covered) << p.transpose();
+  }
+  EXPECT_FALSE(std::filesystem::is_empty(dir / "cache"));
+  // A second model load reads the cache and gives the same pieces.
+  auto again = RobotGeometry::create(*model, options);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->link_set(*model->find_link("b")).vertex_count(), set.vertex_count());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RobotGeometryMesh, NonUniformScaleIsRejected) {
+  CollisionShape shape;
+  shape.kind = CollisionShape::Kind::kMesh;
+  shape.size = Eigen::Vector3d(1, 2, 1);
+  shape.mesh_path = "/tmp/whatever.obj";
+  auto pieces = shape_pieces(shape, "lk");
+  ASSERT_FALSE(pieces.has_value());
+  EXPECT_NE(pieces.error().message.find("lk"), std::string::npos);
 }
 
 }  // namespace
