@@ -19,6 +19,8 @@ constexpr const char* kGreen = "\x1b[32m";
 constexpr const char* kDim = "\x1b[2m";
 constexpr const char* kReset = "\x1b[0m";
 
+bool same_outcome(const msg::Outcome& a, const msg::Outcome& b);
+
 struct FrameWriter {
   const msg::Plan& plan;
   const msg::ExecutionStatus* status;
@@ -29,20 +31,18 @@ struct FrameWriter {
   std::set<uint32_t> printed;
   std::string out;
 
-  msg::NodeState state_of(const msg::PlanNode& n) const {
+  // `skipped`: inside a branch not taken, where a pending node will never run.
+  msg::NodeState state_of(const msg::PlanNode& n, bool skipped) const {
     if (active.contains(n.step_id)) return msg::NodeState::kActive;
     auto it = states.find(n.step_id);
-    return it == states.end() ? msg::NodeState::kPending : it->second;
+    const auto s = it == states.end() ? msg::NodeState::kPending : it->second;
+    return skipped && s == msg::NodeState::kPending ? msg::NodeState::kSkipped : s;
   }
 
-  void node_line(const msg::PlanNode& n, int depth) {
-    const auto state = state_of(n);
-    std::string text =
-        fmt::format("{} {}[{}] {}", node_marker(state),
-                    std::string(static_cast<size_t>(depth) * 2, ' '), n.step_id, node_label(n));
-    if (n.kind != msg::NodeKind::kGoal && (!n.robot_id.empty() || n.role != msg::Role::kNone)) {
-      text += fmt::format("  ({}/{})", n.robot_id, to_string(n.role));
-    }
+  void node_line(const msg::PlanNode& n, int depth, bool skipped) {
+    const auto state = state_of(n, skipped);
+    std::string text = fmt::format("{} {}{}", node_marker(state),
+                                   std::string(static_cast<size_t>(depth) * 2, ' '), node_text(n));
     if (state == msg::NodeState::kActive) text += "  <== current";
     if (style.color) {
       const char* on = state == msg::NodeState::kActive    ? kReverse
@@ -63,7 +63,7 @@ struct FrameWriter {
     out += text + '\n';
   }
 
-  void chain(uint32_t index, int depth) {
+  void chain(uint32_t index, int depth, bool skipped) {
     while (index < plan.nodes.size()) {
       const auto& n = plan.nodes[index];
       if (!printed.insert(index).second) {
@@ -71,7 +71,7 @@ struct FrameWriter {
                            n.step_id);
         return;
       }
-      node_line(n, depth);
+      node_line(n, depth, skipped);
       if (n.kind == msg::NodeKind::kGoal || n.edges.empty()) return;
       if (!is_branching(n)) {
         index = n.edges.front().child;
@@ -79,14 +79,18 @@ struct FrameWriter {
       }
       auto t = taken.find(n.step_id);
       for (const auto& e : n.edges) {
-        const bool was_taken = t != taken.end() && t->second == e.outcome;
+        const bool was_taken = t != taken.end() && same_outcome(t->second, e.outcome);
         label_line(outcome_label(e.outcome), was_taken, depth + 1);
-        chain(e.child, depth + 2);
+        chain(e.child, depth + 2, skipped || (t != taken.end() && !was_taken));
       }
       return;
     }
   }
 };
+
+bool same_outcome(const msg::Outcome& a, const msg::Outcome& b) {
+  return a.kind == b.kind && outcome_label(a) == outcome_label(b);
+}
 
 std::string progress_bar(float progress, int width) {
   const float p = std::clamp(progress, 0.0f, 1.0f);
@@ -139,7 +143,7 @@ std::string render_monitor_frame(const std::string& request_id, const msg::Plan*
     w.active.insert(status->active_steps.begin(), status->active_steps.end());
     for (const auto& b : status->branches) w.taken[b.step_id] = b.outcome;
   }
-  if (!plan->nodes.empty()) w.chain(0, 0);
+  if (!plan->nodes.empty()) w.chain(0, 0, false);
   out += w.out;
   return out;
 }

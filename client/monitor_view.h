@@ -5,13 +5,16 @@
 //
 //   request r1   executing   revision 1   [##########----------]  50%
 //   [x] [100] move robot1 hall kitchen  (robot1/base)
-//   [x] [101] sense-spillable robot1 cup1  (robot1/force_sensor)
+//   [x] [101] sense-spillable robot1 cup1  (robot1/force_sensor)  senses spillable(cup1)
+//   [x] [102] branch on spillable(cup1)
 //         true: (taken)
-//   [>]     [102] pour-carefully cup1  (robot1/arm)  <== current
-//   [ ]     [103] Goal!
+//   [>]     [103] pour-carefully cup1  (robot1/arm)  <== current
+//   [ ]     [104] Goal!
 //         false:
-//   [-]     [104] pour cup1  (robot1/arm)
-//   [-]     [105] Goal!
+//   [-]     [105] pour cup1  (robot1/arm)
+//   [-]     [106] Goal!
+//
+// Nodes of a branch not taken show as skipped even when the server left them pending.
 
 #include <string>
 

@@ -25,7 +25,7 @@ constexpr std::array<std::string_view, 6> kPlanStatuses = {"pending", "solved", 
                                                            "limit",   "invalid", "canceled"};
 constexpr std::array<std::string_view, 5> kNodeStates = {"pending", "active", "done", "failed",
                                                          "skipped"};
-constexpr std::array<std::string_view, 2> kNodeKinds = {"action", "goal"};
+constexpr std::array<std::string_view, 3> kNodeKinds = {"action", "goal", "branch"};
 constexpr std::array<std::string_view, 4> kRoles = {"none", "base", "arm", "force_sensor"};
 constexpr std::array<std::string_view, 3> kOutcomeKinds = {"none", "bool", "value"};
 

@@ -13,7 +13,7 @@ namespace kvp::client {
 std::string_view to_string(msg::RequestState s);  // "accepted", ..., "succeeded", "failed"
 std::string_view to_string(msg::PlanStatus s);    // "pending", "solved", "unsolvable", ...
 std::string_view to_string(msg::NodeState s);     // "pending", "active", "done", ...
-std::string_view to_string(msg::NodeKind k);      // "action", "goal"
+std::string_view to_string(msg::NodeKind k);      // "action", "goal", "branch"
 std::string_view to_string(msg::Role r);          // "none", "base", "arm", "force_sensor"
 std::string_view to_string(msg::OutcomeKind k);   // "none", "bool", "value"
 

@@ -13,16 +13,22 @@
 
 namespace kvp::client {
 
-/// The text of an action node: "action arg1 arg2".
+/// The label of a node in DOT: "action arg1 arg2" for an action, the sensed formula for a
+/// branch node (e.g. "spillable(cup1)"), "Goal!" for a goal.
 std::string node_label(const msg::PlanNode& node);
 
-/// True for a node whose edges carry outcomes (a sensing/branching node).
+/// One line of text about a node: "[step] action args  (robot/role)  senses f(a)",
+/// "[step] branch on f(a)" or "[step] Goal!".
+std::string node_text(const msg::PlanNode& node);
+
+/// True for a node whose edges are chosen by an outcome: a NODE_BRANCH, or (older producers)
+/// an action with several or outcome-labelled edges.
 bool is_branching(const msg::PlanNode& node);
 
-/// An indented tree: one line per node ("[step] action args  (robot/role)"), straight chains at
-/// one indentation, each branch introduced by its outcome label ("true:", "false:", a constant)
-/// and indented; goal leaves print "Goal!". A node reached twice is printed once, then referred
-/// to ("-> [step]"). Starts with a header line naming request, revision and status.
+/// An indented tree: one line per node (node_text), straight chains at one indentation, each
+/// branch's edges introduced by their outcome label ("true:", "false:", a constant) and
+/// indented. A node reached twice is printed once, then referred to ("-> [step]"). Starts with
+/// a header line naming request, revision and status.
 std::string render_text(const msg::Plan& plan);
 
 /// Everything in the plan, motions included, as JSON (enumerations by name, see names.h).
@@ -33,13 +39,16 @@ Result<msg::Plan> plan_from_json(const nlohmann::json& json);
 /// Graphviz DOT, PO-PRP / CPOR form:
 ///   digraph plan {
 ///     0 [label="move robot1 hall kitchen"];
-///     1 [label="sense-spillable robot1 cup1", shape=box];
-///     2 [label="Goal!", peripheries=2];
+///     1 [label="sense-spillable robot1 cup1"];
+///     2 [label="spillable(cup1)", shape=box];
+///     3 [label="Goal!", peripheries=2];
 ///     0 -> 1;
-///     1 -> 2 [label="true"];
+///     1 -> 2;
+///     2 -> 3 [label="true"];
 ///   }
-/// Node ids are indices into plan.nodes; branching nodes are boxes; edges of a branching node
-/// are labelled with their outcome; goal leaves are labelled "Goal!" with peripheries=2.
+/// Node ids are indices into plan.nodes; branching nodes are boxes labelled with the sensed
+/// formula they decide on (as knowledge/'s to_dot writes them); edges of a branching node are
+/// labelled with their outcome; goal leaves are labelled "Goal!" with peripheries=2.
 std::string render_dot(const msg::Plan& plan);
 
 /// SVG of render_dot's graph, made by running `<dot_program> -Tsvg` (found on PATH when it has

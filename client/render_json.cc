@@ -118,6 +118,7 @@ json plan_to_json(const msg::Plan& plan) {
                      {"arguments", n.arguments},
                      {"robot_id", n.robot_id},
                      {"role", to_string(n.role)},
+                     {"sensed", n.sensed},
                      {"motion", motion_to_json(n.motion)},
                      {"edges", edges}});
   }
@@ -153,6 +154,7 @@ Result<msg::Plan> plan_from_json(const json& j) {
       node.action = get_or<std::string>(n, "action", where, "");
       node.arguments = get_or<std::vector<std::string>>(n, "arguments", where, {});
       node.robot_id = get_or<std::string>(n, "robot_id", where, "");
+      node.sensed = get_or<std::string>(n, "sensed", where, "");
       node.role = n.contains("role") ? get_enum<msg::Role>(n, "role", where, role_from_string)
                                      : msg::Role::kNone;
       if (n.contains("motion")) node.motion = motion_from_json(n.at("motion"), where + ".motion");

@@ -32,10 +32,7 @@ struct TextWriter {
         line(depth, fmt::format("[{}] Goal!", node.step_id));
         return;
       }
-      std::string text = fmt::format("[{}] {}", node.step_id, node_label(node));
-      if (!node.robot_id.empty() || node.role != msg::Role::kNone) {
-        text += fmt::format("  ({}/{})", node.robot_id, to_string(node.role));
-      }
+      std::string text = node_text(node);
       line(depth, text);
       if (node.edges.empty()) return;
       if (!is_branching(node)) {
@@ -54,15 +51,29 @@ struct TextWriter {
 
 }  // namespace
 
+std::string node_text(const msg::PlanNode& node) {
+  if (node.kind == msg::NodeKind::kBranch) {
+    return fmt::format("[{}] branch on {}", node.step_id, node_label(node));
+  }
+  std::string text = fmt::format("[{}] {}", node.step_id, node_label(node));
+  if (node.kind == msg::NodeKind::kGoal) return text;
+  if (!node.robot_id.empty() || node.role != msg::Role::kNone) {
+    text += fmt::format("  ({}/{})", node.robot_id, to_string(node.role));
+  }
+  if (!node.sensed.empty()) text += fmt::format("  senses {}", node.sensed);
+  return text;
+}
+
 std::string node_label(const msg::PlanNode& node) {
   if (node.kind == msg::NodeKind::kGoal) return "Goal!";
+  if (node.kind == msg::NodeKind::kBranch && !node.sensed.empty()) return node.sensed;
   std::string s = node.action;
   for (const auto& a : node.arguments) s += " " + a;
   return s;
 }
 
 bool is_branching(const msg::PlanNode& node) {
-  if (node.edges.size() > 1) return true;
+  if (node.kind == msg::NodeKind::kBranch || node.edges.size() > 1) return true;
   return !node.edges.empty() && node.edges.front().outcome.kind != msg::OutcomeKind::kNone;
 }
 
