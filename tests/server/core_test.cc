@@ -166,7 +166,9 @@ TEST(PlanningCore, ReplansFromTheExecutedHistory) {
   bool upright = false;
   for (const auto& n : replan.nodes) {
     EXPECT_FALSE(n.action == "grasp" && n.arguments[0] == lifted);
-    if (n.kind == Node::Kind::kBranch) EXPECT_NE(n.sensed, "isSpillable(" + lifted + ")");
+    if (n.kind == Node::Kind::kBranch) {
+      EXPECT_NE(n.sensed, "isSpillable(" + lifted + ")");
+    }
     upright |= n.action == "transferUpright" && n.arguments[0] == lifted;
   }
   EXPECT_TRUE(upright);
