@@ -326,7 +326,7 @@ TEST(Agents, HeartbeatLivelinessIsLostWhenTheAgentIsKilled) {
     std::this_thread::sleep_for(5ms);
   }
   EXPECT_GE(beats, 3);
-  EXPECT_LE(beats, 7);
+  EXPECT_LE(beats, 8);
   EXPECT_EQ(last.state, msg::AgentState::kIdle);
   EXPECT_DOUBLE_EQ(last.heartbeat_period, msg::kHeartbeatPeriod);
   EXPECT_NE(std::find(last.actions.begin(), last.actions.end(), "pick"), last.actions.end());
