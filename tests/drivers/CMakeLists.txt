@@ -18,7 +18,8 @@ target_compile_definitions(kvp_drivers_test_harness PUBLIC ${kvp_drivers_test_de
 target_include_directories(kvp_drivers_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 kvp_warnings(kvp_drivers_test_harness)
 
-add_executable(kvp_drivers_integration_tests agents_test.cc agent_inprocess_test.cc)
+add_executable(kvp_drivers_integration_tests agents_test.cc agent_inprocess_test.cc
+  scenarios_test.cc)
 target_link_libraries(kvp_drivers_integration_tests PRIVATE kvp_drivers kvp_drivers_test_harness
   GTest::gtest_main)
 add_dependencies(kvp_drivers_integration_tests kvp-agent kvp-sim)
