@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <random>
+#include <set>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -68,6 +69,7 @@ struct Client::Impl {
   std::map<std::string, RequestInfo> known;
   std::map<std::string, msg::ExecutionStatus> last_status;
   std::map<std::string, msg::Plan> last_plan;
+  std::set<std::string> writers_lost;  // requests whose status instance has no writer left
 
   void trim_caches_locked();
 };
@@ -83,6 +85,7 @@ void Client::Impl::trim_caches_locked() {
         victim = it;
     }
     last_status.erase(victim->first);
+    writers_lost.erase(victim->first);
     last_plan.erase(victim->first);
     known.erase(victim);
   }
@@ -172,6 +175,7 @@ Result<RequestHandle> Client::request(msg::PlanRequest request, Callbacks callba
     impl_->last_status.erase(request.request_id);
     impl_->last_plan.erase(request.request_id);
     impl_->known.erase(request.request_id);
+    impl_->writers_lost.erase(request.request_id);
     impl_->tracked.emplace(request.request_id, Impl::Tracked{state, true});
   }
   if (auto ok = impl_->requests.write(request); !ok) {
@@ -283,12 +287,14 @@ void Client::run() {
     std::vector<std::pair<std::shared_ptr<RequestState>,
                           std::pair<std::optional<msg::Plan>, std::optional<msg::ExecutionStatus>>>>
         seeds;
+    std::vector<std::shared_ptr<RequestState>> lost_seeds;
     {
       std::lock_guard lock(im.mutex);
       for (auto& state : im.to_seed) {
         const auto& id = state->request_id_;
         std::optional<msg::Plan> plan;
         std::optional<msg::ExecutionStatus> status;
+        if (im.writers_lost.contains(id)) lost_seeds.push_back(state);
         if (auto it = im.last_plan.find(id); it != im.last_plan.end()) plan = it->second;
         if (auto it = im.last_status.find(id); it != im.last_status.end()) status = it->second;
         seeds.push_back({state, {std::move(plan), std::move(status)}});
@@ -300,6 +306,8 @@ void Client::run() {
       if (seed.first) add(state->on_plan(*seed.first));
       if (seed.second) add(state->on_status(*seed.second));
     }
+    // The server of an unfinished request heard of earlier is gone: nothing more will come.
+    for (auto& state : lost_seeds) add(state->on_writers_lost());
 
     // 2. Plans, then statuses (a terminal status waits briefly for its plan anyway).
     auto targets = [&im](const std::string& id) {
@@ -335,8 +343,14 @@ void Client::run() {
       for (auto& s : *samples) {
         std::vector<std::shared_ptr<RequestState>> to;
         const auto& id = s.data.request_id;
+        const bool writers_gone = s.info.instance_state != DDS_IST_ALIVE;
         {
           std::lock_guard lock(im.mutex);
+          if (writers_gone) {
+            im.writers_lost.insert(id);
+          } else {
+            im.writers_lost.erase(id);
+          }
           if (s.info.valid_data) {
             im.last_status[id] = s.data;
             im.known[id] = RequestInfo{id,
@@ -351,7 +365,6 @@ void Client::run() {
           }
           to = targets(id);
         }
-        const bool writers_gone = s.info.instance_state != DDS_IST_ALIVE;
         for (auto& state : to) {
           if (s.info.valid_data) add(state->on_status(s.data));
           if (writers_gone) add(state->on_writers_lost());

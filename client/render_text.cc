@@ -57,8 +57,11 @@ std::string node_text(const msg::PlanNode& node) {
   }
   std::string text = fmt::format("[{}] {}", node.step_id, node_label(node));
   if (node.kind == msg::NodeKind::kGoal) return text;
-  if (!node.robot_id.empty() || node.role != msg::Role::kNone) {
+  if (!node.robot_id.empty() && node.role != msg::Role::kNone) {
     text += fmt::format("  ({}/{})", node.robot_id, to_string(node.role));
+  } else if (!node.robot_id.empty() || node.role != msg::Role::kNone) {
+    // Plan-only requests may leave the robot to be chosen at execution time.
+    text += fmt::format("  ({})", node.robot_id.empty() ? to_string(node.role) : node.robot_id);
   }
   if (!node.sensed.empty()) text += fmt::format("  senses {}", node.sensed);
   return text;

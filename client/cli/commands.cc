@@ -107,6 +107,7 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
   // The main thread prints; the client's thread only collects (no interleaved output).
   uint32_t printed_revision = 0;
   uint64_t next_status = 0, seen = 0;
+  std::string last_line;
   auto print_plan = [&](const msg::Plan& plan) -> int {
     if (plan.revision <= printed_revision) return kExitOk;
     printed_revision = plan.revision;
@@ -127,7 +128,10 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
     }
     if (execute) {
       for (const auto& s : handle->statuses_since(next_status, next_status)) {
-        out << status_line(s, plan ? &*plan : nullptr);
+        // A server may repeat a status unchanged (e.g. while waiting for a robot): print once.
+        auto line = status_line(s, plan ? &*plan : nullptr);
+        if (line != last_line) out << line;
+        last_line = std::move(line);
       }
     }
     out.flush();
@@ -255,8 +259,11 @@ int run_monitor(const CommonOptions& common, const MonitorArgs& args, bool stdou
   const int max_frames = args.once ? 1 : args.frames;
   int frames = 0;
   uint64_t seen = 0;
+  std::string last_frame;
   for (;;) {
-    const uint64_t now_seen = handle->wait_for_update(seen, 500ms);
+    uint64_t now_seen = handle->wait_for_update(seen, 500ms);
+    // Plan and status travel separately: let a burst of samples settle into one frame.
+    if (now_seen != seen) now_seen = handle->wait_for_update(now_seen, 30ms);
     const bool ended = handle->result().wait_for(0s) == std::future_status::ready;
     if (now_seen == seen && !ended) continue;
     seen = now_seen;
@@ -268,13 +275,18 @@ int run_monitor(const CommonOptions& common, const MonitorArgs& args, bool stdou
       const auto& e = handle->result().get().error();
       return report(err, status ? e : classify_missing(**client, id, e));
     }
+    // A frame identical to the last one (a repeated status) is not shown again.
+    auto frame =
+        render_monitor_frame(id, plan ? &*plan : nullptr, status ? &*status : nullptr, style);
+    if (frame == last_frame && !ended) continue;
     if (stdout_is_tty) {
       out << "\x1b[H\x1b[2J";
     } else if (frames > 0) {
       out << "\n";
     }
     out << fmt::format("--- kvp monitor, frame {} ---\n", frames + 1);
-    out << render_monitor_frame(id, plan ? &*plan : nullptr, status ? &*status : nullptr, style);
+    out << frame;
+    last_frame = std::move(frame);
     out.flush();
     ++frames;
     if (max_frames > 0 && frames >= max_frames) return kExitOk;

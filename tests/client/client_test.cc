@@ -324,6 +324,15 @@ TEST(Client, LostServerEndsTheRequestWithAnError) {
   ASSERT_FALSE(outcome);
   EXPECT_EQ(outcome.error().code, ErrorCode::kServerLost);
   EXPECT_LT(std::chrono::steady_clock::now() - killed, 5s);
+
+  // Following the orphaned request afterwards ends at once too, not after a time-out.
+  Timeouts no_answer_limit;
+  no_answer_limit.answer = 0ms;
+  auto again = client->follow(handle->request_id(), {}, no_answer_limit);
+  ASSERT_TRUE(again);
+  ASSERT_TRUE(ready(again->result(), 2s));
+  ASSERT_FALSE(again->result().get());
+  EXPECT_EQ(again->result().get().error().code, ErrorCode::kServerLost);
 }
 
 TEST(Client, RefusesAnInvalidRequestBeforeSending) {
