@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <map>
 #include <set>
 #include <unordered_map>
 
@@ -67,6 +68,7 @@ kn::Condition maybe_of(const GroundLiteral& l, const std::vector<kn::AtomId>& at
 }
 
 int literal_code(const GroundLiteral& l) { return 2 * l.atom + (l.positive ? 1 : 0); }
+bool touches_link_atoms(const GroundAction& g, const ObservationLink& l);
 GroundLiteral negate(GroundLiteral l) {
   l.positive = !l.positive;
   return l;
@@ -97,6 +99,13 @@ class Translator {
   std::expected<void, Error> clauses();
   std::expected<void, Error> action(std::size_t index);
   void analyse_unknown();
+  void find_links();
+  void link_effects(std::size_t index, kn::GroundAction& a) const;
+  struct LinkInfo {
+    ObservationLink link;
+    std::set<std::size_t> establishers;  // actions with the effect (when informed observed)
+  };
+  std::vector<LinkInfo> link_info_;
   enum class TermStatus { kContradicted, kImplied, kOpen };
   static TermStatus status(const Term& term, const std::set<int>& pre);
   bool needs_loss(const Term& term, const std::set<int>& pre) const;
@@ -295,6 +304,93 @@ void Translator::analyse_unknown() {
   }
 }
 
+void Translator::find_links() {
+  std::set<int> sensed;
+  for (const GroundAction& g : t_.actions) {
+    if (g.observe) sensed.insert(*g.observe);
+  }
+  auto touches = [](const GroundEffect& e, int atom) {
+    return std::find(e.add.begin(), e.add.end(), atom) != e.add.end() ||
+           std::find(e.del.begin(), e.del.end(), atom) != e.del.end();
+  };
+  std::map<std::pair<int, int>, std::size_t> index;
+  for (std::size_t ai = 0; ai < t_.actions.size(); ++ai) {
+    const GroundAction& g = t_.actions[ai];
+    for (std::size_t ei = 0; ei < g.effects.size(); ++ei) {
+      const GroundEffect& e = g.effects[ei];
+      if (e.condition.kind != GroundFormula::Kind::kLiteral || !e.condition.literal.positive) {
+        continue;
+      }
+      const int q = e.condition.literal.atom;
+      for (int p : e.add) {
+        if (p == q || !sensed.contains(p)) continue;
+        // Exact only if nothing else in the action touches p or q.
+        bool alone = !touches(e, q) && std::find(e.del.begin(), e.del.end(), p) == e.del.end();
+        for (std::size_t other = 0; other < g.effects.size() && alone; ++other) {
+          if (other != ei && (touches(g.effects[other], p) || touches(g.effects[other], q))) {
+            alone = false;
+          }
+        }
+        if (!alone) continue;
+        auto [it, fresh] = index.emplace(std::make_pair(p, q), link_info_.size());
+        if (fresh) {
+          LinkInfo info;
+          info.link.observed = p;
+          info.link.informed = q;
+          info.link.link_atom =
+              b_.atom(fmt::format("link[{}={}]", t_.atom_names[static_cast<std::size_t>(p)],
+                                  t_.atom_names[static_cast<std::size_t>(q)]),
+                      {});
+          link_info_.push_back(std::move(info));
+        }
+        link_info_[it->second].establishers.insert(ai);
+      }
+    }
+  }
+  for (const LinkInfo& l : link_info_) {
+    b_.init_atom(l.link.link_atom, false);
+    out_.links.push_back(l.link);
+  }
+  if (!link_info_.empty()) {
+    out_.notes.push_back(fmt::format(
+        "{} observation links: sensing an atom set by (when q p) on a known-false p also "
+        "senses q (first: {} tells {})",
+        link_info_.size(), t_.atom_names[static_cast<std::size_t>(link_info_[0].link.observed)],
+        t_.atom_names[static_cast<std::size_t>(link_info_[0].link.informed)]));
+  }
+}
+
+bool touches_link_atoms(const GroundAction& g, const ObservationLink& l) {
+  for (const GroundEffect& e : g.effects) {
+    for (const auto* list : {&e.add, &e.del}) {
+      for (int atom : *list) {
+        if (atom == l.observed || atom == l.informed) return true;
+      }
+    }
+  }
+  return false;
+}
+
+void Translator::link_effects(std::size_t index, kn::GroundAction& a) const {
+  const GroundAction& g = t_.actions[index];
+  for (const LinkInfo& l : link_info_) {
+    const kn::AtomId p = atom_[static_cast<std::size_t>(l.link.observed)];
+    const kn::AtomId q = atom_[static_cast<std::size_t>(l.link.informed)];
+    if (l.establishers.contains(index)) {
+      // p == q afterwards exactly when p was false before (the effect only ever adds p).
+      a.conditional.push_back({{kn::Condition::k_not(p)}, {kn::Effect::add_kf(l.link.link_atom)}});
+      a.conditional.push_back(
+          {{kn::Condition::not_k_not(p)}, {kn::Effect::add_kf_not(l.link.link_atom)}});
+    } else if (touches_link_atoms(g, l.link)) {
+      // Any change to p or q (even a conditional one) may break p == q.
+      a.effects.push_back(kn::Effect::add_kf_not(l.link.link_atom));
+    }
+    if (g.observe && *g.observe == l.link.observed && !touches_link_atoms(g, l.link)) {
+      a.conditional.push_back({{kn::Condition::k(l.link.link_atom)}, {kn::Effect::add_kw(q)}});
+    }
+  }
+}
+
 std::expected<void, Error> Translator::action(std::size_t index) {
   const GroundAction& g = t_.actions[index];
   kn::GroundAction a;
@@ -355,6 +451,7 @@ std::expected<void, Error> Translator::action(std::size_t index) {
   }
   if (g.observe)
     a.effects.push_back(kn::Effect::add_kw(atom_[static_cast<std::size_t>(*g.observe)]));
+  link_effects(index, a);
   b_.add_action(std::move(a));
   out_.source_action.push_back(index);
   return {};
@@ -397,6 +494,7 @@ std::expected<Translation, Error> Translator::run() {
     b_.add_kx(std::move(kx));
   }
   for (kn::KxSet& kx : extra_kx_) b_.add_kx(std::move(kx));
+  if (options_.observation_links) find_links();
   for (std::size_t i = 0; i < t_.actions.size(); ++i) {
     if (auto r = action(i); !r) return std::unexpected(r.error());
   }

@@ -40,12 +40,27 @@ struct TranslateOptions {
   enum class UncertainEffects { kKnowledgeLoss, kReject };
   Clauses clauses = Clauses::kReject;
   UncertainEffects uncertain_effects = UncertainEffects::kKnowledgeLoss;
+  /// Track observation links (see Translation::links): sound and exact, off only for tests.
+  bool observation_links = true;
   /// Conditions whose disjunctive normal form has more terms than this are rejected.
   std::size_t max_dnf_terms = 64;
 };
 
+/// An observation link (see below): observing `observed` also tells `informed`.
+struct ObservationLink {
+  int observed = 0;                  ///< GroundTask atom sensed by some `:observe`.
+  int informed = 0;                  ///< GroundTask atom whose value it then equals.
+  knowledge::AtomId link_atom = -1;  ///< Auxiliary knowledge atom "the link holds".
+};
+
 struct Translation {
   knowledge::Task task;
+  /// Observation links (TranslateOptions::observation_links): an effect `(when q p)` applied
+  /// while p is known false makes p equal q in the world; until p or q changes, sensing p
+  /// also gives Kw(q), so the planner may branch on q after sensing p. The auxiliary atoms
+  /// come after the GroundTask's atoms. A plan branching on `informed` must be executed (and
+  /// validated, ValidationOptions::branch_sources) with the value observed for `observed`.
+  std::vector<ObservationLink> links;
   /// knowledge action id -> GroundTask action index (the same order: identity today).
   std::vector<std::size_t> source_action;
   /// One line per approximation, e.g. "12 conditional effects on possibly unknown conditions

@@ -42,6 +42,8 @@ class Simulator {
   std::optional<ValidationFailure> run(const State& initial) {
     State s = initial;
     observed_.assign(task_.num_atoms(), false);
+    informed_valid_.assign(task_.num_atoms(), false);
+    informed_value_.assign(task_.num_atoms(), false);
     std::vector<std::string> trace;
     int node = plan_.root;
     auto fail = [&](std::string reason) {
@@ -74,13 +76,16 @@ class Simulator {
       if (n.kind == PlanNode::Kind::kObserve && resolve(node) < 0 && branch_atom(node) >= 0) {
         // A branch on an atom (the knowledge layer's DOT form: the sensing step comes first).
         const int atom = branch_atom(node);
-        if (!observed_[static_cast<std::size_t>(atom)]) {
+        const auto at = static_cast<std::size_t>(atom);
+        if (!observed_[at] && !informed_valid_[at]) {
           return fail(
               fmt::format("node '{}' branches on {}, which no earlier step observed (or "
                           "it changed since)",
-                          n.id, task_.atom_names[static_cast<std::size_t>(atom)]));
+                          n.id, task_.atom_names[at]));
         }
-        const bool value = s[static_cast<std::size_t>(atom)];
+        // Directly observed and unchanged: its value is the observation; else the linked
+        // observation's value (which may differ from the hidden truth if the link is wrong).
+        const bool value = observed_[at] ? s[at] : informed_value_[at];
         trace.push_back(fmt::format("{} = {}", task_.atom_names[static_cast<std::size_t>(atom)],
                                     value ? "true" : "false"));
         const int child = value ? n.if_true : n.if_false;
@@ -148,6 +153,10 @@ class Simulator {
     }
     return r;
   }
+  void forget(int atom) {
+    observed_[static_cast<std::size_t>(atom)] = false;
+    informed_valid_[static_cast<std::size_t>(atom)] = false;
+  }
   void apply(const GroundAction& act, State& s) {
     adds_.clear();
     dels_.clear();
@@ -158,22 +167,32 @@ class Simulator {
     }
     // An observation stays usable for a later branch until the atom's value changes.
     for (int d : dels_) {
-      if (s[static_cast<std::size_t>(d)]) observed_[static_cast<std::size_t>(d)] = false;
+      if (s[static_cast<std::size_t>(d)]) forget(d);
       s[static_cast<std::size_t>(d)] = false;
     }
     for (int a : adds_) {
-      if (!s[static_cast<std::size_t>(a)]) observed_[static_cast<std::size_t>(a)] = false;
+      if (!s[static_cast<std::size_t>(a)]) forget(a);
       s[static_cast<std::size_t>(a)] = true;
     }
-    if (act.observe) observed_[static_cast<std::size_t>(*act.observe)] = true;
+    if (act.observe) {
+      const int o = *act.observe;
+      observed_[static_cast<std::size_t>(o)] = true;
+      for (const auto& [observed, informed] : options_.branch_sources) {
+        if (observed != o) continue;
+        informed_valid_[static_cast<std::size_t>(informed)] = true;
+        informed_value_[static_cast<std::size_t>(informed)] = s[static_cast<std::size_t>(o)];
+      }
+    }
   }
 
   const GroundTask& task_;
   const PlanTree& plan_;
   const ValidationOptions& options_;
-  std::vector<int> resolved_;   // -2 unresolved, -1 missing, else action index
-  std::vector<int> atom_of_;    // -2 unresolved, -1 not an atom, else atom id
-  std::vector<bool> observed_;  // atoms observed on this run and unchanged since
+  std::vector<int> resolved_;         // -2 unresolved, -1 missing, else action index
+  std::vector<int> atom_of_;          // -2 unresolved, -1 not an atom, else atom id
+  std::vector<bool> observed_;        // atoms observed on this run and unchanged since
+  std::vector<bool> informed_valid_;  // atoms told by a linked observation, unchanged since
+  std::vector<bool> informed_value_;
   std::vector<int> adds_, dels_;
 };
 

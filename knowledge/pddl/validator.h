@@ -26,6 +26,7 @@
 #include <expected>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "knowledge/pddl/error.h"
@@ -39,6 +40,11 @@ struct ValidationOptions {
   std::size_t samples = 2'000;          ///< Extra random states beyond that bound.
   std::uint64_t seed = 1;               ///< Seed of the sampling generator.
   std::size_t max_steps = 1'000'000;    ///< Per run; more means a cycle in the plan.
+  /// Branch sources beyond the atom itself: {observed, informed} lets a branch on `informed`
+  /// use the value last observed for `observed` (what an executor does with the translator's
+  /// observation links, translate.h), as long as `informed` has not changed since. The branch
+  /// follows the observation, never the hidden value, so a wrong link shows as a failure.
+  std::vector<std::pair<int, int>> branch_sources;
 };
 
 /// Why the plan fails, on which initial state, along which path.

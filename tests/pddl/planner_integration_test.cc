@@ -25,13 +25,14 @@ struct EndToEnd {
   std::string dot;
 };
 
-EndToEnd solve_and_validate(const std::string& domain, const std::string& problem) {
+EndToEnd solve_and_validate(const std::string& domain, const std::string& problem,
+                            const TranslateOptions& translate_options = {}, bool use_links = true) {
   EndToEnd out;
   auto input = load_pddl(data(domain), data(problem));
   EXPECT_TRUE(input.has_value()) << input.error().to_string();
   auto ground_task = ground(*input);
   EXPECT_TRUE(ground_task.has_value());
-  auto translation = to_knowledge_task(*ground_task);
+  auto translation = to_knowledge_task(*ground_task, translate_options);
   EXPECT_TRUE(translation.has_value()) << translation.error().to_string();
   kn::SymbolicOracle oracle(kn::SymbolicRules{});
   kn::PlannerOptions options;
@@ -42,7 +43,13 @@ EndToEnd solve_and_validate(const std::string& domain, const std::string& proble
   out.dot = kn::to_dot(translation->task, r.plan);
   auto plan = read_dot_plan(out.dot, "planner.dot");
   EXPECT_TRUE(plan.has_value()) << plan.error().to_string() << "\n" << out.dot;
-  auto v = validate(*ground_task, *plan);
+  ValidationOptions options_v;
+  if (use_links) {
+    for (const ObservationLink& l : translation->links) {
+      options_v.branch_sources.emplace_back(l.observed, l.informed);
+    }
+  }
+  auto v = validate(*ground_task, *plan, options_v);
   EXPECT_TRUE(v.has_value());
   out.validation = *v;
   return out;
@@ -63,6 +70,25 @@ TEST(PlannerIntegrationTest, SensingBranchSolvedAndValidated) {
   EXPECT_TRUE(e.validation.valid) << (e.validation.failure ? e.validation.failure->to_string() : "")
                                   << e.dot;
   EXPECT_NE(e.dot.find("shape=box"), std::string::npos) << e.dot;  // it had to branch
+}
+
+TEST(PlannerIntegrationTest, CorrelatedEffectSolvedThroughObservationLinks) {
+  // do-stain makes (stain sK) equal (ill iK); inspecting a dye then tells the illness.
+  const EndToEnd e = solve_and_validate("stain_domain.pddl", "stain_problem.pddl");
+  ASSERT_EQ(e.status, kn::PlanStatus::kSolved);
+  EXPECT_TRUE(e.validation.valid) << (e.validation.failure ? e.validation.failure->to_string() : "")
+                                  << e.dot;
+  EXPECT_EQ(e.validation.states_checked, 3u);
+  // The same plan read without the links branches on an atom nobody observed: rejected.
+  const EndToEnd unlinked =
+      solve_and_validate("stain_domain.pddl", "stain_problem.pddl", {}, /*use_links=*/false);
+  ASSERT_EQ(unlinked.status, kn::PlanStatus::kSolved);
+  EXPECT_FALSE(unlinked.validation.valid);
+  // And without links in the translation, the knowledge level cannot solve it.
+  TranslateOptions no_links;
+  no_links.observation_links = false;
+  EXPECT_NE(solve_and_validate("stain_domain.pddl", "stain_problem.pddl", no_links).status,
+            kn::PlanStatus::kSolved);
 }
 
 TEST(PlannerIntegrationTest, UnsolvableInstanceIsNotSolved) {

@@ -1,7 +1,7 @@
 // The whole CLG suite end to end: load, ground, translate onto the knowledge level, plan with
 // the knowledge planner (time limit per instance), read its DOT plan back and validate it with
 // the independent PDDL validator. Prints one row per instance and a coverage table per family.
-// Usage: kvp_pddl_planner_suite_bench [time_limit_s=10] [suite_dir]
+// Usage: kvp_pddl_planner_suite_bench [time_limit_s=10] [suite_dir] [family]
 #include <fmt/core.h>
 
 #include <chrono>
@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   }
   std::string line;
   std::getline(in, line);
+  const std::string only = argc > 3 ? argv[3] : "";
   std::map<std::string, Family> families;
   fmt::print(
       "| family | instance | status | plan s | steps | branches | depth | states checked |"
@@ -61,6 +62,7 @@ int main(int argc, char** argv) {
     }
     // Instance size for "largest solved": the files' bytes (instances.tsv is in name order).
     const long bytes = std::atol(bytes_d.c_str()) + std::atol(bytes_p.c_str());
+    if (!only.empty() && family != only) continue;
     Family& fam = families[family];
     ++fam.instances;
     auto row = [&](const std::string& status, const std::string& detail) {
@@ -101,7 +103,10 @@ int main(int argc, char** argv) {
       row("plan unreadable", plan.error().to_string());
       continue;
     }
-    auto v = kvp::pddl::validate(*task, *plan);
+    kvp::pddl::ValidationOptions vopt;
+    for (const auto& l : translation->links)
+      vopt.branch_sources.emplace_back(l.observed, l.informed);
+    auto v = kvp::pddl::validate(*task, *plan, vopt);
     const kn::TreeSize size = r.plan.tree_size();
     const bool ok = v && v->valid;
     std::string detail;
