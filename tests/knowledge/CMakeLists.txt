@@ -3,6 +3,7 @@ add_executable(kvp_knowledge_tests
   planner_test.cc
   semantics_test.cc
   plan_tree_test.cc
+  task_api_test.cc
 )
 target_link_libraries(kvp_knowledge_tests PRIVATE kvp_knowledge GTest::gtest_main)
 target_compile_definitions(kvp_knowledge_tests PRIVATE

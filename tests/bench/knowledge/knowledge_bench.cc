@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 
 #include "knowledge/compile.h"
@@ -37,8 +38,9 @@ int main(int argc, char** argv) {
   const std::string dir = KVP_DOMAINS_DIR;
   int failures = 0;
   fmt::print("MOBILE MANIPULATION stacking (symbolic oracle)\n");
-  fmt::print("{:>3} {:>10} {:>9} {:>10} {:>6} {:>8} {:>6} {:>11} {:>8} {:>6}\n", "n", "search_s",
-             "expanded", "generated", "steps", "pick-ups", "2n-1", "memory_B", "actions", "valid");
+  fmt::print("{:>3} {:>10} {:>8} {:>9} {:>10} {:>6} {:>8} {:>6} {:>11} {:>8} {:>6}\n", "n",
+             "search_s", "cpu_s", "expanded", "generated", "steps", "pick-ups", "2n-1", "memory_B",
+             "actions", "valid");
   for (int n = 1; n <= max_stacking; ++n) {
     auto c = compile_files(dir + "/mobile_manipulation.kvp",
                            dir + fmt::format("/problems/stacking-{:02d}.kvp", n));
@@ -47,7 +49,9 @@ int main(int argc, char** argv) {
       return 2;
     }
     SymbolicOracle oracle(c->oracle);
+    std::clock_t c0 = std::clock();
     PlanResult r = plan(c->task, oracle);
+    double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     bool valid = false;
     int picks = -1;
     if (r.status == PlanStatus::kSolved) {
@@ -56,8 +60,8 @@ int main(int argc, char** argv) {
       picks = count_named(c->task, r.plan, "pickUp");
     }
     if (!valid || picks != 2 * n - 1) ++failures;
-    fmt::print("{:>3} {:>10.4f} {:>9} {:>10} {:>6} {:>8} {:>6} {:>11} {:>8} {:>6}\n", n,
-               r.stats.search_time_s, r.stats.expanded, r.stats.generated, r.stats.plan_steps,
+    fmt::print("{:>3} {:>10.4f} {:>8.4f} {:>9} {:>10} {:>6} {:>8} {:>6} {:>11} {:>8} {:>6}\n", n,
+               r.stats.search_time_s, cpu, r.stats.expanded, r.stats.generated, r.stats.plan_steps,
                picks, 2 * n - 1, r.stats.peak_memory_bytes, c->task.actions().size(),
                r.status == PlanStatus::kSolved ? (valid ? "yes" : "NO") : to_string(r.status));
   }
@@ -73,7 +77,9 @@ int main(int argc, char** argv) {
       return 2;
     }
     SymbolicOracle oracle(c->oracle);
+    std::clock_t c0 = std::clock();
     PlanResult r = plan(c->task, oracle);
+    double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     std::string valid = r.status == PlanStatus::kSolved ? "-" : std::string(to_string(r.status));
     if (r.status == PlanStatus::kSolved && n <= validate_force) {
       SymbolicOracle check(c->oracle);
@@ -82,10 +88,11 @@ int main(int argc, char** argv) {
       if (!ok) ++failures;
     }
     if (r.status != PlanStatus::kSolved) ++failures;
-    fmt::print("{:>3} {:>10.4f} {:>9} {:>10} {:>9} {:>9} {:>12.0f} {:>10.0f} {:>11} {:>6}\n", n,
-               r.stats.search_time_s, r.stats.expanded, r.stats.generated, r.stats.plan_steps,
-               r.stats.branch_points, r.stats.tree_steps, r.stats.tree_leaves,
-               r.stats.peak_memory_bytes, valid);
+    fmt::print(
+        "{:>3} {:>10.4f} {:>8.4f} {:>9} {:>10} {:>9} {:>9} {:>12.0f} {:>10.0f} {:>11} {:>6}\n", n,
+        r.stats.search_time_s, cpu, r.stats.expanded, r.stats.generated, r.stats.plan_steps,
+        r.stats.branch_points, r.stats.tree_steps, r.stats.tree_leaves, r.stats.peak_memory_bytes,
+        valid);
   }
   return failures == 0 ? 0 : 1;
 }
