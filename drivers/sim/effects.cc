@@ -203,6 +203,29 @@ Effects compute_effects(const ActionSpec& spec, const std::vector<std::string>& 
   return e;
 }
 
+void add_joint_goal(Effects& effects, const msg::WorldState& truth, const std::string& robot_id,
+                    const msg::JointTrajectory& trajectory) {
+  if (trajectory.points.empty()) return;
+  const msg::RobotState* robot = find_robot(truth, robot_id);
+  if (!robot) return;
+  auto it = std::find_if(effects.changes.robots.begin(), effects.changes.robots.end(),
+                         [&](const auto& r) { return r.id == robot_id; });
+  if (it == effects.changes.robots.end()) {
+    effects.changes.robots.push_back(*robot);
+    it = std::prev(effects.changes.robots.end());
+  }
+  const auto& goal = trajectory.points.back().positions;
+  for (size_t i = 0; i < trajectory.joint_names.size() && i < goal.size(); ++i) {
+    auto j = std::find(it->joint_names.begin(), it->joint_names.end(), trajectory.joint_names[i]);
+    if (j == it->joint_names.end()) {
+      it->joint_names.push_back(trajectory.joint_names[i]);
+      it->joint_positions.push_back(goal[i]);
+    } else {
+      it->joint_positions[static_cast<size_t>(j - it->joint_names.begin())] = goal[i];
+    }
+  }
+}
+
 bool reflects(const msg::WorldState& truth, const msg::WorldState& changes) {
   const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-6; };
   for (const auto& c : changes.objects) {
@@ -223,6 +246,14 @@ bool reflects(const msg::WorldState& truth, const msg::WorldState& changes) {
     if (!r || !near(r->base_pose.x, c.base_pose.x) || !near(r->base_pose.y, c.base_pose.y) ||
         !near(r->base_pose.theta, c.base_pose.theta)) {
       return false;
+    }
+    for (size_t i = 0; i < c.joint_names.size() && i < c.joint_positions.size(); ++i) {
+      auto j = std::find(r->joint_names.begin(), r->joint_names.end(), c.joint_names[i]);
+      if (j == r->joint_names.end() ||
+          !near(r->joint_positions[static_cast<size_t>(j - r->joint_names.begin())],
+                c.joint_positions[i])) {
+        return false;
+      }
     }
   }
   return true;

@@ -27,6 +27,12 @@ Effects compute_effects(const ActionSpec& spec, const std::vector<std::string>& 
                         const msg::WorldState& truth, const std::string& robot_id,
                         const std::vector<msg::BaseTrajectoryPoint>& base_path = {});
 
+/// Adds to `effects` the robot's joint positions at the end of `trajectory` (joints named in
+/// it change, the others keep their truth values; the base pose stays the truth's unless the
+/// effects move it). Nothing when the trajectory has no points or the robot is unknown.
+void add_joint_goal(Effects& effects, const msg::WorldState& truth, const std::string& robot_id,
+                    const msg::JointTrajectory& trajectory);
+
 /// The base pose a fraction `f` (0..1) of the way from `a` to `b` (angles the short way).
 msg::Pose2D interpolate(const msg::Pose2D& a, const msg::Pose2D& b, double f);
 

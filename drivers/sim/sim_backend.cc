@@ -64,6 +64,8 @@ StepOutcome SimBackend::execute(const StepRequest& step, const ProgressFn& progr
       effects = compute_effects(spec, step.arguments, *truth, config_.robot_id, step.motion.base);
       if (effects.outcome.status != StepOutcome::Status::kSucceeded) return effects.outcome;
     }
+    // The arm ends where its commanded trajectory ends, so the next plan starts from there.
+    add_joint_goal(effects, *truth, config_.robot_id, step.motion.joints);
   }
 
   const double sim_seconds = std::max(

@@ -68,9 +68,16 @@ bool World::merge(const msg::WorldState& report) {
     }
     const msg::Pose2D from = it->base_pose;
     it->base_pose = r.base_pose;
-    if (!r.joint_names.empty()) {
-      it->joint_names = r.joint_names;
-      it->joint_positions = r.joint_positions;
+    // Joints named in the report change; the others keep their values.
+    for (size_t i = 0; i < r.joint_names.size() && i < r.joint_positions.size(); ++i) {
+      auto j = std::find(it->joint_names.begin(), it->joint_names.end(), r.joint_names[i]);
+      if (j == it->joint_names.end()) {
+        it->joint_names.push_back(r.joint_names[i]);
+        it->joint_positions.push_back(r.joint_positions[i]);
+      } else {
+        it->joint_positions[static_cast<size_t>(j - it->joint_names.begin())] =
+            r.joint_positions[i];
+      }
     }
     for (auto& o : objects_) {
       const auto* h = find_attribute(o, kHeldBy);

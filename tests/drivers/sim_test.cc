@@ -313,3 +313,23 @@ TEST(SimBackend, FailsWithoutATruthUnlessTheActionNeedsNone) {
       step("noop", {}), [](float) {}, stop.get_token());
   EXPECT_EQ(out.status, StepOutcome::Status::kSucceeded);
 }
+
+TEST(SimBackend, TheArmEndsWhereItsTrajectoryEnds) {
+  const auto s = test_world();
+  MemoryLink link(s);
+  SimBackend arm({.robot_id = "r1", .role = msg::Role::kArm, .speed = 50}, s, link);
+  StepRequest pick = step("pick", {"cup_full"});
+  pick.motion.joints.joint_names = {"j1", "j3"};
+  pick.motion.joints.points = {{0.0, {0.0, 0.0}, {}}, {0.5, {1.0, -0.25}, {}}};
+  std::stop_source stop;
+  ASSERT_EQ(arm.execute(
+                   pick, [](float) {}, stop.get_token())
+                .status,
+            StepOutcome::Status::kSucceeded);
+  const auto truth = link.world_.truth();
+  const auto& r = truth.robots[0];
+  EXPECT_EQ(r.joint_names, (std::vector<std::string>{"j1", "j2", "j3"}));
+  EXPECT_EQ(r.joint_positions, (std::vector<double>{1.0, 0.5, -0.25}));
+  EXPECT_EQ(r.base_pose, (msg::Pose2D{0, 0, 0}));  // the arm does not move the base
+  EXPECT_EQ(*find_attribute(*object(truth, "cup_full"), kHeldBy), "r1");
+}

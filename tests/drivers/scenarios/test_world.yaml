@@ -10,7 +10,7 @@ objects:
   - {id: cup_empty, type: container, pose: [1.2, 0.0, 0.0], attributes: {color: white},
      hidden: {spillable: "false", weight: "0.1"}}
 robots:
-  - {id: r1, base_pose: [0.0, 0.0, 0.0]}
+  - {id: r1, base_pose: [0.0, 0.0, 0.0], joints: {j1: 0.0, j2: 0.5}}
 actions:
   move:      {role: base, effect: move_base, location_arg: 0, standoff: 0.5, duration: 2.0}
   longMove:  {role: base, effect: move_base, location_arg: 0, standoff: 0.5, duration: 120.0}
