@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 
 #include <chrono>
@@ -106,9 +105,12 @@ Result<ArmPlan> plan_arm_path(const KinematicChain& chain, const Eigen::VectorXd
   const auto t1 = std::chrono::steady_clock::now();
   plan.planning_time = std::chrono::duration<double>(t1 - t0).count();
   plan.status = detail::to_status(status, setup.haveExactSolutionPath(), options.cancel);
+  plan.planner_checks = checks.load();
   if (plan.status == PlanStatus::kSolved) {
+    plan.waypoints_before_simplification = setup.getSolutionPath().getStateCount();
     if (options.simplify && options.simplify_time_limit > 0.0) {
-      setup.simplifySolution(detail::make_termination(options.simplify_time_limit, options.cancel));
+      detail::shortcut(setup.getSpaceInformation(), setup.getSolutionPath(),
+                       detail::make_termination(options.simplify_time_limit, options.cancel));
       plan.simplify_time =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }

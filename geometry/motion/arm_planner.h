@@ -5,8 +5,8 @@
 // full configuration (the chain's joints from the state, every other joint from q_start) passes
 // the ConfigurationValidity, typically a RobotCollisionChecker with the scene, self-collision and
 // held objects. Motions are checked at steps of at most PlanOptions::max_check_step (OMPL's
-// DiscreteMotionValidator, resolution relative to the space's extent). The path is simplified
-// (shortcutting, OMPL's PathSimplifier) when asked.
+// DiscreteMotionValidator, resolution relative to the space's extent). The path is shortened
+// when asked (greedy shortcuts between waypoints joined by valid straight motions).
 //
 // Cancellation and time: OMPL's PlannerTerminationCondition combining a timer with the cancel
 // flag; both are statuses, not errors.
@@ -40,6 +40,8 @@ struct ArmPlan {
   double planning_time = 0.0;         ///< s
   double simplify_time = 0.0;         ///< s
   std::uint64_t validity_checks = 0;  ///< configurations checked (planning and simplifying)
+  std::uint64_t planner_checks = 0;   ///< of which before simplification
+  std::size_t waypoints_before_simplification = 0;
 };
 
 /// Errors: start or goal of the wrong size, non-finite or outside the joint limits (naming the

@@ -105,7 +105,8 @@ Result<BasePlan> plan_base_path(const Se2Pose& start, const Se2Pose& goal,
   plan.status = detail::to_status(status, setup.haveExactSolutionPath(), options.cancel);
   if (plan.status == PlanStatus::kSolved) {
     if (options.simplify && options.simplify_time_limit > 0.0) {
-      setup.simplifySolution(detail::make_termination(options.simplify_time_limit, options.cancel));
+      detail::shortcut(setup.getSpaceInformation(), setup.getSolutionPath(),
+                       detail::make_termination(options.simplify_time_limit, options.cancel));
       plan.simplify_time =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }

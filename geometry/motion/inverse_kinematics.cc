@@ -173,8 +173,9 @@ Result<IkResult> solve_ik(const KinematicChain& chain, const IkTarget& target,
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
   solver_options.num_threads = 1;
-  // Converged means metres-level tolerances far below 1e-4; let the cost decide.
-  solver_options.function_tolerance = 1e-14;
+  // Success is judged by the tool error afterwards; a relative cost change below 1e-8 ends a
+  // seed stuck in a local minimum early (halved the 90th percentile of IK calls, Katana).
+  solver_options.function_tolerance = 1e-8;
   solver_options.gradient_tolerance = 1e-14;
   solver_options.parameter_tolerance = 1e-12;
 

@@ -18,9 +18,10 @@ ompl::base::PlannerPtr make_planner(const ompl::base::SpaceInformationPtr& si,
 ompl::base::PlannerTerminationCondition make_termination(double seconds,
                                                          const std::atomic<bool>* cancel);
 
-/// Shortcutting only (vertex reduction, shortcuts, vertex reduction; stops early at ptc):
-/// the result stays a few straight segments, which the rest-to-rest time parameterisation
-/// needs; OMPL's full simplify() adds B-spline smoothing that multiplies the waypoints.
+/// Greedy shortcutting: keeps the start, then repeatedly the farthest later waypoint joined to
+/// the last kept one by a valid straight motion (stops shortening at ptc). The result stays a
+/// few straight segments, which the rest-to-rest time parameterisation needs; OMPL's
+/// simplify() adds B-spline smoothing that multiplies the waypoints.
 void shortcut(const ompl::base::SpaceInformationPtr& si, ompl::geometric::PathGeometric& path,
               const ompl::base::PlannerTerminationCondition& ptc);
 

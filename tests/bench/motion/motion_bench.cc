@@ -126,6 +126,9 @@ int main(int argc, char** argv) {
   std::vector<double> plan_ms;
   std::vector<double> plan_checks;
   std::vector<double> solve_ms;
+  std::vector<double> planner_checks;
+  std::vector<double> raw_waypoints;
+  std::vector<double> final_waypoints;
   std::vector<double> simplify_ms;
   int plan_solved = 0;
   kg::PlanOptions options;
@@ -140,6 +143,9 @@ int main(int argc, char** argv) {
     plan_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     plan_checks.push_back(static_cast<double>(plan->validity_checks));
     solve_ms.push_back(plan->planning_time * 1e3);
+    planner_checks.push_back(static_cast<double>(plan->planner_checks));
+    raw_waypoints.push_back(static_cast<double>(plan->waypoints_before_simplification));
+    final_waypoints.push_back(static_cast<double>(plan->path.size()));
     simplify_ms.push_back(plan->simplify_time * 1e3);
     plan_solved += plan->status == kg::PlanStatus::kSolved;
   }
@@ -173,6 +179,36 @@ int main(int argc, char** argv) {
   const double scene_us = time_checks(scene_only);
   const double self_us = time_checks(self_only);
 
+  // --- IK for the 7-DoF arm on its table: full pose, collision-free (self and table). ---
+  auto lwr = kg::load_robot_model(std::string(KVP_MODELS_DIR) + "/lwr_table.urdf");
+  if (!lwr) return fail(lwr.error().message);
+  auto lwr_geometry = kg::RobotGeometry::create(*lwr);
+  if (!lwr_geometry) return fail(lwr_geometry.error().message);
+  auto lwr_chain = kg::KinematicChain::create(*lwr, "arm");
+  if (!lwr_chain) return fail(lwr_chain.error().message);
+  const kg::RobotCollisionChecker lwr_checker(*lwr_geometry, nullptr);
+  std::vector<double> lwr_ms;
+  int lwr_solved = 0;
+  const Eigen::VectorXd lwr_home = lwr->home_configuration();
+  for (int k = 0; k < ik_calls; ++k) {
+    Eigen::VectorXd q = lwr_home;
+    const Eigen::VectorXd lo = lwr_chain->lower_limits(), hi = lwr_chain->upper_limits();
+    do {
+      Eigen::VectorXd x(lwr_chain->dof());
+      for (int i = 0; i < lwr_chain->dof(); ++i) {
+        x[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+      }
+      lwr_chain->insert(x, q);
+    } while (!lwr_checker.is_valid(q));
+    const kg::IkTarget target = kg::IkTarget::pose(lwr_chain->tip_pose(q));
+    const auto t0 = std::chrono::steady_clock::now();
+    auto result = kg::solve_ik(*lwr_chain, target, lwr_home, {}, &lwr_checker);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!result) return fail(result.error().message);
+    lwr_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    lwr_solved += result->status == kg::IkStatus::kSolved;
+  }
+
   const Stats ik = stats(ik_ms), ikc = stats(ik_checks);
   const Stats pl = stats(plan_ms), plc = stats(plan_checks);
   std::printf("motion benchmark: Katana 450-style arm on Robotino base, table + 6 boxes + floor\n");
@@ -181,10 +217,20 @@ int main(int argc, char** argv) {
               ik.median, ik.p90, ik.mean, ik_solved, ik_calls);
   std::printf("%-34s %10.0f %10.0f %10.1f\n", "  collision checks per IK call", ikc.median, ikc.p90,
               ikc.mean);
+  const Stats lw = stats(lwr_ms);
+  std::printf("%-34s %8.3f ms %7.3f ms %7.3f ms %6d / %-5d\n", "IK 7-DoF (full pose, coll-free)",
+              lw.median, lw.p90, lw.mean, lwr_solved, ik_calls);
   std::printf("%-34s %8.3f ms %7.3f ms %7.3f ms %6d / %-5d\n", "path planning (RRTConnect+simpl.)",
               pl.median, pl.p90, pl.mean, plan_solved, plans);
   std::printf("%-34s %10.0f %10.0f %10.1f\n", "  collision checks per plan", plc.median, plc.p90,
               plc.mean);
+  const Stats pc = stats(planner_checks), rw = stats(raw_waypoints), fw = stats(final_waypoints);
+  std::printf("%-34s %10.0f %10.0f %10.1f\n", "  of which by RRTConnect", pc.median, pc.p90,
+              pc.mean);
+  std::printf("%-34s %10.0f %10.0f %10.1f\n", "  waypoints from RRTConnect", rw.median, rw.p90,
+              rw.mean);
+  std::printf("%-34s %10.0f %10.0f %10.1f\n", "  waypoints after simplification", fw.median, fw.p90,
+              fw.mean);
   const Stats so = stats(solve_ms), si = stats(simplify_ms);
   std::printf("%-34s %8.3f ms %7.3f ms %7.3f ms\n", "  of which RRTConnect", so.median, so.p90,
               so.mean);
