@@ -150,6 +150,13 @@ class Planner {
       mark(i.antecedent);
       mark(i.consequent);
     }
+    // Through Kx inference, observing an atom of a set can decide a relevant atom of it.
+    for (const auto& set : task_.kx_sets()) {
+      bool any = false;
+      for (auto [a, pos] : set.literals) any = any || relevant_[a];
+      if (any)
+        for (auto [a, pos] : set.literals) relevant_[a] = 1;
+    }
     reuse_ok_ = opt_.reuse_subplans && task_.kx_sets().empty();
   }
 

@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
                r.status == PlanStatus::kSolved ? (valid ? "yes" : "NO") : to_string(r.status));
   }
   fmt::print("\nFORCE SENSING (symbolic oracle; tree = unfolded plan tree, DAG = stored)\n");
-  fmt::print("{:>3} {:>10} {:>9} {:>10} {:>9} {:>9} {:>12} {:>10} {:>11} {:>6}\n", "n", "search_s",
-             "expanded", "generated", "DAG_steps", "branches", "tree_steps", "tree_leaves",
-             "memory_B", "valid");
+  fmt::print("{:>3} {:>10} {:>8} {:>9} {:>10} {:>9} {:>9} {:>12} {:>10} {:>11} {:>6}\n", "n",
+             "search_s", "cpu_s", "expanded", "generated", "DAG_steps", "branches", "tree_steps",
+             "tree_leaves", "memory_B", "valid");
   for (int n = 1; n <= max_force; ++n) {
     auto c = compile_files(dir + "/force_sensing.kvp",
                            dir + fmt::format("/problems/force-{:02d}.kvp", n));
