@@ -155,6 +155,11 @@ TEST(Cli, ExecuteShowsProgressAndExitsByTerminalState) {
   r = kvp_cli(kExecute, {"execute", "-d", "fail-step", "-g", "(x)"});
   EXPECT_EQ(r.rc, cli::kExitFailed);
   EXPECT_TRUE(contains(r.err, "the cup slipped")) << r.err;
+
+  r = kvp_cli(kExecute, {"execute", "-d", "replan", "-g", "(x)"});
+  EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
+  EXPECT_TRUE(contains(r.out, "replanned: revision 2")) << r.out;
+  EXPECT_TRUE(contains(r.out, "[succeeded] revision 2 100%")) << r.out;
 }
 
 TEST(Cli, CancelARequestOfAnotherProcess) {

@@ -130,8 +130,36 @@ TEST(Client, ExecutionReportsStatusUpdatesAndTheBranchTaken) {
   EXPECT_EQ(dones.load(), 1);
   EXPECT_EQ(plans.load(), 1);
   EXPECT_TRUE(callback_thread_differs);
+  {
+    std::lock_guard lock(mutex);
+    EXPECT_EQ(seen.size(), history.size());
+  }
+
+  // Replanning after a failed step: every revision reaches on_plan, the outcome has the last.
+  std::vector<uint32_t> revisions;
+  Callbacks replan_cb;
+  replan_cb.on_plan = [&](const msg::Plan& p) {
+    std::lock_guard lock(mutex);
+    revisions.push_back(p.revision);
+  };
+  auto replanned = client->request(plan_request("replan", true), replan_cb);
+  ASSERT_TRUE(replanned);
+  ASSERT_TRUE(ready(replanned->result()));
+  const auto& again = replanned->result().get();
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_EQ(again->state, msg::RequestState::kSucceeded);
+  EXPECT_EQ(again->status.revision, 2u);
+  ASSERT_TRUE(again->plan);
+  EXPECT_EQ(again->plan->revision, 2u);
+  EXPECT_EQ(replanned->plan().get()->revision, 1u);  // the first revision
+  EXPECT_TRUE(replanned->wait_for_status(
+      [](const msg::ExecutionStatus& s) {
+        return s.revision == 2 && s.reason.find("replanned") != std::string::npos;
+      },
+      0ms));
+  std::this_thread::sleep_for(100ms);
   std::lock_guard lock(mutex);
-  EXPECT_EQ(seen.size(), history.size());
+  EXPECT_EQ(revisions, (std::vector<uint32_t>{1, 2}));
 }
 
 TEST(Client, SensingOutcomeSelectsTheOtherBranch) {
@@ -286,11 +314,18 @@ TEST(Client, FollowAfterTheEndGetsTheOutcomeAndListsRequests) {
   EXPECT_EQ(followed->result().get()->state, msg::RequestState::kFailed);
   EXPECT_EQ(followed->result().get()->reason, "unknown domain 'bad'");
 
-  const auto known = late->requests();
-  std::vector<std::string> ids;
-  for (const auto& r : known) ids.push_back(r.request_id);
-  EXPECT_NE(std::find(ids.begin(), ids.end(), a->request_id()), ids.end());
-  EXPECT_NE(std::find(ids.begin(), ids.end(), b->request_id()), ids.end());
+  // requests() is what has been heard so far: the history of both arrives shortly.
+  auto heard_of_both = [&] {
+    std::vector<std::string> ids;
+    for (const auto& r : late->requests()) ids.push_back(r.request_id);
+    return std::find(ids.begin(), ids.end(), a->request_id()) != ids.end() &&
+           std::find(ids.begin(), ids.end(), b->request_id()) != ids.end();
+  };
+  const auto end = std::chrono::steady_clock::now() + 5s;
+  while (!heard_of_both() && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_TRUE(heard_of_both());
 
   Timeouts quick;
   quick.answer = 500ms;

@@ -8,6 +8,8 @@
 //   "bad"        ACCEPTED, a Plan_ with PLAN_INVALID and a reason, FAILED with that reason
 //   "silent"     never answered (a server that ignores the request)
 //   "fail-step"  as below, but the step after the branch fails: FAILED with the step's reason
+//   "replan"     as below, but the step after the branch fails once: Plan_ revision 2, the
+//                status names revision 2 and why, the step runs again and succeeds
 //   anything     ACCEPTED, PLANNING, Plan_ revision 1 (move, sense, branch, two ends);
 //                plan only: SUCCEEDED; plan and execute: EXECUTING one step per --step-ms with
 //                node states, active step, branch taken and progress, then SUCCEEDED.
@@ -249,6 +251,19 @@ class FakeServer {
       default: {
         const uint32_t last = run.branch_true ? 103 : 105;
         s.active_steps.clear();
+        if (run.request.domain == "replan" && run.plan.revision == 1) {
+          // The step failed: a new revision continues from it, then succeeds.
+          run.plan.revision = 2;
+          run.plan.stamp = msg::now();
+          write_plan(run.plan);
+          s.revision = 2;
+          s.active_steps = {last};
+          set_node(s, last, msg::NodeState::kActive);
+          --run.tick;  // run this step again, under revision 2
+          publish(run, msg::RequestState::kExecuting,
+                  fmt::format("replanned after step [{}] failed", last));
+          return;
+        }
         if (run.request.domain == "fail-step") {
           set_node(s, last, msg::NodeState::kFailed);
           publish(run, msg::RequestState::kFailed,
