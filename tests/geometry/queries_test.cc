@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <thread>
+
 #include "geometry/queries.h"
 #include "geometry/scene.h"
 #include "geometry/shapes.h"
@@ -203,6 +206,55 @@ TEST(SceneErrors, BadInput) {
   Scene empty;
   EXPECT_FALSE(empty.collides(box));
   EXPECT_TRUE(std::isinf(empty.distance(box).distance));
+}
+
+}  // namespace
+}  // namespace kvp::geometry
+
+namespace kvp::geometry {
+namespace {
+
+TEST(PairQueries, ExactTouchIsZeroDistance) {
+  // Exact contact is on the boundary of libccd's tolerance: collide may answer either way (here
+  // faces touching: no; the cup resting on the table in ExclusionsAndNames: yes), distance is 0.
+  const auto b = *make_box({0.5, 0.5, 0.5});
+  EXPECT_LT(distance(b, make_translation(0, 0, 0), b, make_translation(1.0, 0, 0)), 1e-9);
+  EXPECT_LT(distance(b, make_translation(0, 0, 0), b, make_translation(1.0, 1.0, 0)), 1e-9);
+  EXPECT_TRUE(collide(b, make_translation(0, 0, 0), b, make_translation(1.0 - 1e-6, 0, 0)));
+  EXPECT_FALSE(collide(b, make_translation(0, 0, 0), b, make_translation(1.0 + 1e-6, 0, 0)));
+}
+
+TEST(SceneQueries, ConcurrentConstQueriesAgree) {
+  Scene scene;
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(scene.add(
+        "b" + std::to_string(i),
+        *ConvexSet::create({*make_box({0.05, 0.05, 0.05})}, make_translation(0.2 * i, 0, 0))));
+  }
+  const auto probe = *make_sphere_hull(0.07, 20);
+  std::vector<ConvexSet> queries;
+  for (int k = 0; k < 200; ++k) {
+    queries.push_back(*ConvexSet::create({probe}, make_translation(0.019 * k, 0.1, 0)));
+  }
+  std::vector<int> expected;
+  for (const auto& q : queries) expected.push_back(scene.collides(q) ? 1 : 0);
+  std::vector<std::vector<int>> got(4);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      for (int rep = 0; rep < 20; ++rep) {
+        for (const auto& q : queries) got[t].push_back(scene.collides(q) ? 1 : 0);
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) {
+    for (std::size_t i = 0; i < got[t].size(); ++i) {
+      ASSERT_EQ(got[t][i], expected[i % expected.size()]);
+    }
+  }
+  EXPECT_GT(std::count(expected.begin(), expected.end(), 1), 0);
+  EXPECT_GT(std::count(expected.begin(), expected.end(), 0), 0);
 }
 
 }  // namespace

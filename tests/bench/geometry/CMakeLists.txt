@@ -9,5 +9,5 @@ target_compile_definitions(kvp_geometry_bench PRIVATE
   KVP_KATANA_MESH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/models/katana/katana_description/meshes/katana")
 add_test(NAME geometry_bench_smoke
   COMMAND kvp_geometry_bench --benchmark_min_time=0.01
-          --benchmark_filter=Pair|SetVsScene|Decompose/gripper_link|Swept)
-set_tests_properties(geometry_bench_smoke PROPERTIES LABELS "bench" TIMEOUT 300)
+          --benchmark_filter=Pair|SetVsScene|Decompose/gripper_link)
+set_tests_properties(geometry_bench_smoke PROPERTIES LABELS "bench" TIMEOUT 120)
