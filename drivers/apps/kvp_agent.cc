@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   fmt::print("kvp-agent ready {}/{}\n", robot, drivers::role_name(role));
   std::fflush(stdout);
   auto ran = (*agent)->run();
+  signals.on_signal({});  // no call into it once it is gone
   if (!ran) {
     spdlog::error("{}", ran.error().message);
     return 1;

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   fmt::print("kvp-sim ready\n");
   std::fflush(stdout);
   auto ran = (*sim)->run();
+  signals.on_signal({});  // no call into it once it is gone
   if (!ran) {
     spdlog::error("{}", ran.error().message);
     return 1;

@@ -357,7 +357,7 @@ TEST(Agents, CleanShutdownCancelsTheRunningStepAndDisposesTheAgentsInstance) {
   ASSERT_TRUE(bench.send(bench.command("r1", kBase, 31, "longMove", {"l1"})));
   ASSERT_FALSE(bench.results_until(31, msg::StepState::kRunning, 10s).empty());
   (void)bench.status().take();
-  agent->kill(SIGTERM);
+  agent->kill(SIGINT);  // (the simulator's clean exit is tested with SIGTERM)
   const auto rs = bench.results_until_final(31, 10s);
   ASSERT_FALSE(rs.empty());
   EXPECT_EQ(rs.back().state, msg::StepState::kCanceled);
