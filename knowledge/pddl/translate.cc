@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -104,6 +105,7 @@ class Translator {
   struct LinkInfo {
     ObservationLink link;
     std::set<std::size_t> establishers;  // actions with the effect (when informed observed)
+    std::set<std::size_t> assigners;     // ... and also (when (not informed) (not observed))
   };
   std::vector<LinkInfo> link_info_;
   enum class TermStatus { kContradicted, kImplied, kOpen };
@@ -324,10 +326,21 @@ void Translator::find_links() {
       const int q = e.condition.literal.atom;
       for (int p : e.add) {
         if (p == q || !sensed.contains(p)) continue;
+        // `(when (not q) (not p))` next to it makes the pair an assignment p := q.
+        std::optional<std::size_t> partner;
+        for (std::size_t other = 0; other < g.effects.size(); ++other) {
+          const GroundEffect& o = g.effects[other];
+          if (other != ei && o.condition.kind == GroundFormula::Kind::kLiteral &&
+              o.condition.literal.atom == q && !o.condition.literal.positive && o.add.empty() &&
+              o.del == std::vector<int>{p}) {
+            partner = other;
+          }
+        }
         // Exact only if nothing else in the action touches p or q.
         bool alone = !touches(e, q) && std::find(e.del.begin(), e.del.end(), p) == e.del.end();
         for (std::size_t other = 0; other < g.effects.size() && alone; ++other) {
-          if (other != ei && (touches(g.effects[other], p) || touches(g.effects[other], q))) {
+          if (other != ei && other != partner &&
+              (touches(g.effects[other], p) || touches(g.effects[other], q))) {
             alone = false;
           }
         }
@@ -343,12 +356,15 @@ void Translator::find_links() {
                       {});
           link_info_.push_back(std::move(info));
         }
-        link_info_[it->second].establishers.insert(ai);
+        (partner ? link_info_[it->second].assigners : link_info_[it->second].establishers)
+            .insert(ai);
       }
     }
   }
-  for (const LinkInfo& l : link_info_) {
+  for (LinkInfo& l : link_info_) {
     b_.init_atom(l.link.link_atom, false);
+    l.link.establishers.assign(l.establishers.begin(), l.establishers.end());
+    l.link.assigners.assign(l.assigners.begin(), l.assigners.end());
     out_.links.push_back(l.link);
   }
   if (!link_info_.empty()) {
@@ -376,7 +392,10 @@ void Translator::link_effects(std::size_t index, kn::GroundAction& a) const {
   for (const LinkInfo& l : link_info_) {
     const kn::AtomId p = atom_[static_cast<std::size_t>(l.link.observed)];
     const kn::AtomId q = atom_[static_cast<std::size_t>(l.link.informed)];
-    if (l.establishers.contains(index)) {
+    if (l.assigners.contains(index)) {
+      // p := q whatever p was before.
+      a.effects.push_back(kn::Effect::add_kf(l.link.link_atom));
+    } else if (l.establishers.contains(index)) {
       // p == q afterwards exactly when p was false before (the effect only ever adds p).
       a.conditional.push_back({{kn::Condition::k_not(p)}, {kn::Effect::add_kf(l.link.link_atom)}});
       a.conditional.push_back(

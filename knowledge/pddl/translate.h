@@ -17,6 +17,12 @@
 ///   for a deleted p). Deletions apply before additions, so when Ti is known the exact effect
 ///   wins. This is sound (the knowledge state never claims more than the belief state) but
 ///   incomplete: the correlation between c and e is lost;
+/// - observation links: when an action has `(when q p)` for an observed atom p, and nothing
+///   else in it touches p or q, then after it p equals q if p was known false before (or in
+///   any case when it also has `(when (not q) (not p))`: p := q). An auxiliary atom tracks
+///   this (set by that action, cleared by any other action touching p or q), and sensing p
+///   while it holds also gives Kw(q). This is exact, and it is what makes medpks and
+///   rocksample solvable at the knowledge level;
 /// - `or` clauses of :init: a unit clause is a known literal; a clause whose literals are
 ///   pairwise exclusive by binary clauses `(or (not li) (not lj))` is a Kx set with them;
 ///   a clause implied by a oneof over the same literals is dropped. Any other clause is beyond
@@ -48,9 +54,11 @@ struct TranslateOptions {
 
 /// An observation link (see below): observing `observed` also tells `informed`.
 struct ObservationLink {
-  int observed = 0;                  ///< GroundTask atom sensed by some `:observe`.
-  int informed = 0;                  ///< GroundTask atom whose value it then equals.
-  knowledge::AtomId link_atom = -1;  ///< Auxiliary knowledge atom "the link holds".
+  int observed = 0;                       ///< GroundTask atom sensed by some `:observe`.
+  int informed = 0;                       ///< GroundTask atom whose value it then equals.
+  knowledge::AtomId link_atom = -1;       ///< Auxiliary knowledge atom "the link holds".
+  std::vector<std::size_t> establishers;  ///< Actions with (when informed observed).
+  std::vector<std::size_t> assigners;     ///< ... plus (when (not informed) (not observed)).
 };
 
 struct Translation {

@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <random>
 
 #include "knowledge/pddl/initial_states.h"
@@ -44,6 +45,7 @@ class Simulator {
     observed_.assign(task_.num_atoms(), false);
     informed_valid_.assign(task_.num_atoms(), false);
     informed_value_.assign(task_.num_atoms(), false);
+    claim_.assign(options_.branch_sources.size(), false);
     std::vector<std::string> trace;
     int node = plan_.root;
     auto fail = [&](std::string reason) {
@@ -109,7 +111,13 @@ class Simulator {
         return fail(fmt::format("node '{}': precondition of {} is not satisfied: {}", n.id,
                                 act.label(), why_false(task_, act.precondition, s)));
       }
+      const State before = options_.branch_sources.empty() ? State{} : s;
       apply(act, s);
+      if (!options_.branch_sources.empty()) {
+        if (auto wrong = track_sources(static_cast<std::size_t>(a), before, s)) {
+          return fail(fmt::format("node '{}': {}", n.id, *wrong));
+        }
+      }
       if (n.kind == PlanNode::Kind::kAction) {
         trace.push_back(act.label());
         node = n.next;
@@ -153,6 +161,45 @@ class Simulator {
     }
     return r;
   }
+  static bool touches(const GroundAction& a, int atom) {
+    for (const GroundEffect& e : a.effects) {
+      for (const auto* list : {&e.add, &e.del}) {
+        for (int x : *list) {
+          if (x == atom) return true;
+        }
+      }
+    }
+    return false;
+  }
+  // Updates the branch-source claims for action `index` applied in `before` (now `after`);
+  // returns a failure reason when a claimed equality does not hold.
+  std::optional<std::string> track_sources(std::size_t index, const State& before,
+                                           const State& after) {
+    const GroundAction& act = task_.actions[index];
+    for (std::size_t k = 0; k < options_.branch_sources.size(); ++k) {
+      const BranchSource& b = options_.branch_sources[k];
+      const auto contains = [&](const std::vector<std::size_t>& v) {
+        return std::find(v.begin(), v.end(), index) != v.end();
+      };
+      if (contains(b.assigners)) {
+        claim_[k] = true;
+      } else if (contains(b.establishers)) {
+        claim_[k] = !before[static_cast<std::size_t>(b.observed)];
+      } else if (touches(act, b.observed) || touches(act, b.informed)) {
+        claim_[k] = false;
+      }
+      if (!claim_[k] || !act.observe || *act.observe != b.observed) continue;
+      const bool p = after[static_cast<std::size_t>(b.observed)];
+      if (p != after[static_cast<std::size_t>(b.informed)]) {
+        return fmt::format("observing {} was claimed to tell {}, but they differ",
+                           task_.atom_names[static_cast<std::size_t>(b.observed)],
+                           task_.atom_names[static_cast<std::size_t>(b.informed)]);
+      }
+      informed_valid_[static_cast<std::size_t>(b.informed)] = true;
+      informed_value_[static_cast<std::size_t>(b.informed)] = p;
+    }
+    return std::nullopt;
+  }
   void forget(int atom) {
     observed_[static_cast<std::size_t>(atom)] = false;
     informed_valid_[static_cast<std::size_t>(atom)] = false;
@@ -174,15 +221,7 @@ class Simulator {
       if (!s[static_cast<std::size_t>(a)]) forget(a);
       s[static_cast<std::size_t>(a)] = true;
     }
-    if (act.observe) {
-      const int o = *act.observe;
-      observed_[static_cast<std::size_t>(o)] = true;
-      for (const auto& [observed, informed] : options_.branch_sources) {
-        if (observed != o) continue;
-        informed_valid_[static_cast<std::size_t>(informed)] = true;
-        informed_value_[static_cast<std::size_t>(informed)] = s[static_cast<std::size_t>(o)];
-      }
-    }
+    if (act.observe) observed_[static_cast<std::size_t>(*act.observe)] = true;
   }
 
   const GroundTask& task_;
@@ -193,6 +232,7 @@ class Simulator {
   std::vector<bool> observed_;        // atoms observed on this run and unchanged since
   std::vector<bool> informed_valid_;  // atoms told by a linked observation, unchanged since
   std::vector<bool> informed_value_;
+  std::vector<bool> claim_;  // per branch source: its equality claim holds now
   std::vector<int> adds_, dels_;
 };
 

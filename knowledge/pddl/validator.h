@@ -26,7 +26,6 @@
 #include <expected>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "knowledge/pddl/error.h"
@@ -35,16 +34,27 @@
 
 namespace kvp::pddl {
 
+/// A claim that observing `observed` tells the value of `informed` (translate.h's observation
+/// links): the claim holds after an action of `assigners` (p := q), or of `establishers` applied
+/// while `observed` was false ((when q p) then makes p equal q), until any other action with
+/// an effect on either atom. Atom and action ids are the GroundTask's.
+struct BranchSource {
+  int observed = 0;
+  int informed = 0;
+  std::vector<std::size_t> establishers;
+  std::vector<std::size_t> assigners;
+};
+
 struct ValidationOptions {
   std::size_t max_enumerated = 20'000;  ///< Exhaustive up to this many initial states.
   std::size_t samples = 2'000;          ///< Extra random states beyond that bound.
   std::uint64_t seed = 1;               ///< Seed of the sampling generator.
   std::size_t max_steps = 1'000'000;    ///< Per run; more means a cycle in the plan.
-  /// Branch sources beyond the atom itself: {observed, informed} lets a branch on `informed`
-  /// use the value last observed for `observed` (what an executor does with the translator's
-  /// observation links, translate.h), as long as `informed` has not changed since. The branch
-  /// follows the observation, never the hidden value, so a wrong link shows as a failure.
-  std::vector<std::pair<int, int>> branch_sources;
+  /// Branch sources beyond the atom itself: a branch on `informed` may use an observation of
+  /// `observed` made while the source's claim holds (tracked on each run from the actions
+  /// taken), as long as `informed` has not changed since. At each such observation the
+  /// validator checks that the two atoms really are equal, so a wrong claim is a failure.
+  std::vector<BranchSource> branch_sources;
 };
 
 /// Why the plan fails, on which initial state, along which path.

@@ -46,7 +46,7 @@ EndToEnd solve_and_validate(const std::string& domain, const std::string& proble
   ValidationOptions options_v;
   if (use_links) {
     for (const ObservationLink& l : translation->links) {
-      options_v.branch_sources.emplace_back(l.observed, l.informed);
+      options_v.branch_sources.push_back({l.observed, l.informed, l.establishers, l.assigners});
     }
   }
   auto v = validate(*ground_task, *plan, options_v);

@@ -209,3 +209,35 @@ TEST(ValidatorTest, SuiteEbtcsPlanFromDotIsValid) {
 
 }  // namespace
 }  // namespace kvp::pddl
+
+namespace kvp::pddl {
+namespace {
+
+TEST(ValidatorTest, WrongBranchSourceClaimIsCaught) {
+  auto input = load_pddl(test::data("sense_domain.pddl"), test::data("sense_problem.pddl"));
+  ASSERT_TRUE(input.has_value());
+  auto t = ground(*input);
+  ASSERT_TRUE(t.has_value());
+  // Bogus claim: after sensing the door, (door-open) tells (at right).
+  const auto sense = t->find_action("sense-door", {"left"});
+  ASSERT_TRUE(sense.has_value());
+  ValidationOptions options;
+  options.branch_sources.push_back(
+      {*t->find_atom("(door-open)"), *t->find_atom("(at right)"), {}, {*sense}});
+  PlanTree plan;
+  plan.root = -1;
+  const int goal = plan.add_goal();
+  const int through = plan.add_action("go-through", {"left", "right"}, goal);
+  const int around = plan.add_action("go-around", {"left", "right"}, goal);
+  plan.root = plan.add_observe("sense-door", {"left"}, through, around);
+  auto r = validate(*t, plan, options);
+  ASSERT_TRUE(r.has_value());
+  ASSERT_FALSE(r->valid);
+  EXPECT_NE(r->failure->reason.find("observing (door-open) was claimed to tell (at right), but "
+                                    "they differ"),
+            std::string::npos)
+      << r->failure->reason;
+}
+
+}  // namespace
+}  // namespace kvp::pddl

@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
     }
     kvp::pddl::ValidationOptions vopt;
     for (const auto& l : translation->links)
-      vopt.branch_sources.emplace_back(l.observed, l.informed);
+      vopt.branch_sources.push_back({l.observed, l.informed, l.establishers, l.assigners});
     auto v = kvp::pddl::validate(*task, *plan, vopt);
     const kn::TreeSize size = r.plan.tree_size();
     const bool ok = v && v->valid;
