@@ -18,6 +18,7 @@ add_library(kvp_motion
   base_planner.cc
   trajectory.cc
   swept_check.cc
+  arm_motion.cc
 )
 target_link_libraries(kvp_motion
   PUBLIC kvp_geometry Eigen3::Eigen fmt::fmt

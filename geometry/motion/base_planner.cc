@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <numbers>
 
 #include "geometry/motion/ompl_support.h"
 
@@ -26,6 +27,18 @@ Pose to_pose(const Se2Pose& pose) {
   X.translation() = Eigen::Vector3d(pose.x, pose.y, 0.0);
   X.linear() = Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return X;
+}
+
+std::vector<Eigen::VectorXd> to_vectors(const std::vector<Se2Pose>& path) {
+  std::vector<Eigen::VectorXd> out;
+  out.reserve(path.size());
+  double yaw = 0.0;
+  for (size_t i = 0; i < path.size(); ++i) {
+    yaw = i == 0 ? path[i].yaw
+                 : yaw + std::remainder(path[i].yaw - path[i - 1].yaw, 2.0 * std::numbers::pi);
+    out.push_back(Eigen::Vector3d(path[i].x, path[i].y, yaw));
+  }
+  return out;
 }
 
 Result<BasePlan> plan_base_path(const Se2Pose& start, const Se2Pose& goal,

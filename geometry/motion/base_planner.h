@@ -65,6 +65,10 @@ struct BasePlan {
   std::uint64_t validity_checks = 0;
 };
 
+/// The path as (x, y, yaw) vectors with yaw unwrapped (consecutive yaws differ by at most pi),
+/// for time_parameterize with the base's limits (m/s, rad/s and their accelerations).
+std::vector<Eigen::VectorXd> to_vectors(const std::vector<Se2Pose>& path);
+
 /// Errors: non-finite poses, start or goal outside the workspace, an empty workspace, bad
 /// options.
 Result<BasePlan> plan_base_path(const Se2Pose& start, const Se2Pose& goal,

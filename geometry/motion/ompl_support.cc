@@ -45,6 +45,8 @@ std::string_view to_string(PlanStatus status) {
       return "cancelled";
     case PlanStatus::kPlannerFailed:
       return "planner failed";
+    case PlanStatus::kSweptVolumeCollision:
+      return "swept volume in collision";
   }
   return "unknown";
 }

@@ -35,6 +35,8 @@ enum class PlanStatus {
                    ///< cannot prove infeasibility)
   kCancelled,      ///< the cancel flag was set before a path was found
   kPlannerFailed,  ///< OMPL reported a crash or an abort
+  /// plan_arm_motion only: every path found failed the conservative swept-volume check.
+  kSweptVolumeCollision,
 };
 
 std::string_view to_string(PlanStatus status);

@@ -6,6 +6,7 @@ add_executable(kvp_motion_tests
   planner_test.cc
   trajectory_test.cc
   swept_check_test.cc
+  arm_motion_test.cc
 )
 target_link_libraries(kvp_motion_tests PRIVATE kvp_motion GTest::gtest_main)
 kvp_warnings(kvp_motion_tests)

@@ -6,7 +6,9 @@
 
 #include "geometry/motion/arm_planner.h"
 #include "geometry/motion/base_planner.h"
+#include "geometry/motion/inverse_kinematics.h"
 #include "geometry/motion/robot_collision.h"
+#include "geometry/motion/trajectory.h"
 #include "geometry/shapes.h"
 #include "test_models.h"
 
@@ -172,6 +174,39 @@ TEST_F(ArmPlanning, HeldObjectIsCheckedAlongThePath) {
   expect_path_valid(plan->path, checker, options.max_check_step);
 }
 
+TEST(BasePlanning, YawIsUnwrappedAcrossPi) {
+  const auto v = to_vectors({{0, 0, 3.0}, {1, 0, -3.0}, {2, 0, 3.1}});
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_NEAR(v[1][2], 3.0 + (2 * 3.141592653589793 - 6.0), 1e-12);
+  EXPECT_NEAR(v[2][2], 3.1, 1e-12);
+}
+
+TEST(Concurrency, CheckerAndIkFromTwoThreads) {
+  const RobotModel model = testing::katana();
+  auto geometry = RobotGeometry::create(model);
+  auto chain = KinematicChain::create(model, "arm");
+  ASSERT_TRUE(geometry && chain);
+  Scene scene;
+  ASSERT_TRUE(scene.add("floor", box_at({0, 0, -0.05}, {2, 2, 0.05})));
+  const RobotCollisionChecker checker(*geometry, &scene);
+  const IkTarget target =
+      IkTarget::position_approach(Eigen::Vector3d(0.30, 0.1, 0.25), Eigen::Vector3d(0, 0, -1));
+  auto reference = solve_ik(*chain, target, model.home_configuration(), {}, &checker);
+  ASSERT_TRUE(reference.has_value());
+  std::vector<Eigen::VectorXd> answers(2);
+  auto work = [&](int i) {
+    for (int k = 0; k < 20; ++k) {
+      auto r = solve_ik(*chain, target, model.home_configuration(), {}, &checker);
+      if (r) answers[i] = r->q;
+    }
+  };
+  std::thread a(work, 0), b(work, 1);
+  a.join();
+  b.join();
+  EXPECT_EQ(answers[0], reference->q);
+  EXPECT_EQ(answers[1], reference->q);
+}
+
 TEST(BasePlanning, ThroughADoorInSE2) {
   quiet_ompl_logging();
   const RobotModel model = testing::katana();
@@ -207,6 +242,18 @@ TEST(BasePlanning, ThroughADoorInSE2) {
           << "segment " << i;
     }
   }
+  // The path as vectors for the trajectory code: yaw continuous, waypoints kept.
+  const auto vectors = to_vectors(plan->path);
+  ASSERT_EQ(vectors.size(), plan->path.size());
+  for (size_t i = 0; i + 1 < vectors.size(); ++i) {
+    EXPECT_LE(std::abs(vectors[i + 1][2] - vectors[i][2]), 3.141592653589793 + 1e-12);
+    EXPECT_NEAR(std::remainder(vectors[i][2] - plan->path[i].yaw, 2 * 3.141592653589793), 0.0,
+                1e-12);
+  }
+  auto timed =
+      time_parameterize(vectors, Eigen::Vector3d(0.5, 0.5, 1.0), Eigen::Vector3d(0.5, 0.5, 1.0));
+  ASSERT_TRUE(timed.has_value());
+  EXPECT_GT(timed->duration(), 0.0);
   // Outside the workspace: an error, not a status.
   EXPECT_FALSE(plan_base_path({9, 9, 0}, goal, {-3, 3, -3, 3}, validity).has_value());
 }
