@@ -118,7 +118,7 @@ void Agent::handle_command(const msg::StepCommand& command) {
     case CommandLedger::Verdict::kResend:
       spdlog::debug("agent: command {} seen before: re-sending its latest result",
                     command.command_id);
-      (void)results_.write(*ledger_.latest(command.command_id));
+      (void)results_.write(*ledger_.latest(command.request_id, command.command_id));
       return;
     case CommandLedger::Verdict::kReject:
     case CommandLedger::Verdict::kCancelUnknown: {

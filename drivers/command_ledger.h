@@ -10,8 +10,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <string>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "idl/msg/types.h"
@@ -23,7 +24,7 @@ class CommandLedger {
  public:
   enum class Verdict {
     kExecute,        // a new command the agent can run now: ACCEPT it and start
-    kResend,         // a command id already seen: write its latest result again, run nothing
+    kResend,         // a command seen before: write its latest result again, run nothing
     kReject,         // a new command that cannot run (busy, unknown action): REJECTED, reason
     kStop,           // COMMAND_STOP for the running command: stop it (CANCELED when it halts)
     kCancelUnknown,  // COMMAND_STOP for an id never seen: remember it as CANCELED, so that a
@@ -34,8 +35,10 @@ class CommandLedger {
     std::string reason;  // for kReject
   };
 
-  /// Remembers the latest results of at most `capacity` command ids (the oldest are forgotten;
-  /// a server never re-sends a command that old).
+  /// Remembers the latest results of at most `capacity` commands (the oldest are forgotten; a
+  /// server never re-sends a command that old). A command is identified by its request_id and
+  /// command_id together: command ids are unique per server run only, so a restarted server
+  /// that counts from 1 again is not mistaken for a repetition (its requests have new ids).
   explicit CommandLedger(size_t capacity = 4096) : capacity_(capacity) {}
 
   /// What to do with `command` (already known to be addressed to this agent), given the id of
@@ -43,18 +46,19 @@ class CommandLedger {
   Decision decide(const msg::StepCommand& command, uint64_t running,
                   const std::vector<std::string>& actions) const;
 
-  /// Records `result` as the latest for its command id.
+  /// Records `result` as the latest for its (request_id, command_id).
   void record(const msg::StepResult& result);
 
-  /// The latest result recorded for `command_id`, or nullptr.
-  const msg::StepResult* latest(uint64_t command_id) const;
+  /// The latest result recorded for the command, or nullptr.
+  const msg::StepResult* latest(const std::string& request_id, uint64_t command_id) const;
 
   size_t size() const { return latest_.size(); }
 
  private:
   size_t capacity_;
-  std::unordered_map<uint64_t, msg::StepResult> latest_;
-  std::deque<uint64_t> order_;  // insertion order, for forgetting the oldest
+  using Key = std::pair<std::string, uint64_t>;  // request_id, command_id
+  std::map<Key, msg::StepResult> latest_;
+  std::deque<Key> order_;  // insertion order, for forgetting the oldest
 };
 
 }  // namespace kvp::drivers

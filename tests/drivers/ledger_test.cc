@@ -22,8 +22,9 @@ msg::StepCommand cmd(uint64_t id, std::string action = "pickUp",
   return c;
 }
 
-msg::StepResult result(uint64_t id, msg::StepState state) {
+msg::StepResult result(uint64_t id, msg::StepState state, std::string request = "q") {
   msg::StepResult r;
+  r.request_id = std::move(request);
   r.robot_id = "r";
   r.role = msg::Role::kArm;
   r.command_id = id;
@@ -61,8 +62,8 @@ TEST(CommandLedger, ASeenCommandIsResentNeverExecuted) {
   EXPECT_EQ(ledger.decide(cmd(1), 1, kActions).verdict, Verdict::kResend);  // while running
   ledger.record(result(1, msg::StepState::kSucceeded));
   EXPECT_EQ(ledger.decide(cmd(1), 0, kActions).verdict, Verdict::kResend);  // after the end
-  ASSERT_NE(ledger.latest(1), nullptr);
-  EXPECT_EQ(ledger.latest(1)->state, msg::StepState::kSucceeded);
+  ASSERT_NE(ledger.latest("q", 1), nullptr);
+  EXPECT_EQ(ledger.latest("q", 1)->state, msg::StepState::kSucceeded);
   // A rejected one stays rejected: its id is spent.
   ledger.record(result(2, msg::StepState::kRejected));
   EXPECT_EQ(ledger.decide(cmd(2), 0, kActions).verdict, Verdict::kResend);
@@ -88,10 +89,20 @@ TEST(CommandLedger, ForgetsTheOldestBeyondItsCapacity) {
   CommandLedger ledger(3);
   for (uint64_t id = 1; id <= 4; ++id) ledger.record(result(id, msg::StepState::kSucceeded));
   EXPECT_EQ(ledger.size(), 3u);
-  EXPECT_EQ(ledger.latest(1), nullptr);
-  EXPECT_NE(ledger.latest(4), nullptr);
+  EXPECT_EQ(ledger.latest("q", 1), nullptr);
+  EXPECT_NE(ledger.latest("q", 4), nullptr);
   // Updating an id does not count as a new one.
   ledger.record(result(4, msg::StepState::kFailed));
   EXPECT_EQ(ledger.size(), 3u);
-  EXPECT_NE(ledger.latest(2), nullptr);
+  EXPECT_NE(ledger.latest("q", 2), nullptr);
+}
+
+TEST(CommandLedger, TheSameIdOfAnotherRequestIsANewCommand) {
+  // A restarted server counts command ids from 1 again, for requests with new ids.
+  CommandLedger ledger;
+  ledger.record(result(1, msg::StepState::kSucceeded, "old-request"));
+  EXPECT_EQ(ledger.decide(cmd(1), 0, kActions).verdict, Verdict::kExecute);  // request "q"
+  auto again = cmd(1);
+  again.request_id = "old-request";
+  EXPECT_EQ(ledger.decide(again, 0, kActions).verdict, Verdict::kResend);
 }
