@@ -14,7 +14,8 @@ add_library(kvp_server STATIC
   shell/config.cc
   shell/core_planner.cc
   shell/server.cc
-  shell/worker_pool.cc)
+  shell/worker_pool.cc
+  shell/world_scene.cc)
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(kvp_server PUBLIC kvp_server_core kvp_idl PRIVATE yaml-cpp)
 kvp_warnings(kvp_server)
@@ -23,3 +24,7 @@ find_package(CLI11 REQUIRED)
 add_executable(kvp-server tools/kvp_server_main.cc)
 target_link_libraries(kvp-server PRIVATE kvp_server CLI11::CLI11)
 kvp_warnings(kvp-server)
+
+add_executable(kvp-scene tools/kvp_scene_main.cc)
+target_link_libraries(kvp-scene PRIVATE kvp_server CLI11::CLI11)
+kvp_warnings(kvp-scene)

@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# The KVP demo: installs what it needs, builds, then runs both scenarios of the founding paper
+# end to end over DDS on the embedded loopback configuration:
+#   MOBILE MANIPULATION: a Robotino + Katana inserts block b1 under a stack of 3, keeping order;
+#   FORCE SENSING: an arm lifts 3 containers, senses which are spillable, carries those upright.
+# One kvp-server plans and executes; kvp-sim holds the ground truth; one kvp-agent process per
+# robot role executes steps; `kvp monitor` shows each plan live. Each plan is written as JSON,
+# DOT and SVG and each scene as glTF into the output folder.
+# Environment: KVP_BUILD_DIR (build/), KVP_DEMO_OUT (build/demo), KVP_DEMO_DOMAIN (DDS domain
+# id, 0), KVP_DEMO_SPEED (simulated seconds per second, 10).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${KVP_BUILD_DIR:-$root/build}
+out=${KVP_DEMO_OUT:-$build/demo}
+domain=${KVP_DEMO_DOMAIN:-0}
+speed=${KVP_DEMO_SPEED:-10}
+
+"$root/deploy/install-deps.sh"
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build "$build" -j "$(nproc)" --target kvp-server kvp-agent kvp-sim kvp kvp-scene
+mkdir -p "$out"
+bin_server=$build/server/kvp-server
+bin_scene=$build/server/kvp-scene
+bin_agent=$build/drivers/kvp-agent
+bin_sim=$build/drivers/kvp-sim
+kvp=("$build/client/kvp" --domain-id "$domain" --timeout 60)
+
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+trap cleanup EXIT
+
+echo "== kvp-server on DDS domain $domain (loopback), logs in $out/"
+"$bin_server" --config "$root/deploy/server.yaml" --domain-id "$domain" >"$out/server.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 100); do grep -q "up" "$out/server.log" 2>/dev/null && break; sleep 0.1; done
+grep -q "up" "$out/server.log" || { cat "$out/server.log"; echo "kvp-server did not start"; exit 1; }
+echo "   kvp-server is up"
+
+# run_scenario NAME SCENARIO ROBOT PROBLEM ROLE...
+run_scenario() {
+  local name=$1 scenario=$2 robot=$3 problem=$4
+  shift 4
+  local started=("${pids[@]}")
+  echo
+  echo "== $name: simulator and agents for $robot (${*})"
+  "$bin_sim" --domain-id "$domain" --scenario "$scenario" --speed "$speed" >"$out/$name-sim.log" 2>&1 &
+  pids+=($!)
+  local scenario_pids=($!)
+  for role in "$@"; do
+    "$bin_agent" --domain-id "$domain" --scenario "$scenario" --robot "$robot" --role "$role" \
+      --speed "$speed" >"$out/$name-agent-$role.log" 2>&1 &
+    pids+=($!)
+    scenario_pids+=($!)
+  done
+  "$bin_scene" --domain-id "$domain" --output "$out/$name-scene.glb"
+  local id="demo-$name-$$"
+  "${kvp[@]}" execute -d "$name" -p "$problem" -r "$robot" --request-id "$id" \
+    >"$out/$name-execute.log" 2>&1 &
+  local exec_pid=$!
+  # The live view: refreshed as status arrives, until the request ends.
+  "${kvp[@]}" monitor "$id" --color never || true
+  local rc=0
+  wait "$exec_pid" || rc=$?
+  tail -n 3 "$out/$name-execute.log"
+  for fmt in json dot svg; do
+    "${kvp[@]}" export "$id" --format "$fmt" --output "$out/$name-plan.$fmt" ||
+      echo "   (no $fmt export: see above)"
+  done
+  for p in "${scenario_pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  for p in "${scenario_pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  pids=("${started[@]}")
+  [ "$rc" -eq 0 ] || { echo "$name: the request did not succeed (exit $rc)"; return 1; }
+  echo "   $name: succeeded; plan and scene in $out/$name-{plan.json,plan.dot,plan.svg,scene.glb}"
+}
+
+run_scenario mobile_manipulation "$root/deploy/scenarios/mobile_manipulation.yaml" robotino1 \
+  "$root/deploy/domains/problems/stacking-03.kvp" base arm
+run_scenario force_sensing "$root/deploy/scenarios/force_sensing.yaml" lwr1 \
+  "$root/deploy/domains/problems/force-03.kvp" arm force
+
+echo
+echo "== demo done: outputs in $out"
+ls -1 "$out"
