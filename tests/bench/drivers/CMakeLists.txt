@@ -11,7 +11,7 @@ kvp_warnings(kvp_bench_step_roundtrip)
 
 # Smoke run (a few seconds): both measurements complete and print their table.
 add_test(NAME bench.drivers.step_roundtrip_smoke
-  COMMAND kvp_bench_step_roundtrip --round-trips 50 --warmup 10 --ddsperf-seconds 3
+  COMMAND kvp_bench_step_roundtrip --round-trips 50 --warmup 10 --ddsperf-seconds 4
           --domain-id 55 --ddsperf-domain-id 56)
 set_tests_properties(bench.drivers.step_roundtrip_smoke PROPERTIES LABELS "bench;drivers"
   TIMEOUT 120 PASS_REGULAR_EXPRESSION "KVP / raw at p50")

@@ -152,17 +152,20 @@ DdsperfRun run_ddsperf(uint32_t domain, int seconds) {
   (void)ping->wait(5s);
   pong->kill(SIGTERM);
   const std::regex line(R"(\] (\d+\.\d+) .* 50% ([\d.]+)us .* 99% ([\d.]+)us .* cnt (\d+))");
-  std::istringstream out(ping->output());
-  std::string l;
   double w50 = 0, w99 = 0;
-  while (std::getline(out, l)) {
-    std::smatch m;
-    if (!std::regex_search(l, m, line)) continue;
-    if (std::stod(m[1]) < 1.5) continue;
-    const double n = std::stod(m[4]);
-    w50 += n * std::stod(m[2]);
-    w99 += n * std::stod(m[3]);
-    run.count += static_cast<uint64_t>(n);
+  // Leave the first second out, unless (a short run on a loaded machine) nothing else is left.
+  for (const double skip_until : {1.5, 0.0}) {
+    std::istringstream out(ping->output());
+    std::string l;
+    while (std::getline(out, l)) {
+      std::smatch m;
+      if (!std::regex_search(l, m, line) || std::stod(m[1]) < skip_until) continue;
+      const double n = std::stod(m[4]);
+      w50 += n * std::stod(m[2]);
+      w99 += n * std::stod(m[3]);
+      run.count += static_cast<uint64_t>(n);
+    }
+    if (run.count > 0) break;
   }
   if (run.count == 0) {
     run.error = "ddsperf reported no round trips";
