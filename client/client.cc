@@ -59,7 +59,8 @@ struct Client::Impl {
   std::atomic<uint64_t> counter{0};
 
   mutable std::mutex mutex;  // guards everything below
-  bool stopped = false;
+  bool stopped = false;      // new requests are refused
+  bool drained = false;      // pending requests were ended with kShutdown
   struct Tracked {
     std::shared_ptr<RequestState> state;
     bool own = false;  // sent by this client: unregister its PlanRequest_ instance when done
@@ -131,11 +132,19 @@ void Client::shutdown() {
   if (!impl_) return;
   impl_->stop = true;
   impl_->waitset.wake();
+  // From a callback (the background thread itself): the thread stops after the callback; the
+  // destructor joins it and ends pending requests.
+  if (std::this_thread::get_id() == thread_.get_id()) {
+    std::lock_guard lock(impl_->mutex);
+    impl_->stopped = true;
+    return;
+  }
   if (thread_.joinable()) thread_.join();
   std::vector<std::shared_ptr<RequestState>> pending;
   {
     std::lock_guard lock(impl_->mutex);
-    if (impl_->stopped) return;
+    if (impl_->drained) return;
+    impl_->drained = true;
     impl_->stopped = true;
     for (auto& [id, t] : impl_->tracked) pending.push_back(t.state);
     pending.insert(pending.end(), impl_->to_seed.begin(), impl_->to_seed.end());

@@ -98,7 +98,8 @@ class Client {
   const std::string& client_id() const { return options_.client_id; }
   uint32_t domain_id() const { return options_.domain_id; }
 
-  /// Stops the background thread early; later calls fail with kShutdown. Idempotent.
+  /// Stops the background thread early and ends pending requests with kShutdown; later calls
+  /// fail with kShutdown. Idempotent. From a callback it only asks the thread to stop.
   void shutdown();
 
  private:

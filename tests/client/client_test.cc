@@ -402,6 +402,31 @@ TEST(Client, ShutdownEndsPendingRequests) {
   EXPECT_EQ(handle->result().get().error().code, ErrorCode::kShutdown);
 }
 
+TEST(Client, ShutdownFromACallbackDoesNotDeadlock) {
+  Timeouts t;
+  t.answer = 200ms;
+  auto client = make_client(kNoDds, t);
+  ASSERT_TRUE(client);
+  std::promise<void> called;
+  Callbacks cb;
+  cb.on_done = [&](const Result<Outcome>&) {
+    client->shutdown();
+    called.set_value();
+  };
+  Timeouts never;
+  never.answer = 0ms;
+  auto first = client->request(plan_request("mobile-manipulation", false), cb);
+  auto pending = client->request(plan_request("mobile-manipulation", false), {}, never);
+  ASSERT_TRUE(first && pending);
+  ASSERT_EQ(called.get_future().wait_for(5s), std::future_status::ready);
+  auto later = client->request(plan_request("mobile-manipulation", false));
+  ASSERT_FALSE(later);
+  EXPECT_EQ(later.error().code, ErrorCode::kShutdown);
+  client.reset();  // joins the thread, ends the pending request
+  ASSERT_TRUE(ready(pending->result(), 0ms));
+  EXPECT_EQ(pending->result().get().error().code, ErrorCode::kShutdown);
+}
+
 TEST(Client, RejectsAnOutOfRangeDomain) {
   ClientOptions o;
   o.domain_id = 231;
