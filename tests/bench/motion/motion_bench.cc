@@ -1,7 +1,7 @@
 // Motion micro-benchmarks: collision-free IK and arm path planning for the Katana on its
 // Robotino base among a table and boxes. Prints one table; see tests/bench/README.md (## motion).
 //
-// Usage: kvp_motion_bench [--quick] [--ik N] [--plans N] [--seed S]
+// Usage: kvp_motion_bench [--quick] [--ik N] [--plans N] [--seed S] [--swept-tolerance M]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/motion/arm_motion.h"
 #include "geometry/motion/arm_planner.h"
 #include "geometry/motion/inverse_kinematics.h"
 #include "geometry/motion/robot_collision.h"
@@ -52,18 +53,23 @@ int main(int argc, char** argv) {
   int ik_calls = 500;
   int plans = 100;
   std::uint64_t seed = 7;
+  double swept_tolerance = kg::SweptCheckOptions{}.tolerance;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) {
       ik_calls = 50;
-      plans = 10;
+      plans = 10;  // and plans / 5 = 2 whole motions
     } else if (!std::strcmp(argv[i], "--ik") && i + 1 < argc) {
       ik_calls = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--plans") && i + 1 < argc) {
       plans = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--swept-tolerance") && i + 1 < argc) {
+      swept_tolerance = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) {
       seed = std::strtoull(argv[++i], nullptr, 10);
     } else {
-      return fail("usage: kvp_motion_bench [--quick] [--ik N] [--plans N] [--seed S]");
+      return fail(
+          "usage: kvp_motion_bench [--quick] [--ik N] [--plans N] [--seed S] "
+          "[--swept-tolerance M]");
     }
   }
   kg::quiet_ompl_logging();
@@ -148,6 +154,25 @@ int main(int argc, char** argv) {
     final_waypoints.push_back(static_cast<double>(plan->path.size()));
     simplify_ms.push_back(plan->simplify_time * 1e3);
     plan_solved += plan->status == kg::PlanStatus::kSolved;
+  }
+
+  // --- Whole motions: plan + conservative swept check + trajectory (plan_arm_motion). ---
+  std::vector<double> motion_ms;
+  std::vector<double> swept_ms;
+  int motion_solved = 0;
+  const int motions = std::max(1, plans / 5);
+  for (int k = 0; k < motions; ++k) {
+    const Eigen::VectorXd a = random_valid(checker);
+    const Eigen::VectorXd b = random_valid(checker);
+    const auto t0 = std::chrono::steady_clock::now();
+    kg::ArmMotionOptions motion_options;
+    motion_options.swept.tolerance = swept_tolerance;
+    auto motion = kg::plan_arm_motion(*chain, checker, a, b, motion_options);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!motion) return fail(motion.error().message);
+    motion_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    swept_ms.push_back(motion->swept_time * 1e3);
+    motion_solved += motion->status == kg::PlanStatus::kSolved;
   }
 
   // --- One collision check (configuration against scene and itself). ---
@@ -236,6 +261,11 @@ int main(int argc, char** argv) {
               so.mean);
   std::printf("%-34s %8.3f ms %7.3f ms %7.3f ms\n", "  of which simplification", si.median, si.p90,
               si.mean);
+  const Stats mo = stats(motion_ms), sw = stats(swept_ms);
+  std::printf("%-34s %8.3f ms %7.3f ms %7.3f ms %6d / %-5d\n", "motion (plan+swept check+timing)",
+              mo.median, mo.p90, mo.mean, motion_solved, motions);
+  std::printf("%-34s %8.3f ms %7.3f ms %7.3f ms\n", "  of which swept-volume check", sw.median,
+              sw.p90, sw.mean);
   std::printf("%-34s %8.2f us  (%d of %zu sampled configurations valid)\n",
               "one configuration check", check_us, valid / 10, qs.size());
   std::printf("%-34s %8.2f us\n", "  scene only (8 objects)", scene_us);
