@@ -4,9 +4,22 @@ add_executable(kvp_knowledge_tests
   semantics_test.cc
   plan_tree_test.cc
   task_api_test.cc
+  cli_test.cc
 )
-target_link_libraries(kvp_knowledge_tests PRIVATE kvp_knowledge GTest::gtest_main)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(kvp_knowledge_tests PRIVATE kvp_knowledge GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
+add_dependencies(kvp_knowledge_tests kvp-plan)
 target_compile_definitions(kvp_knowledge_tests PRIVATE
-  KVP_DOMAINS_DIR="${PROJECT_SOURCE_DIR}/deploy/domains")
+  KVP_DOMAINS_DIR="${PROJECT_SOURCE_DIR}/deploy/domains"
+  KVP_PLAN_BIN="$<TARGET_FILE:kvp-plan>")
 kvp_warnings(kvp_knowledge_tests)
-gtest_discover_tests(kvp_knowledge_tests PROPERTIES LABELS "unit;knowledge")
+# gtest_discover_tests(... PROPERTIES LABELS "unit;knowledge") splits the list (CMake 3.25),
+# leaving only "unit": the labels are set after discovery by an include file instead.
+gtest_discover_tests(kvp_knowledge_tests TEST_LIST kvp_knowledge_test_names)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kvp_knowledge_labels.cmake
+  "foreach(t IN LISTS kvp_knowledge_test_names)\n"
+  "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"unit;knowledge\")\n"
+  "endforeach()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/kvp_knowledge_labels.cmake)
