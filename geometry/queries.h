@@ -18,6 +18,11 @@ struct DistanceInfo {
   Eigen::Vector3d point_a = Eigen::Vector3d::Zero();  // nearest point on a (world)
   Eigen::Vector3d point_b = Eigen::Vector3d::Zero();  // nearest point on b (world)
   std::size_t piece_a = 0, piece_b = 0;               // which pieces are nearest
+  // A certified lower bound on the true distance (the gap between the two shapes along the
+  // direction point_a -> point_b). libccd's GJK can stop early on near-parallel faces and
+  // over-estimate the distance (geometry/README.md); distance - lower_bound bounds that error.
+  // Set by distance_info and the set-level distance; equal to distance when it is 0.
+  double lower_bound = 0.0;
 };
 
 struct PenetrationInfo {

@@ -5,6 +5,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 
 #include "convex_data.h"
@@ -78,6 +79,33 @@ inline DistanceInfo fcl_distance(const fcl::CollisionGeometryd* a, const fcl::Tr
       info.point_a = res.nearest_points[0];
       info.point_b = res.nearest_points[1];
     }
+  }
+  return info;
+}
+
+// Separation of two convex shapes along the unit direction n (a towards b): a lower bound on
+// their distance whenever it is positive.
+inline double support_gap(const fcl::Convexd& a, const fcl::Transform3d& ta, const fcl::Convexd& b,
+                          const fcl::Transform3d& tb, const Eigen::Vector3d& n) {
+  const Eigen::Vector3d na = ta.linear().transpose() * n;
+  const Eigen::Vector3d nb = tb.linear().transpose() * n;
+  double max_a = -std::numeric_limits<double>::infinity();
+  for (const auto& v : a.getVertices()) max_a = std::max(max_a, na.dot(v));
+  double min_b = std::numeric_limits<double>::infinity();
+  for (const auto& v : b.getVertices()) min_b = std::min(min_b, nb.dot(v));
+  return (min_b + n.dot(tb.translation())) - (max_a + n.dot(ta.translation()));
+}
+
+inline DistanceInfo convex_distance(const ConvexPolyhedron& a, const fcl::Transform3d& ta,
+                                    const ConvexPolyhedron& b, const fcl::Transform3d& tb) {
+  DistanceInfo info = fcl_distance(a.data().fcl.get(), ta, b.data().fcl.get(), tb, true);
+  if (info.distance > 0) {
+    const Eigen::Vector3d dir = info.point_b - info.point_a;
+    const double len = dir.norm();
+    info.lower_bound =
+        len > 0 ? std::clamp(support_gap(*a.data().fcl, ta, *b.data().fcl, tb, dir / len), 0.0,
+                             info.distance)
+                : 0.0;
   }
   return info;
 }

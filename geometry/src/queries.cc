@@ -1,5 +1,8 @@
 #include "geometry/queries.h"
 
+#include <cmath>
+#include <limits>
+
 #include "fcl_bridge.h"
 
 namespace kvp::geometry {
@@ -17,7 +20,7 @@ double distance(const ConvexPolyhedron& a, const Pose& pa, const ConvexPolyhedro
 
 DistanceInfo distance_info(const ConvexPolyhedron& a, const Pose& pa, const ConvexPolyhedron& b,
                            const Pose& pb) {
-  return detail::fcl_distance(geom(a), pa, geom(b), pb, true);
+  return detail::convex_distance(a, pa, b, pb);
 }
 
 std::optional<PenetrationInfo> penetration(const ConvexPolyhedron& a, const Pose& pa,
@@ -58,19 +61,26 @@ bool collide(const ConvexSet& a, const ConvexSet& b) {
 DistanceInfo distance(const ConvexSet& a, const ConvexSet& b) {
   const auto ba = world_boxes(a), bb = world_boxes(b);
   DistanceInfo best;
+  double min_lower = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < a.size(); ++i) {
     for (std::size_t j = 0; j < b.size(); ++j) {
       if (box_distance(ba[i], bb[j]) >= best.distance) continue;
-      auto d =
-          detail::fcl_distance(geom(a.pieces()[i]), a.pose(), geom(b.pieces()[j]), b.pose(), true);
+      auto d = detail::convex_distance(a.pieces()[i], a.pose(), b.pieces()[j], b.pose());
+      // Pairs skipped by the box test are at least best.distance apart; examined ones at least
+      // their own lower bound.
+      min_lower = std::min(min_lower, d.lower_bound);
       if (d.distance < best.distance) {
         best = d;
         best.piece_a = i;
         best.piece_b = j;
       }
-      if (best.distance <= 0) return best;
+      if (best.distance <= 0) {
+        best.lower_bound = 0.0;
+        return best;
+      }
     }
   }
+  if (std::isfinite(best.distance)) best.lower_bound = std::min(min_lower, best.distance);
   return best;
 }
 

@@ -259,3 +259,27 @@ TEST(SceneQueries, ConcurrentConstQueriesAgree) {
 
 }  // namespace
 }  // namespace kvp::geometry
+
+namespace kvp::geometry {
+namespace {
+
+TEST(PairQueries, DistanceLowerBoundBracketsTheTruth) {
+  // The face-parallel case where libccd stops early (README): the true distance is
+  // hypot(1.81, 4.35); the reported one is up to ~1 mm larger, the lower bound not above it.
+  const auto cup = *make_cylinder(0.04, 0.05);
+  const auto box = *make_box({0.1, 0.1, 0.1});
+  const auto info =
+      distance_info(box, make_translation(0, 0, 5), cup, make_translation(1.95, 0, 0.5));
+  const double truth = std::hypot(1.81, 4.35);
+  EXPECT_GE(info.distance, truth - 1e-9);
+  EXPECT_LE(info.lower_bound, truth + 1e-9);
+  EXPECT_GT(info.lower_bound, 0.0);
+  // A clean case is tight.
+  const auto clean =
+      distance_info(box, make_translation(0, 0, 0), box, make_translation(0.3, 0, 0));
+  EXPECT_NEAR(clean.distance, 0.1, 1e-9);
+  EXPECT_NEAR(clean.lower_bound, 0.1, 1e-9);
+}
+
+}  // namespace
+}  // namespace kvp::geometry
