@@ -252,3 +252,32 @@ TEST(MeshSimplify, ReachesTarget) {
 
 }  // namespace
 }  // namespace kvp::geometry
+
+namespace kvp::geometry {
+namespace {
+
+// The acceptance numbers on the real Katana meshes (read from the shared data folder
+// beside the source tree; skipped when it is absent).
+TEST(DecomposeKatana, EveryLinkWithinBudgets) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::path(KVP_SOURCE_DIR) / "../shared/data/models/katana/katana_description/meshes/katana";
+  if (!fs::is_directory(dir)) GTEST_SKIP() << "no shared Katana meshes at " << dir;
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".stl") continue;
+    ++n;
+    auto d = decompose_file(e.path().string(), {});
+    ASSERT_TRUE(d) << e.path() << ": " << d.error().what();
+    const auto& r = d->report;
+    EXPECT_LE(r.pieces, 16u) << e.path();
+    for (auto v : r.vertices_per_piece) EXPECT_LE(v, 32u) << e.path();
+    EXPECT_LE(r.hausdorff_mesh_to_pieces, 0.030) << e.path();
+    EXPECT_LE(r.hausdorff_pieces_to_mesh, 0.030) << e.path();
+    EXPECT_GT(r.volume_ratio, 0.8) << e.path();
+  }
+  EXPECT_GE(n, 10u);
+}
+
+}  // namespace
+}  // namespace kvp::geometry
