@@ -126,6 +126,7 @@ class Compiler {
         for (const auto& e : ce.effects)
           if (e.kind == EffectKind::kAddKv) kv_terms.insert(e.id);
     }
+    file_ = p.file;
     if (!kv_terms.empty()) {
       rt_objects_.assign(b_.peek().types().size(), {});
       for (TermId t : kv_terms) {
@@ -135,6 +136,8 @@ class Compiler {
       actions = ground_actions();
     }
     CompiledProblem out;
+    file_ = p.file;
+    grounding_loc_ = p.goal.loc;
     out.ground_actions_before_pruning = static_cast<long>(actions.size());
 
     GroundConj goal;
@@ -676,6 +679,10 @@ class Compiler {
     for (const auto& v : vars)
       if (!b.count(v.var)) open.insert(v.var);
     if (open.empty()) {
+      // Guard against inputs whose grounding explodes: an error, not an endless compile.
+      if (++instances_ > kMaxInstances)
+        fail(grounding_loc_,
+             fmt::format("grounding too large (more than {} instances)", kMaxInstances));
       cb(b);
       return;
     }
@@ -802,6 +809,8 @@ class Compiler {
     std::vector<GroundAction> out;
     bool runtime = !rt_objects_.empty();
     for (const auto& a : d_.actions) {
+      file_ = d_.file;
+      grounding_loc_ = a.loc;
       std::vector<const ast::Formula*> gens;
       collect_generators(a.pre, gens);
       // Parameters that may take a run-time variable: ?v in a top-level K(f(...) = ?v).
@@ -1004,8 +1013,11 @@ class Compiler {
     }
   }
 
+  static constexpr long kMaxInstances = 1'000'000;
   const ast::Domain& d_;
   std::string file_;
+  ast::Loc grounding_loc_;
+  long instances_ = 0;
   TaskBuilder b_;
   std::unordered_map<std::string, PredInfo> preds_;
   std::unordered_map<std::string, FuncInfo> funcs_;

@@ -191,6 +191,26 @@ TEST(Language, ProblemErrors) {
   }
 }
 
+TEST(Language, ExplodingGroundingIsAnError) {
+  auto d = parse_domain(R"(domain big
+types: t
+predicates: p(?a : t)
+action a(?a ?b ?c ?d ?e ?f : t)
+  preconds: ?a = ?b & ?a != ?b
+  effects: add(Kf, p(?a))
+)",
+                        "big.kvp");
+  ASSERT_TRUE(d);
+  std::string objs;
+  for (int i = 0; i < 20; ++i) objs += " o" + std::to_string(i);
+  auto p = parse_problem("problem x for big\nobjects:" + objs + " : t\ngoal: K(p(o1))", "x.kvp");
+  ASSERT_TRUE(p);
+  auto c = compile(*d, *p);
+  ASSERT_FALSE(c);
+  EXPECT_EQ(c.error().to_string().rfind("big.kvp:4:1: error: grounding too large", 0), 0u)
+      << c.error().to_string();
+}
+
 TEST(Language, MissingFileIsAnError) {
   auto r = compile_files("/nonexistent/d.kvp", "/nonexistent/p.kvp");
   ASSERT_FALSE(r);
