@@ -43,7 +43,7 @@ TEST(KvpPlan, JsonOutputOfASolvedProblem) {
 
 TEST(KvpPlan, DotAndTextAndValidation) {
   CliRun d = run(kDir + "/mobile_manipulation.kvp " + kDir +
-              "/problems/stacking-03.kvp --format dot --validate");
+                 "/problems/stacking-03.kvp --format dot --validate");
   ASSERT_EQ(d.status, 0) << d.out;
   EXPECT_NE(d.out.find("digraph plan {"), std::string::npos);
   EXPECT_NE(d.out.find("Goal!"), std::string::npos);
@@ -68,7 +68,7 @@ TEST(KvpPlan, BadInputExitsTwoWithPosition) {
 TEST(KvpPlan, NoPlanExitsOne) {
   // A time limit too small for stacking-10 to finish.
   CliRun r = run(kDir + "/mobile_manipulation.kvp " + kDir +
-              "/problems/stacking-10.kvp --time-limit 0.000001 --format json");
+                 "/problems/stacking-10.kvp --time-limit 0.000001 --format json");
   EXPECT_EQ(r.status, 1) << r.out;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "limit_reached");
