@@ -1,0 +1,298 @@
+// End-to-end tests of the product: real kvp-server, kvp-sim and kvp-agent processes over
+// loopback DDS, driven through the client library (and raw DDS writers for malformed input).
+// Each test runs its own deployment on its own DDS domain id (100..119).
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "client/client.h"
+#include "idl/dds/typed.h"
+#include "process.h"
+
+using namespace kvp;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kDeploy = KVP_DEPLOY_DIR;
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A server, a simulator and the agents of one robot, on one DDS domain.
+struct Deployment {
+  uint32_t domain = 0;
+  std::optional<test::ChildProcess> server, sim;
+  std::map<std::string, test::ChildProcess> agents;
+  std::unique_ptr<client::Client> client;
+
+  Deployment(uint32_t domain_id, const std::string& scenario, const std::string& robot,
+             const std::vector<std::string>& roles, double speed)
+      : domain(domain_id) {
+    const std::string d = std::to_string(domain);
+    const std::string path = kDeploy + "/scenarios/" + scenario + ".yaml";
+    if (auto p = test::ChildProcess::spawn(
+            {KVP_SERVER_BIN, "--config", kDeploy + "/server.yaml", "--domain-id", d})) {
+      server.emplace(std::move(*p));
+    }
+    if (auto p =
+            test::ChildProcess::spawn({KVP_SIM_BIN, "--domain-id", d, "--scenario", path, "--speed",
+                                       std::to_string(speed), "--log-level", "warn"})) {
+      sim.emplace(std::move(*p));
+    }
+    for (const auto& role : roles) {
+      agents.emplace(
+          role, *test::ChildProcess::spawn({KVP_AGENT_BIN, "--domain-id", d, "--scenario", path,
+                                            "--robot", robot, "--role", role, "--speed",
+                                            std::to_string(speed), "--log-level", "warn"}));
+    }
+    auto c = client::Client::create({.domain_id = domain});
+    if (c) client = std::move(*c);
+  }
+
+  bool ready() {
+    return server && sim && client && server->wait_for_line("up", 20s) &&
+           client->wait_for_server(20s);
+  }
+
+  msg::PlanRequest request(const std::string& id, const std::string& domain_name,
+                           const std::string& problem_file, const std::string& robot) const {
+    msg::PlanRequest r;
+    r.request_id = id;
+    r.client_id = "e2e";
+    r.domain = domain_name;
+    r.problem = read(kDeploy + "/domains/problems/" + problem_file);
+    if (!robot.empty()) r.robot_ids = {robot};
+    r.options.mode = msg::Mode::kPlanAndExecute;
+    return r;
+  }
+
+  client::Result<client::Outcome> run(msg::PlanRequest r, client::Callbacks cb = {},
+                                      std::chrono::seconds total = 120s) {
+    client::Timeouts t;
+    t.answer = 20s;
+    t.total = total;
+    auto handle = client->request(std::move(r), std::move(cb), t);
+    if (!handle) return std::unexpected(handle.error());
+    return handle->result().get();
+  }
+};
+
+std::string describe(const client::Result<client::Outcome>& o) {
+  if (!o) return "error: " + o.error().message;
+  return "state " + std::to_string(static_cast<int>(o->state)) + ": " + o->reason;
+}
+
+}  // namespace
+
+TEST(EndToEnd, MobileManipulationSucceeds) {
+  Deployment d(100, "mobile_manipulation", "robotino1", {"base", "arm"}, 200);
+  ASSERT_TRUE(d.ready());
+  auto outcome = d.run(d.request("mm", "mobile_manipulation", "stacking-03.kvp", "robotino1"));
+  ASSERT_TRUE(outcome && outcome->succeeded()) << describe(outcome);
+  ASSERT_TRUE(outcome->plan);
+  int pickups = 0;
+  for (const auto& n : outcome->plan->nodes) pickups += n.action == "pickUp";
+  EXPECT_EQ(pickups, 5);
+  EXPECT_FLOAT_EQ(outcome->status.progress, 1.0f);
+}
+
+TEST(EndToEnd, ForceSensingTakesTheBranchesTheTruthSelects) {
+  Deployment d(101, "force_sensing", "lwr1", {"arm", "force"}, 200);
+  ASSERT_TRUE(d.ready());
+  auto outcome = d.run(d.request("fs", "force_sensing", "force-03.kvp", "lwr1"));
+  ASSERT_TRUE(outcome && outcome->succeeded()) << describe(outcome);
+  // deploy/scenarios/force_sensing.yaml: c1 and c3 are spillable, c2 is not.
+  const auto& plan = *outcome->plan;
+  std::map<std::string, bool> taken;
+  for (const auto& b : outcome->status.branches) {
+    for (const auto& n : plan.nodes) {
+      if (n.step_id == b.step_id) taken[n.sensed] = b.outcome.flag;
+    }
+  }
+  ASSERT_EQ(taken.size(), 3u);
+  EXPECT_TRUE(taken["isSpillable(c1)"]);
+  EXPECT_FALSE(taken["isSpillable(c2)"]);
+  EXPECT_TRUE(taken["isSpillable(c3)"]);
+  // The executed transfers match: upright for the spillable ones, fast for the other.
+  std::map<uint32_t, msg::NodeState> states;
+  for (const auto& n : outcome->status.nodes) states[n.step_id] = n.state;
+  for (const auto& n : plan.nodes) {
+    if (states[n.step_id] != msg::NodeState::kDone) continue;
+    if (n.action == "transferFast") {
+      EXPECT_EQ(n.arguments[0], "c2");
+    }
+    if (n.action == "transferUpright") {
+      EXPECT_NE(n.arguments[0], "c2");
+    }
+  }
+}
+
+TEST(EndToEnd, InjectedStepFailureIsReplannedIntoASuccessfulRevision) {
+  Deployment d(102, "mobile_manipulation_faulty", "robotino1", {"base", "arm"}, 200);
+  ASSERT_TRUE(d.ready());
+  std::vector<uint32_t> revisions;
+  client::Callbacks cb;
+  cb.on_plan = [&](const msg::Plan& p) { revisions.push_back(p.revision); };
+  auto outcome =
+      d.run(d.request("faulty", "mobile_manipulation", "stacking-03.kvp", "robotino1"), cb);
+  ASSERT_TRUE(outcome && outcome->succeeded()) << describe(outcome);
+  EXPECT_GE(outcome->status.revision, 2u);
+  ASSERT_TRUE(outcome->plan);
+  EXPECT_EQ(outcome->plan->revision, outcome->status.revision);
+}
+
+TEST(EndToEnd, CancelMidExecutionEndsCanceledWithTheAgentsStopped) {
+  Deployment d(103, "mobile_manipulation", "robotino1", {"base", "arm"}, 1);
+  ASSERT_TRUE(d.ready());
+  std::atomic<bool> executing{false};
+  client::Callbacks cb;
+  cb.on_status = [&](const msg::ExecutionStatus& s) {
+    if (s.state == msg::RequestState::kExecuting && !s.active_steps.empty()) executing = true;
+  };
+  client::Timeouts t;
+  t.answer = 20s;
+  t.total = 60s;
+  auto handle = d.client->request(
+      d.request("cancel-me", "mobile_manipulation", "stacking-03.kvp", "robotino1"), cb, t);
+  ASSERT_TRUE(handle);
+  for (int i = 0; i < 200 && !executing; ++i) std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(executing);
+  std::this_thread::sleep_for(300ms);  // the first motion (4 s at speed 1) is under way
+  const auto asked = std::chrono::steady_clock::now();
+  ASSERT_TRUE(d.client->cancel("cancel-me", "test"));
+  auto outcome = handle->result().get();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
+  ASSERT_TRUE(outcome) << outcome.error().message;
+  EXPECT_EQ(outcome->state, msg::RequestState::kCanceled) << outcome->reason;
+  EXPECT_LT(seconds, 5.0);
+  // The agents are idle (stopped), not finishing the motion.
+  auto participant = dds::Participant::create({.domain_id = d.domain}).value();
+  auto status = dds::Reader<msg::AgentStatus>::create(participant).value();
+  std::map<msg::Role, msg::AgentState> agents;
+  for (int i = 0; i < 40 && agents.size() < 2; ++i) {
+    auto samples = status.take().value();
+    for (auto& s : samples) {
+      if (s.info.valid_data) agents[s.data.role] = s.data.state;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_EQ(agents.size(), 2u);
+  for (auto [role, state] : agents) EXPECT_EQ(state, msg::AgentState::kIdle);
+}
+
+TEST(EndToEnd, AgentKilledMidStepIsDetectedAndTheRequestFails) {
+  Deployment d(104, "mobile_manipulation", "robotino1", {"base", "arm"}, 1);
+  ASSERT_TRUE(d.ready());
+  std::atomic<bool> base_running{false};
+  client::Callbacks cb;
+  cb.on_status = [&](const msg::ExecutionStatus& s) {
+    if (s.state == msg::RequestState::kExecuting && !s.active_steps.empty()) base_running = true;
+  };
+  client::Timeouts t;
+  t.answer = 20s;
+  t.total = 60s;
+  auto handle = d.client->request(
+      d.request("kill", "mobile_manipulation", "stacking-03.kvp", "robotino1"), cb, t);
+  ASSERT_TRUE(handle);
+  for (int i = 0; i < 200 && !base_running; ++i) std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(base_running);  // the first step, moveCloseTo, runs on the base agent
+  d.agents.at("base").kill(SIGKILL);
+  const auto killed = std::chrono::steady_clock::now();
+  auto outcome = handle->result().get();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  ASSERT_TRUE(outcome) << outcome.error().message;
+  EXPECT_EQ(outcome->state, msg::RequestState::kFailed);
+  EXPECT_NE(outcome->reason.find("lost"), std::string::npos) << outcome->reason;
+  // Liveliness lease 1 s (idl/README.md); the stated bound is 3 s.
+  EXPECT_LT(seconds, 3.0);
+  RecordProperty("agent_loss_detected_after_s", std::to_string(seconds));
+}
+
+TEST(EndToEnd, BadRequestsAreAnsweredAndTheServerKeepsServing) {
+  Deployment d(105, "force_sensing", "lwr1", {"arm", "force"}, 200);
+  ASSERT_TRUE(d.ready());
+  auto expect_failed = [&](msg::PlanRequest r, const std::string& expected) {
+    r.options.mode = msg::Mode::kPlanOnly;
+    auto outcome = d.run(r, {}, 30s);
+    ASSERT_TRUE(outcome) << r.request_id << ": " << outcome.error().message;
+    EXPECT_EQ(outcome->state, msg::RequestState::kFailed) << r.request_id;
+    EXPECT_NE(outcome->reason.find(expected), std::string::npos)
+        << r.request_id << ": " << outcome->reason;
+  };
+  auto good = d.request("good", "force_sensing", "force-02.kvp", "lwr1");
+
+  auto unknown_domain = good;
+  unknown_domain.request_id = "unknown-domain";
+  unknown_domain.domain = "juggling";
+  expect_failed(unknown_domain, "unknown domain 'juggling'");
+
+  auto syntax = good;
+  syntax.request_id = "syntax";
+  syntax.problem = "problem p for force_sensing\ninit:\n  K(handEmpty\n";
+  expect_failed(syntax, "request:syntax:4:1: error: expected ')'");
+
+  auto unknown_object = good;
+  unknown_object.request_id = "unknown-object";
+  unknown_object.problem.replace(unknown_object.problem.find("K(on(c1, target))"), 17,
+                                 "K(on(c7, target))");
+  expect_failed(unknown_object, "c7");
+
+  auto unknown_robot = good;
+  unknown_robot.request_id = "unknown-robot";
+  unknown_robot.robot_ids = {"r2d2"};
+  unknown_robot.options.mode = msg::Mode::kPlanAndExecute;
+  {
+    auto outcome = d.run(unknown_robot, {}, 30s);
+    ASSERT_TRUE(outcome);
+    EXPECT_EQ(outcome->state, msg::RequestState::kFailed);
+    EXPECT_NE(outcome->reason.find("r2d2"), std::string::npos) << outcome->reason;
+  }
+
+  // Malformed samples bypass the client's own validation: raw writers, unchecked.
+  auto participant = dds::Participant::create({.domain_id = d.domain}).value();
+  auto world = dds::Writer<msg::WorldState>::create(participant).value();
+  auto requests = dds::Writer<msg::PlanRequest>::create(participant).value();
+  auto statuses = dds::Reader<msg::ExecutionStatus>::create(participant).value();
+  ASSERT_TRUE(world.wait_for_readers(1, 10s));
+  msg::WorldState nan_world;
+  nan_world.source_id = "simulator";
+  nan_world.objects.push_back({"c1", "container", {}, "cylinder 0.04 0.12", {}});
+  nan_world.objects[0].pose.position.x = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(world.write_unchecked(nan_world));
+
+  auto oversized = good;
+  oversized.request_id = "oversized";
+  oversized.problem.append(msg::kMaxTextBytes, '#');
+  ASSERT_TRUE(requests.write_unchecked(oversized));
+  bool answered = false;
+  for (int i = 0; i < 200 && !answered; ++i) {
+    auto samples = statuses.take().value();
+    for (auto& s : samples) {
+      if (s.info.valid_data && s.data.request_id == "oversized" &&
+          s.data.state == msg::RequestState::kFailed) {
+        answered = true;
+        EXPECT_NE(s.data.reason.find("larger than"), std::string::npos) << s.data.reason;
+      }
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_TRUE(answered) << "no FAILED status for the oversized request";
+
+  // After all that, a good request still plans and executes.
+  auto outcome = d.run(good);
+  ASSERT_TRUE(outcome && outcome->succeeded()) << describe(outcome);
+  EXPECT_TRUE(d.server->wait(0ms) == std::nullopt) << "the server exited";
+}
