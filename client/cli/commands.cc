@@ -96,6 +96,8 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
     if (!text) return report(err, text.error());
     req.problem = std::move(*text);
   }
+  // A machine-readable plan on stdout stays clean: the commentary goes to stderr.
+  std::ostream& info = args.format != "text" && args.output.empty() ? err : out;
   auto client = make_client(common);
   if (!client) return report(err, client.error());
   Timeouts timeouts;
@@ -111,15 +113,15 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
   auto print_plan = [&](const msg::Plan& plan) -> int {
     if (plan.revision <= printed_revision) return kExitOk;
     printed_revision = plan.revision;
-    if (plan.revision > 1) out << fmt::format("replanned: revision {}\n", plan.revision);
+    if (plan.revision > 1) info << fmt::format("replanned: revision {}\n", plan.revision);
     auto text = render(plan, args.format);
     if (!text) return report(err, text.error());
     if (auto ok = write_output(args.output, *text, out); !ok) return report(err, ok.error());
     if (!args.output.empty())
-      out << fmt::format("plan revision {} written to {}\n", plan.revision, args.output);
+      info << fmt::format("plan revision {} written to {}\n", plan.revision, args.output);
     return kExitOk;
   };
-  out << fmt::format("request {} sent to domain {}\n", handle->request_id(), common.domain_id);
+  info << fmt::format("request {} sent to domain {}\n", handle->request_id(), common.domain_id);
   for (;;) {
     seen = handle->wait_for_update(seen, 200ms);
     const auto plan = handle->latest_plan();
@@ -130,18 +132,18 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
       for (const auto& s : handle->statuses_since(next_status, next_status)) {
         // A server may repeat a status unchanged (e.g. while waiting for a robot): print once.
         auto line = status_line(s, plan ? &*plan : nullptr);
-        if (line != last_line) out << line;
+        if (line != last_line) info << line;
         last_line = std::move(line);
       }
     }
-    out.flush();
+    info.flush();
     if (handle->result().wait_for(0s) == std::future_status::ready) break;
   }
   const auto& outcome = handle->result().get();
   if (outcome && outcome->plan) {
     if (int rc = print_plan(*outcome->plan); rc != kExitOk) return rc;
   }
-  return finish(outcome, out, err);
+  return finish(outcome, info, err);
 }
 
 int run_cancel(const CommonOptions& common, const std::string& request_id,

@@ -95,6 +95,14 @@ TEST(Cli, PlanPrintsTheTreeAndExitsZero) {
   EXPECT_TRUE(contains(r.out, "[102] branch on spillable(cup1)")) << r.out;
   EXPECT_TRUE(contains(r.out, "result: succeeded")) << r.out;
 
+  // A machine-readable plan on stdout is all that is there.
+  r = kvp_cli(kPlan, {"plan", "-d", "mm", "-g", "(x)", "--format", "json"});
+  EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
+  auto parsed = plan_from_json(nlohmann::json::parse(r.out, nullptr, false));
+  ASSERT_TRUE(parsed) << r.out;
+  EXPECT_EQ(parsed->nodes.size(), 7u);
+  EXPECT_TRUE(contains(r.err, "result: succeeded")) << r.err;
+
   const auto file = temp_path("plan.dot");
   r = kvp_cli(kPlan, {"plan", "-d", "mm", "-g", "(x)", "--format", "dot", "-o", file});
   EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
