@@ -51,13 +51,16 @@ using Conds = std::vector<Condition>;
 
 class Planner {
  public:
-  Planner(const Task& task, ExternOracle& oracle, const PlannerOptions& opt)
+  // `start`: when plan() was called, so times and the time limit include building the
+  // relaxation.
+  Planner(const Task& task, ExternOracle& oracle, const PlannerOptions& opt,
+          Clock::time_point start)
       : task_(task),
         opt_(opt),
         cache_(task, oracle),
         relaxed_(task),
         ff_(relaxed_),
-        start_time_(Clock::now()) {}
+        start_time_(start) {}
 
   PlanResult run() {
     PlanResult result;
@@ -709,7 +712,7 @@ class Planner {
 }  // namespace
 
 PlanResult plan(const Task& task, ExternOracle& oracle, const PlannerOptions& options) {
-  Planner p(task, oracle, options);
+  Planner p(task, oracle, options, Clock::now());
   return p.run();
 }
 
