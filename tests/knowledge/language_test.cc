@@ -68,6 +68,14 @@ TEST(Language, PaperActionsParseVerbatim) {
   EXPECT_TRUE(ok) << ok.error().to_string();
 }
 
+TEST(Language, DeployDomainHoldsThePaperActionsVerbatim) {
+  auto text = read_text_file(std::string(KVP_DOMAINS_DIR) + "/mobile_manipulation.kvp");
+  ASSERT_TRUE(text);
+  std::string paper(kPaperActions);
+  paper.pop_back();  // the final newline is followed by a comment in the file
+  EXPECT_NE(text->find(paper), std::string::npos);
+}
+
 TEST(Language, PaperActionsGround) {
   auto d = parse_domain(paper_domain(), "paper.kvp");
   ASSERT_TRUE(d);
