@@ -248,6 +248,11 @@ int run_monitor(const CommonOptions& common, const MonitorArgs& args, bool stdou
       std::this_thread::sleep_for(50ms);
     }
     if (id.empty() && latest) id = latest->request_id;
+    if (id.empty() && !(*client)->wait_for_server(0ms)) {
+      return report(err,
+                    Error{ErrorCode::kTimeout, fmt::format("no server on domain {} within {:.1f} s",
+                                                           common.domain_id, common.timeout)});
+    }
     if (id.empty()) {
       return report(err, Error{ErrorCode::kNotFound,
                                fmt::format("no request heard of on domain {} within {:.1f} s",

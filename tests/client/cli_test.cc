@@ -133,6 +133,12 @@ TEST(Cli, NoServerExitsWithATimeOut) {
   EXPECT_TRUE(contains(r.err, "no server")) << r.err;
   r = kvp_cli(kNoServer, {"--timeout", "0.3", "export", "x/1"});
   EXPECT_EQ(r.rc, cli::kExitTimeout) << r.err;
+  r = kvp_cli(kNoServer, {"--timeout", "0.3", "monitor"});
+  EXPECT_EQ(r.rc, cli::kExitTimeout) << r.err;
+  r = kvp_cli(kNoServer, {"--timeout", "0.3", "monitor", "x/1", "--once"});
+  EXPECT_EQ(r.rc, cli::kExitTimeout) << r.err;
+  r = kvp_cli(kNoServer, {"--timeout", "0.3", "cancel", "x/1"});
+  EXPECT_EQ(r.rc, cli::kExitTimeout) << r.err;
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
