@@ -14,7 +14,7 @@ kvp_warnings(kvp_pddl_validate_bench)
 
 # Smoke run of the suite table (a few seconds), labelled "bench".
 add_test(NAME kvp_pddl_suite_bench_smoke COMMAND kvp_pddl_suite_bench)
-set_tests_properties(kvp_pddl_suite_bench_smoke PROPERTIES LABELS "bench;pddl")
+set_tests_properties(kvp_pddl_suite_bench_smoke PROPERTIES LABELS "bench;pddl" SKIP_RETURN_CODE 77)
 
 # The suite end to end through the knowledge planner, every plan validated.
 add_executable(kvp_pddl_planner_suite_bench planner_suite_bench.cc)

@@ -24,8 +24,9 @@ int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : std::string(KVP_SHARED_DATA) + "/contingent-clg";
   std::ifstream in(dir + "/instances.tsv");
   if (!in) {
-    fmt::print(stderr, "cannot read {}/instances.tsv\n", dir);
-    return 1;
+    // 77: "skipped" for ctest (SKIP_RETURN_CODE), so a checkout without the data passes.
+    fmt::print(stderr, "cannot read {}/instances.tsv: suite not found, skipping\n", dir);
+    return 77;
   }
   std::string line;
   std::getline(in, line);
