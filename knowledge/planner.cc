@@ -73,6 +73,15 @@ class Planner {
       return result;
     }
     setup(*init);
+    // A goal query that no state can satisfy (e.g. decided false while grounding, or a value
+    // no effect produces) needs no search.
+    for (size_t g = 0; g < task_.goal().size(); ++g)
+      if (relaxed_.goal_facts()[g] == RelaxedTask::kImpossible &&
+          !holds(task_, task_.goal()[g], *init, &cache_)) {
+        result.status = PlanStatus::kUnsolvable;
+        result.reason = "goal " + task_.condition_name(task_.goal()[g]) + " can never hold";
+        return result;
+      }
     goal_node_ = add_node(PlanNode{}, goal_w());
     std::optional<int> root = solve(*init, 0, 0);
     result.stats = stats_;

@@ -174,6 +174,20 @@ TEST(Planner, UnsolvableIsReportedAsUnsolvable) {
   EXPECT_EQ(r.status, PlanStatus::kUnsolvable) << r.reason;
 }
 
+TEST(Planner, ImpossibleGoalIsUnsolvableWithoutSearch) {
+  auto dom = testing::read_text_file(testing::domains_dir() + "/mobile_manipulation.kvp");
+  ASSERT_TRUE(dom);
+  // No action ever puts b1 at home (requestedSpaceFor(home) is nobody's).
+  auto c = compile_text(*dom, R"(problem p for mobile_manipulation
+objects: b1 : object   home s_b1 : location
+init: K(handEmpty), K(isCloseTo = home), K(getObjectLocation(b1) = s_b1)
+goal: K(getObjectLocation(b1) = home))");
+  PlanResult r = plan_and_validate(c);
+  EXPECT_EQ(r.status, PlanStatus::kUnsolvable);
+  EXPECT_EQ(r.stats.expanded, 0);
+  EXPECT_NE(r.reason.find("can never hold"), std::string::npos) << r.reason;
+}
+
 TEST(Planner, LimitsAndCancel) {
   auto c = compile_deploy("mobile_manipulation.kvp", "problems/stacking-10.kvp");
   PlannerOptions opt;
