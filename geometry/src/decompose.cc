@@ -55,7 +55,7 @@ Result<std::vector<long>> run_hacd(const TriangleMesh& mesh, std::size_t min_clu
   hacd.SetVolumeWeight(0.0);
   hacd.SetConnectDist(30.0);  // join components closer than 1.5 % of the diagonal
   hacd.SetNClusters(min_clusters);
-  hacd.SetNVerticesPerCH(max_vertices);
+  hacd.SetNVerticesPerCH(std::max<std::size_t>(max_vertices, 32));  // HACD's own hulls: unused
   hacd.SetConcavity(std::isfinite(concavity_m) ? concavity_m * 2 * scale / diag : 1e30);
   hacd.SetAddExtraDistPoints(false);  // O(n^2) ray casts
   hacd.SetAddNeighboursDistPoints(false);
@@ -156,7 +156,8 @@ Result<std::vector<ConvexPolyhedron>> build_pieces(const TriangleMesh& mesh,
       }
       if (best == cl.size()) {
         return make_error(ErrorCode::kDegenerate,
-                          "mesh is flat: no convex piece with volume can be built");
+                          "mesh spans no volume (flat, or smaller than the hull minimum of "
+                          "1e-12 m^3): no convex piece can be built");
       }
       merge_into(best, c);
       changed = true;
@@ -198,10 +199,11 @@ Result<std::vector<ConvexPolyhedron>> build_pieces(const TriangleMesh& mesh,
       }
     }
     if (!any_adjacent) {
+      // Disconnected clusters: merge the two with the closest hull centroids (no hulls needed).
       for (std::size_t a = 0; a < cl.size(); ++a) {
         for (std::size_t b = a + 1; b < cl.size(); ++b) {
           if (!cl[a].alive || !cl[b].alive) continue;
-          const double c = pair_cost(a, b);
+          const double c = (cl[a].hull->centroid() - cl[b].hull->centroid()).squaredNorm();
           if (c < best) {
             best = c;
             ba = a;
@@ -441,6 +443,11 @@ Result<Decomposition> decompose(const TriangleMesh& mesh, const DecompositionPar
                                   check.boundary_edges, edges, p.max_boundary_fraction));
   }
   TriangleMesh clean = weld(mesh, 0.0);
+  // An inside-out closed mesh (negative signed volume) is turned outward: HACD reads concavity
+  // from the orientation.
+  if (check.boundary_edges == 0 && clean.volume() < 0) {
+    for (auto& t : clean.triangles) std::swap(t[1], t[2]);
+  }
   auto simple = simplify(clean, p.target_triangles, p.simplify_error);
   if (!simple) return std::unexpected(simple.error());
   QualityReport report;

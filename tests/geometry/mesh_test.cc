@@ -281,3 +281,46 @@ TEST(DecomposeKatana, EveryLinkWithinBudgets) {
 
 }  // namespace
 }  // namespace kvp::geometry
+
+namespace kvp::geometry {
+namespace {
+
+TEST(Decompose, OddButValidMeshes) {
+  TriangleMesh tet;
+  tet.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tet.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  auto d = decompose(tet);
+  ASSERT_TRUE(d) << d.error().what();
+  EXPECT_EQ(d->report.pieces, 1u);
+  EXPECT_NEAR(d->set.volume(), 1.0 / 6, 1e-12);
+  // Inside-out: turned outward, still one piece.
+  for (auto& t : tet.triangles) std::swap(t[0], t[1]);
+  d = decompose(tet);
+  ASSERT_TRUE(d) << d.error().what();
+  EXPECT_EQ(d->report.pieces, 1u);
+  // Two separate components stay two pieces; forced to one, the hull bridges the gap.
+  TriangleMesh two = make_l_prism_mesh(0.3, 0.3, 0.06, 0.05);
+  TriangleMesh other = make_l_prism_mesh(0.3, 0.3, 0.06, 0.05);
+  const auto base = static_cast<std::uint32_t>(two.vertices.size());
+  for (auto v : other.vertices) two.vertices.push_back(v + Eigen::Vector3d(1, 0, 0));
+  for (auto t : other.triangles) two.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  d = decompose(two);
+  ASSERT_TRUE(d) << d.error().what();
+  EXPECT_GE(d->report.pieces, 4u);
+  DecompositionParams one;
+  one.max_pieces = 1;
+  d = decompose(two, one);
+  ASSERT_TRUE(d) << d.error().what();
+  EXPECT_EQ(d->report.pieces, 1u);
+  EXPECT_GT(d->report.hausdorff_pieces_to_mesh, 0.1);  // the report shows the bridged gap
+  // Too small for a hull: a clear error.
+  TriangleMesh tiny = tet;
+  for (auto& v : tiny.vertices) v *= 1e-5;
+  auto small = decompose(tiny);
+  ASSERT_FALSE(small);
+  EXPECT_EQ(small.error().code, ErrorCode::kDegenerate);
+  EXPECT_NE(small.error().message.find("1e-12"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace kvp::geometry
