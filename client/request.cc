@@ -198,14 +198,14 @@ std::optional<msg::ExecutionStatus> RequestHandle::wait_for_status(
     const std::function<bool(const msg::ExecutionStatus&)>& pred,
     std::chrono::milliseconds timeout) const {
   std::unique_lock lock(state_->mutex_);
-  size_t checked = 0;
+  uint64_t next = 0;  // number of the next status to check (statuses are numbered from 0)
   std::optional<msg::ExecutionStatus> found;
   auto scan = [&] {
-    // history_ may have dropped its oldest entries; rescan what is there when that happens.
-    if (checked > state_->history_.size()) checked = 0;
-    for (; checked < state_->history_.size(); ++checked) {
-      if (pred(state_->history_[checked])) {
-        found = state_->history_[checked];
+    const uint64_t oldest = state_->statuses_ - state_->history_.size();
+    for (next = std::max(next, oldest); next < state_->statuses_; ++next) {
+      const auto& s = state_->history_[static_cast<size_t>(next - oldest)];
+      if (pred(s)) {
+        found = s;
         return true;
       }
     }

@@ -129,6 +129,7 @@ class RequestHandle {
 
   /// Blocks until a received status satisfies `pred` (already received ones count) or the
   /// time-out passes or the request ended without one; the matching status or nullopt.
+  /// `pred` runs with the handle's lock held: it must not call the handle.
   std::optional<msg::ExecutionStatus> wait_for_status(
       const std::function<bool(const msg::ExecutionStatus&)>& pred,
       std::chrono::milliseconds timeout) const;
