@@ -168,7 +168,8 @@ TEST(World, MergesReportsInOrderAndCarriesHeldObjectsWithTheBase) {
   r.base_pose = {1, 1, M_PI / 2};
   move.robots = {r};
   EXPECT_TRUE(world.merge(move));
-  const auto* cup = object(world.truth(), "cup_empty");
+  const auto truth = world.truth();  // object() points into it
+  const auto* cup = object(truth, "cup_empty");
   ASSERT_TRUE(cup);
   // (1.2, 0) relative to a base at the origin, rotated a quarter turn and moved to (1, 1).
   EXPECT_NEAR(cup->pose.position.x, 1.0, 1e-9);
@@ -278,7 +279,8 @@ TEST(SimBackend, StopsPromptly) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 0.5);
   // The base stopped part of the way: reported.
   EXPECT_EQ(link.reports, 1);
-  const auto& r = link.world_.truth().robots[0];
+  const auto truth = link.world_.truth();
+  const auto& r = truth.robots[0];
   EXPECT_GT(r.base_pose.x, 0.0);
   EXPECT_LT(r.base_pose.x, 0.1);
 }
