@@ -14,6 +14,24 @@ namespace {
 
 constexpr intptr_t kCommandsToken = 1;
 
+const char* state_name(msg::StepState s) {
+  switch (s) {
+    case msg::StepState::kAccepted:
+      return "ACCEPTED";
+    case msg::StepState::kRunning:
+      return "RUNNING";
+    case msg::StepState::kSucceeded:
+      return "SUCCEEDED";
+    case msg::StepState::kFailed:
+      return "FAILED";
+    case msg::StepState::kCanceled:
+      return "CANCELED";
+    case msg::StepState::kRejected:
+      return "REJECTED";
+  }
+  return "?";
+}
+
 }  // namespace
 
 Result<std::unique_ptr<Agent>> Agent::create(AgentConfig config,
@@ -201,7 +219,7 @@ void Agent::finish_if_done() {
   if (state == msg::StepState::kSucceeded) r.progress = 1;
   r.outcome = std::move(outcome->outcome);
   r.reason = std::move(outcome->reason);
-  spdlog::info("agent: command {} ended {}{}{}", r.command_id, static_cast<int>(state),
+  spdlog::info("agent: command {} ended {}{}{}", r.command_id, state_name(state),
                r.reason.empty() ? "" : ": ", r.reason);
   running_.reset();
   publish(std::move(r));
