@@ -3,8 +3,11 @@
 
 add_library(kvp_server_core STATIC
   core/planning_core.cc
-  core/plan_export.cc)
+  core/plan_export.cc
+  core/geometric_world.cc
+  core/geometric_oracle.cc)
 target_link_libraries(kvp_server_core PUBLIC kvp_knowledge kvp_geometry fmt::fmt)
+target_link_libraries(kvp_server_core PUBLIC kvp_motion)
 kvp_expose_headers(kvp_server_core server)
 kvp_warnings(kvp_server_core)
 

@@ -8,3 +8,9 @@ target_link_libraries(kvp_server_core_tests PRIVATE kvp_server_core GTest::gtest
 target_compile_definitions(kvp_server_core_tests PRIVATE KVP_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 kvp_warnings(kvp_server_core_tests)
 kvp_discover_tests(kvp_server_core_tests LABELS unit server)
+
+add_executable(kvp_server_geometric_tests geometric_oracle_test.cc)
+target_link_libraries(kvp_server_geometric_tests PRIVATE kvp_server_core GTest::gtest_main)
+target_compile_definitions(kvp_server_geometric_tests PRIVATE KVP_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+kvp_warnings(kvp_server_geometric_tests)
+kvp_discover_tests(kvp_server_geometric_tests LABELS unit server)

@@ -1,0 +1,233 @@
+#include "server/core/geometric_oracle.h"
+
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "geometry/motion/base_planner.h"
+#include "geometry/motion/inverse_kinematics.h"
+#include "geometry/motion/robot_collision.h"
+#include "geometry/motion/urdf_loader.h"
+#include "geometry/shapes.h"
+
+namespace kvp::server::core {
+
+namespace k = kvp::knowledge;
+namespace g = kvp::geometry;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
+}  // namespace
+
+double GeometricOracleStats::ik_time() const { return sum(ik_times); }
+double GeometricOracleStats::path_time() const { return sum(path_times); }
+
+std::expected<std::shared_ptr<const GeometricRobot>, std::string> GeometricRobot::load(
+    const std::string& urdf_path) {
+  auto robot = std::make_shared<GeometricRobot>();
+  auto model = g::load_robot_model(urdf_path);
+  if (!model) return std::unexpected(model.error().message);
+  robot->model = std::make_unique<g::RobotModel>(std::move(*model));
+  auto geometry = g::RobotGeometry::create(*robot->model);
+  if (!geometry) return std::unexpected(geometry.error().message);
+  robot->geometry = std::make_unique<g::RobotGeometry>(std::move(*geometry));
+  auto arm = g::KinematicChain::create(*robot->model, "arm");
+  if (!arm) return std::unexpected(arm.error().message);
+  robot->arm = std::make_unique<g::KinematicChain>(std::move(*arm));
+  auto camera = g::KinematicChain::create(*robot->model, "camera");
+  if (!camera) return std::unexpected(camera.error().message);
+  robot->camera = std::make_unique<g::KinematicChain>(std::move(*camera));
+  // The folded arm of deploy/scenarios/mobile_manipulation.yaml (lifts 2.0, -2.0, -1.0).
+  robot->park = robot->model->home_configuration();
+  const std::pair<const char*, double> folded[] = {{"katana_motor2_lift_joint", 2.0},
+                                                   {"katana_motor3_lift_joint", -2.0},
+                                                   {"katana_motor4_lift_joint", -1.0}};
+  for (const auto& [name, value] : folded) {
+    if (auto j = robot->model->find_joint(name)) {
+      const auto& joint = robot->model->joint(*j);
+      robot->park[joint.q_index] = std::clamp(value, joint.limits.lower, joint.limits.upper);
+    }
+  }
+  return std::shared_ptr<const GeometricRobot>(std::move(robot));
+}
+
+GeometricOracle::GeometricOracle(std::shared_ptr<const GeometricRobot> robot,
+                                 const StackingWorld& world, GeometricOracleOptions options)
+    : robot_(std::move(robot)), world_(&world), options_(std::move(options)) {}
+
+std::optional<k::StateFootprint> GeometricOracle::footprint(const k::Task& task,
+                                                            k::ExternAtomId e) const {
+  const auto& atom = task.extern_atoms()[e];
+  const k::ObjectId l = atom.args.back();
+  if (!world_->is_location(l)) return std::nullopt;
+  const double radius =
+      atom.name == "isFreeVolume" ? world_->options().block_size * 1.5 : options_.near_radius;
+  k::StateFootprint fp;
+  for (k::ObjectId b : world_->blocks_near(l, radius)) {
+    if (world_->location_term(b) >= 0) fp.terms.push_back(world_->location_term(b));
+    if (world_->in_hand_atom(b) >= 0) fp.atoms.push_back(world_->in_hand_atom(b));
+  }
+  // The queried object itself (isVisible / isFreeVolume) is excluded or placed by the query,
+  // but its inHand and location still decide whether it is in the scene.
+  if (atom.args.size() == 2) {
+    const k::ObjectId o = atom.args[0];
+    if (world_->location_term(o) >= 0) fp.terms.push_back(world_->location_term(o));
+    if (world_->in_hand_atom(o) >= 0) fp.atoms.push_back(world_->in_hand_atom(o));
+  }
+  std::sort(fp.terms.begin(), fp.terms.end());
+  fp.terms.erase(std::unique(fp.terms.begin(), fp.terms.end()), fp.terms.end());
+  std::sort(fp.atoms.begin(), fp.atoms.end());
+  fp.atoms.erase(std::unique(fp.atoms.begin(), fp.atoms.end()), fp.atoms.end());
+  return fp;
+}
+
+k::ExternResult GeometricOracle::evaluate(const k::Task& task, k::ExternAtomId e,
+                                          const k::KnowledgeState& s) {
+  const auto t0 = Clock::now();
+  ++stats_.evaluations;
+  const auto& atom = task.extern_atoms()[e];
+  k::ExternResult r;
+  const k::ObjectId l = atom.args.back();
+  if (world_->is_location(l) && !world_->location(l).on_floor) {
+    if (atom.name == "isReachableLocation" && atom.args.size() == 1) {
+      r = reachable(l, s);
+    } else if (atom.name == "isVisible" && atom.args.size() == 2) {
+      r = visible(atom.args[0], l, s);
+    } else if (atom.name == "isFreeVolume" && atom.args.size() == 2) {
+      r = free_volume(atom.args[0], l, s);
+    } else {
+      r.payload = "unknown extern " + task.extern_name(e);
+    }
+  } else if (atom.name == "isReachableLocation" && world_->is_location(l)) {
+    // `home` is on the floor, in open space: the base can always go there.
+    r.value = true;
+    const auto& p = world_->location(l).position;
+    r.payload = fmt::format("base {:.3f} {:.3f} 0.000", p.x(), p.y());
+  }
+  stats_.total_time += since(t0);
+  return r;
+}
+
+std::vector<g::Pose> GeometricOracle::base_candidates(k::ObjectId l) const {
+  const auto& info = world_->location(l);
+  std::vector<g::Pose> out;
+  for (double offset : options_.base_yaw_offsets) {
+    const double yaw = info.approach_yaw + offset;
+    g::Se2Pose p{info.position.x() - options_.standoff * std::cos(yaw),
+                 info.position.y() - options_.standoff * std::sin(yaw), yaw};
+    out.push_back(g::to_pose(p));
+  }
+  return out;
+}
+
+k::ExternResult GeometricOracle::reachable(k::ObjectId l, const k::KnowledgeState& s) {
+  const auto near = world_->blocks_near(l, options_.near_radius);
+  g::Scene scene = world_->scene(s, &near);
+  // The block at l (if any) is the one grasped: the fingers close around it.
+  g::Exclusions exclude;
+  for (k::ObjectId b : near) {
+    if (world_->block_location(s, b) == l) exclude.push_back(world_->name(b));
+  }
+  g::RobotCollisionChecker checker(*robot_->geometry, &scene);
+  checker.set_scene_exclusions(exclude);
+  const Eigen::Vector3d target_w = world_->location(l).position;
+  g::IkOptions ik;
+  ik.max_seeds = options_.ik_seeds;
+  k::ExternResult r;
+  for (const g::Pose& X_WB : base_candidates(l)) {
+    checker.set_base_pose(X_WB);
+    if (!checker.is_valid(robot_->park)) continue;  // the base (folded arm) collides
+    const Eigen::Vector3d toward = X_WB.linear().col(0);
+    for (double pitch : options_.approach_pitches) {
+      const Eigen::Vector3d approach_w =
+          std::cos(pitch) * toward - std::sin(pitch) * Eigen::Vector3d::UnitZ();
+      const g::Pose X_BW = X_WB.inverse();
+      const auto target =
+          g::IkTarget::position_approach(X_BW * target_w, X_BW.linear() * approach_w);
+      const auto t0 = Clock::now();
+      auto result = g::solve_ik(*robot_->arm, target, robot_->park, ik, &checker);
+      stats_.ik_times.push_back(since(t0));
+      ++stats_.ik_calls;
+      if (result && result->status == g::IkStatus::kSolved) {
+        r.value = true;
+        const double yaw = std::atan2(X_WB.linear()(1, 0), X_WB.linear()(0, 0));
+        std::string q;
+        for (int i = 0; i < result->q.size(); ++i) q += fmt::format(" {:.4f}", result->q[i]);
+        r.payload = fmt::format("base {:.3f} {:.3f} {:.3f}; q{}", X_WB.translation().x(),
+                                X_WB.translation().y(), yaw, q);
+        break;
+      }
+    }
+    if (r.value) break;
+  }
+  stats_.collision_checks += static_cast<long>(checker.check_count());
+  return r;
+}
+
+k::ExternResult GeometricOracle::visible(k::ObjectId o, k::ObjectId l, const k::KnowledgeState& s) {
+  const auto near = world_->blocks_near(l, options_.near_radius);
+  g::Scene scene = world_->scene(s, &near);
+  const g::ConvexSet target = world_->block_at(l);
+  const g::Pose X_BC = robot_->camera->tip_pose(robot_->park);
+  g::VisibilityOptions vopt;
+  vopt.min_visible_fraction = options_.min_visible_fraction;
+  // The target is o's box at l: o itself (wherever the knowledge puts it) never occludes it.
+  vopt.exclude.push_back(world_->name(o));
+  k::ExternResult r;
+  for (const g::Pose& X_WB : base_candidates(l)) {
+    auto v = g::visibility(scene, target, options_.camera, X_WB * X_BC, vopt);
+    ++stats_.visibility_queries;
+    if (v && v->visible) {
+      r.value = true;
+      r.payload = fmt::format("camera at base {:.3f} {:.3f}, {} of {} lines of sight free",
+                              X_WB.translation().x(), X_WB.translation().y(), v->visible_samples,
+                              v->samples);
+      break;
+    }
+  }
+  return r;
+}
+
+k::ExternResult GeometricOracle::free_volume(k::ObjectId o, k::ObjectId l,
+                                             const k::KnowledgeState& s) {
+  const auto near = world_->blocks_near(l, world_->options().block_size * 1.5);
+  g::Scene scene = world_->scene(s, &near);
+  // o itself is normally in the hand (the precondition); if the knowledge still places it
+  // somewhere, that is where it comes from, not an obstacle.
+  const g::Exclusions exclude = {world_->name(o)};
+  k::ExternResult r;
+  const double shrink = 0.001;
+  const g::ConvexSet placed = world_->block_at(l, shrink);
+  ++stats_.collision_checks;
+  const auto hits = scene.colliding(placed, exclude);
+  if (!hits.empty()) {
+    r.payload = "occupied by " + hits.front();
+    return r;
+  }
+  // Supported: a slab from 2 mm below the block's bottom face to 0.5 mm below it.
+  const double h = world_->options().block_size / 2;
+  auto slab_piece = g::make_box(Eigen::Vector3d(h - shrink, h - shrink, 0.00075));
+  g::ConvexSet slab({*slab_piece});
+  const auto& p = world_->location(l).position;
+  (void)slab.set_pose(g::make_translation(p.x(), p.y(), p.z() - h - 0.00125));
+  ++stats_.collision_checks;
+  const auto support = scene.colliding(slab, exclude);
+  if (support.empty()) {
+    r.payload = "unsupported";
+    return r;
+  }
+  r.value = true;
+  r.payload = "rests on " + support.front();
+  return r;
+}
+
+}  // namespace kvp::server::core

@@ -1,0 +1,110 @@
+#pragma once
+/// @file
+/// GeometricOracle: the mobile-manipulation externs answered by geometry (issue 5, item 5).
+///
+///  - isReachableLocation(l): some standoff base pose before l (a few candidates around the
+///    location's approach direction) is free of the scene, and from it the arm has a
+///    collision-free IK solution for a grasp at l (tool at the block centre, approach from
+///    straight down to 30 degrees below horizontal, several candidate directions).
+///  - isVisible(o, l): o's box at l is inside the camera's viewing cone (camera_optical_frame
+///    of the robot standing at a candidate base pose before l) and not occluded by the tables or
+///    other blocks (at least `min_visible_fraction` of the lines of sight free). The arm is
+///    assumed parked out of view (it is not an occluder).
+///  - isFreeVolume(o, l): o's box at l (shrunk by 1 mm, so resting contact does not count)
+///    collides with no table and no placed block other than o, and is supported: a thin slab
+///    just under it touches a table or a block.
+/// The scene is the knowledge state's: a block is at its known getObjectLocation unless it is
+/// known to be inHand (StackingWorld). footprint() declares exactly getObjectLocation(b) and
+/// inHand(b) of the blocks that can ever be near l (their candidate locations within the
+/// query's radius), so the planner's ExternCache reuses results across states that differ
+/// elsewhere.
+///
+/// Payload (for extern*): "base x y yaw; q q1 q2 ..." (m, rad; arm joints in the model's
+/// configuration order) of the first solution found.
+///
+/// Thread safety: one oracle per planning request (ExternOracle contract); the shared robot
+/// (GeometricRobot) is immutable and may be shared by oracles on several threads.
+
+#include <Eigen/Core>
+#include <chrono>
+#include <expected>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/motion/kinematics.h"
+#include "geometry/motion/robot_geometry.h"
+#include "geometry/motion/robot_model.h"
+#include "geometry/view.h"
+#include "knowledge/extern_oracle.h"
+#include "server/core/geometric_world.h"
+
+namespace kvp::server::core {
+
+/// The robot: model, collision geometry, arm and camera chains. Immutable; shareable.
+struct GeometricRobot {
+  std::unique_ptr<geometry::RobotModel> model;  // heap: the others refer to it
+  std::unique_ptr<geometry::RobotGeometry> geometry;
+  std::unique_ptr<geometry::KinematicChain> arm;
+  std::unique_ptr<geometry::KinematicChain> camera;
+  Eigen::VectorXd park;  ///< arm folded (IK seed and perception posture)
+
+  /// Loads deploy/models/katana_robotino.urdf (or another model with chains arm and camera).
+  static std::expected<std::shared_ptr<const GeometricRobot>, std::string> load(
+      const std::string& urdf_path);
+};
+
+struct GeometricOracleOptions {
+  double standoff = 0.40;  ///< m, base centre to location, horizontally
+  std::vector<double> base_yaw_offsets = {0.0, 0.35, -0.35};  ///< rad, around the approach
+  /// Approach angles below horizontal (rad), tried in order.
+  std::vector<double> approach_pitches = {1.5707963267948966, 1.0471975511965976,
+                                          0.7853981633974483, 0.5235987755982988};
+  int ik_seeds = 4;
+  double min_visible_fraction = 0.5;
+  geometry::CameraModel camera;
+  double near_radius = 1.3;  ///< m: blocks farther from l than this cannot touch the robot
+};
+
+/// Call counts and durations (s). Per oracle, not thread safe (one oracle per request).
+struct GeometricOracleStats {
+  long evaluations = 0;
+  long ik_calls = 0;
+  std::vector<double> ik_times;
+  long path_calls = 0;  ///< motion planning calls (none yet: see README)
+  std::vector<double> path_times;
+  long collision_checks = 0;  ///< robot configurations + set-vs-scene queries
+  long visibility_queries = 0;
+  double total_time = 0;  ///< s spent in evaluate()
+  double ik_time() const;
+  double path_time() const;
+};
+
+class GeometricOracle : public knowledge::ExternOracle {
+ public:
+  /// The world must outlive the oracle.
+  GeometricOracle(std::shared_ptr<const GeometricRobot> robot, const StackingWorld& world,
+                  GeometricOracleOptions options = {});
+
+  std::optional<knowledge::StateFootprint> footprint(const knowledge::Task& task,
+                                                     knowledge::ExternAtomId e) const override;
+  knowledge::ExternResult evaluate(const knowledge::Task& task, knowledge::ExternAtomId e,
+                                   const knowledge::KnowledgeState& s) override;
+
+  const GeometricOracleStats& stats() const { return stats_; }
+
+ private:
+  knowledge::ExternResult reachable(knowledge::ObjectId l, const knowledge::KnowledgeState& s);
+  knowledge::ExternResult visible(knowledge::ObjectId o, knowledge::ObjectId l,
+                                  const knowledge::KnowledgeState& s);
+  knowledge::ExternResult free_volume(knowledge::ObjectId o, knowledge::ObjectId l,
+                                      const knowledge::KnowledgeState& s);
+  std::vector<geometry::Pose> base_candidates(knowledge::ObjectId l) const;
+
+  std::shared_ptr<const GeometricRobot> robot_;
+  const StackingWorld* world_;
+  GeometricOracleOptions options_;
+  GeometricOracleStats stats_;
+};
+
+}  // namespace kvp::server::core

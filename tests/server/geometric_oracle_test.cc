@@ -1,0 +1,181 @@
+// GeometricOracle on the stacking task: constructed states with known answers, and a stacking
+// problem planned and validated with geometry.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "knowledge/compile.h"
+#include "knowledge/parser.h"
+#include "knowledge/planner.h"
+#include "knowledge/validator.h"
+#include "server/core/geometric_oracle.h"
+#include "server/core/geometric_world.h"
+
+namespace kvp::server::core {
+namespace {
+
+namespace k = kvp::knowledge;
+
+const std::string kDeploy = KVP_DEPLOY_DIR;
+
+struct Loaded {
+  k::ast::Problem problem;
+  k::CompiledProblem compiled;
+};
+
+Loaded load_problem(const std::string& file) {
+  auto dtext = k::read_text_file(kDeploy + "/domains/mobile_manipulation.kvp");
+  auto ptext = k::read_text_file(kDeploy + "/domains/problems/" + file);
+  if (!dtext || !ptext) throw std::runtime_error("cannot read the deploy domain or problem");
+  auto domain = k::parse_domain(*dtext, "domain");
+  auto problem = k::parse_problem(*ptext, file);
+  if (!domain || !problem) throw std::runtime_error("cannot parse the deploy domain or problem");
+  auto compiled = k::compile(*domain, *problem);
+  if (!compiled) throw std::runtime_error(compiled.error().to_string());
+  return {std::move(*problem), std::move(*compiled)};
+}
+
+std::shared_ptr<const GeometricRobot> robot() {
+  static auto r = GeometricRobot::load(kDeploy + "/models/katana_robotino.urdf");
+  if (!r) throw std::runtime_error(r.error());
+  return *r;
+}
+
+k::ObjectId object(const k::Task& task, const std::string& name) {
+  for (k::ObjectId o = 0; o < static_cast<k::ObjectId>(task.objects().size()); ++o) {
+    if (task.objects()[o].name == name) return o;
+  }
+  throw std::runtime_error("no object " + name);
+}
+
+k::ExternAtomId ext(const k::Task& task, const std::string& name,
+                    const std::vector<std::string>& args) {
+  for (k::ExternAtomId e = 0; e < static_cast<k::ExternAtomId>(task.extern_atoms().size()); ++e) {
+    const auto& a = task.extern_atoms()[e];
+    if (a.name != name || a.args.size() != args.size()) continue;
+    bool match = true;
+    for (size_t i = 0; i < args.size(); ++i) match &= task.objects()[a.args[i]].name == args[i];
+    if (match) return e;
+  }
+  throw std::runtime_error("no extern " + name);
+}
+
+// Moves block b to location l in the knowledge (and out of the hand).
+void put(const k::Task& task, const StackingWorld& world, k::KnowledgeState& s,
+         const std::string& b, const std::string& l) {
+  const k::ObjectId o = object(task, b);
+  s.set_value(world.location_term(o), object(task, l));
+  if (world.in_hand_atom(o) >= 0) s.set_kf(world.in_hand_atom(o), k::Truth::kFalse);
+}
+
+void hold(const StackingWorld& world, k::KnowledgeState& s, k::ObjectId o) {
+  s.set_kf(world.in_hand_atom(o), k::Truth::kTrue);
+}
+
+class GeometricOracleTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    loaded_ = std::make_unique<Loaded>(load_problem("stacking-03.kvp"));
+    auto w = StackingWorld::create(task(), loaded_->problem);
+    ASSERT_TRUE(w.has_value()) << w.error();
+    world_ = std::make_unique<StackingWorld>(std::move(*w));
+  }
+  const k::Task& task() const { return loaded_->compiled.task; }
+  std::unique_ptr<Loaded> loaded_;
+  std::unique_ptr<StackingWorld> world_;
+};
+
+TEST_F(GeometricOracleTest, LayoutMatchesTheScenarioFileForThreeBlocks) {
+  // deploy/scenarios/mobile_manipulation.yaml: s_b1 on T1, the P0 stack, parking places.
+  auto at = [&](const std::string& l) { return world_->location(object(task(), l)).position; };
+  EXPECT_TRUE(at("s_b1").isApprox(Eigen::Vector3d(1.0, 1.0, 0.425)));
+  EXPECT_TRUE(at("s_b2").isApprox(Eigen::Vector3d(1.0, 0.0, 0.425)));
+  EXPECT_TRUE(at("s_b3").isApprox(Eigen::Vector3d(1.0, 0.0, 0.475)));
+  EXPECT_TRUE(at("g_b1").isApprox(Eigen::Vector3d(1.0, 0.0, 0.425)));
+  EXPECT_TRUE(at("g_b3").isApprox(Eigen::Vector3d(1.0, 0.0, 0.525)));
+  EXPECT_TRUE(at("p_b1").isApprox(Eigen::Vector3d(1.0, -0.30, 0.425)));
+  EXPECT_TRUE(at("p_b3").isApprox(Eigen::Vector3d(1.0, -0.60, 0.425)));
+  EXPECT_TRUE(world_->location(object(task(), "home")).on_floor);
+  // Initially every block is on its start location: 3 blocks + 2 tables.
+  EXPECT_EQ(world_->scene(task().initial_state()).size(), 5u);
+}
+
+TEST_F(GeometricOracleTest, ReachableFromTheStandoffAndNotFromFarAway) {
+  GeometricOracle oracle(robot(), *world_);
+  const auto s = task().initial_state();
+  for (const char* l : {"s_b1", "s_b3", "g_b3", "p_b3"}) {
+    auto r = oracle.evaluate(task(), ext(task(), "isReachableLocation", {l}), s);
+    EXPECT_TRUE(r.value) << l;
+    EXPECT_EQ(r.payload.rfind("base ", 0), 0u) << r.payload;
+    EXPECT_NE(r.payload.find("; q "), std::string::npos) << r.payload;
+  }
+  EXPECT_GT(oracle.stats().ik_calls, 0);
+  EXPECT_GT(oracle.stats().collision_checks, 0);
+
+  GeometricOracleOptions far;
+  far.standoff = 1.2;  // the arm (reach about 0.66 m) cannot span this
+  GeometricOracle far_oracle(robot(), *world_, far);
+  auto r = far_oracle.evaluate(task(), ext(task(), "isReachableLocation", {"s_b1"}), s);
+  EXPECT_FALSE(r.value) << r.payload;
+}
+
+TEST_F(GeometricOracleTest, AnOccupiedOrUnsupportedVolumeIsNotFree) {
+  GeometricOracle oracle(robot(), *world_);
+  auto s = task().initial_state();
+  const auto b1 = object(task(), "b1");
+  hold(*world_, s, b1);
+  // g_b1 is where b2 stands.
+  EXPECT_FALSE(oracle.evaluate(task(), ext(task(), "isFreeVolume", {"b1", "g_b1"}), s).value);
+  // A parking place is free and on the table.
+  EXPECT_TRUE(oracle.evaluate(task(), ext(task(), "isFreeVolume", {"b1", "p_b1"}), s).value);
+  // b2 and b3 parked: g_b1 is free; g_b2 (one level up) has nothing under it.
+  put(task(), *world_, s, "b2", "p_b2");
+  put(task(), *world_, s, "b3", "p_b3");
+  EXPECT_TRUE(oracle.evaluate(task(), ext(task(), "isFreeVolume", {"b1", "g_b1"}), s).value);
+  auto unsupported = oracle.evaluate(task(), ext(task(), "isFreeVolume", {"b2", "g_b2"}), s);
+  EXPECT_FALSE(unsupported.value);
+  EXPECT_EQ(unsupported.payload, "unsupported");
+  // With b1 at g_b1, g_b2 rests on it.
+  put(task(), *world_, s, "b1", "g_b1");
+  hold(*world_, s, object(task(), "b2"));
+  EXPECT_TRUE(oracle.evaluate(task(), ext(task(), "isFreeVolume", {"b2", "g_b2"}), s).value);
+}
+
+TEST_F(GeometricOracleTest, VisibleOnTopAndOccludedUnderAnotherBlock) {
+  GeometricOracleOptions strict;
+  strict.min_visible_fraction = 0.9;
+  GeometricOracle oracle(robot(), *world_, strict);
+  const auto s = task().initial_state();
+  EXPECT_TRUE(oracle.evaluate(task(), ext(task(), "isVisible", {"b1", "s_b1"}), s).value);
+  EXPECT_TRUE(oracle.evaluate(task(), ext(task(), "isVisible", {"b3", "s_b3"}), s).value);
+  // b2 is under b3: b3 hides its top face.
+  EXPECT_FALSE(oracle.evaluate(task(), ext(task(), "isVisible", {"b2", "s_b2"}), s).value);
+  EXPECT_GT(oracle.stats().visibility_queries, 0);
+}
+
+TEST_F(GeometricOracleTest, FootprintIsTheNearbyBlocksOnly) {
+  GeometricOracle oracle(robot(), *world_);
+  auto fp = oracle.footprint(task(), ext(task(), "isFreeVolume", {"b1", "p_b1"}));
+  ASSERT_TRUE(fp.has_value());
+  // p_b1 is b1's own parking place: only b1 can ever be near it.
+  ASSERT_EQ(fp->terms.size(), 1u);
+  EXPECT_EQ(fp->terms[0], world_->location_term(object(task(), "b1")));
+  auto reach = oracle.footprint(task(), ext(task(), "isReachableLocation", {"s_b2"}));
+  ASSERT_TRUE(reach.has_value());
+  EXPECT_FALSE(reach->terms.empty());
+}
+
+TEST_F(GeometricOracleTest, StackingThreePlansAndValidatesWithGeometry) {
+  GeometricOracle oracle(robot(), *world_);
+  k::PlannerOptions options;
+  options.time_limit_s = 60;
+  auto result = k::plan(task(), oracle, options);
+  ASSERT_EQ(result.status, k::PlanStatus::kSolved) << result.reason;
+  EXPECT_GT(oracle.stats().ik_calls, 0);
+  GeometricOracle check(robot(), *world_);
+  auto v = k::validate(task(), result.plan, check);
+  EXPECT_TRUE(v.ok) << v.message;
+}
+
+}  // namespace
+}  // namespace kvp::server::core
