@@ -117,13 +117,13 @@ k::ExternResult GeometricOracle::evaluate(const k::Task& task, k::ExternAtomId e
   return r;
 }
 
-std::vector<g::Pose> GeometricOracle::base_candidates(k::ObjectId l) const {
+std::vector<g::Pose> GeometricOracle::base_candidates(k::ObjectId l, double standoff) const {
   const auto& info = world_->location(l);
   std::vector<g::Pose> out;
   for (double offset : options_.base_yaw_offsets) {
     const double yaw = info.approach_yaw + offset;
-    g::Se2Pose p{info.position.x() - options_.standoff * std::cos(yaw),
-                 info.position.y() - options_.standoff * std::sin(yaw), yaw};
+    g::Se2Pose p{info.position.x() - standoff * std::cos(yaw),
+                 info.position.y() - standoff * std::sin(yaw), yaw};
     out.push_back(g::to_pose(p));
   }
   return out;
@@ -143,7 +143,7 @@ k::ExternResult GeometricOracle::reachable(k::ObjectId l, const k::KnowledgeStat
   g::IkOptions ik;
   ik.max_seeds = options_.ik_seeds;
   k::ExternResult r;
-  for (const g::Pose& X_WB : base_candidates(l)) {
+  for (const g::Pose& X_WB : base_candidates(l, options_.standoff)) {
     checker.set_base_pose(X_WB);
     if (!checker.is_valid(robot_->park)) continue;  // the base (folded arm) collides
     const Eigen::Vector3d toward = X_WB.linear().col(0);
@@ -183,9 +183,19 @@ k::ExternResult GeometricOracle::visible(k::ObjectId o, k::ObjectId l, const k::
   // The target is o's box at l: o itself (wherever the knowledge puts it) never occludes it.
   vopt.exclude.push_back(world_->name(o));
   k::ExternResult r;
-  for (const g::Pose& X_WB : base_candidates(l)) {
+  std::vector<g::Pose> poses;
+  for (double d : options_.view_standoffs) {
+    for (const g::Pose& X_WB : base_candidates(l, d)) poses.push_back(X_WB);
+  }
+  for (const g::Pose& X_WB : poses) {
     auto v = g::visibility(scene, target, options_.camera, X_WB * X_BC, vopt);
     ++stats_.visibility_queries;
+    if (v && !v->visible) {
+      r.payload = fmt::format("not visible: inside cone {}, {} of {} lines of sight free{}{}",
+                              v->inside_cone, v->visible_samples, v->samples,
+                              v->occluders.empty() ? "" : ", occluded by ",
+                              v->occluders.empty() ? "" : v->occluders.front());
+    }
     if (v && v->visible) {
       r.value = true;
       r.payload = fmt::format("camera at base {:.3f} {:.3f}, {} of {} lines of sight free",

@@ -59,10 +59,15 @@ struct GeometricOracleOptions {
   std::vector<double> base_yaw_offsets = {0.0, 0.35, -0.35};  ///< rad, around the approach
   /// Approach angles below horizontal (rad), tried in order.
   std::vector<double> approach_pitches = {1.5707963267948966, 1.0471975511965976,
-                                          0.7853981633974483, 0.5235987755982988};
+                                          0.7853981633974483, 0.5235987755982988, 0.0};
   int ik_seeds = 4;
   double min_visible_fraction = 0.5;
-  geometry::CameraModel camera;
+  /// Base distances (m) tried for perception: farther poses see higher stacks.
+  std::vector<double> view_standoffs = {0.40, 0.70, 1.00};
+  /// The URDF gives no intrinsics: a wide-angle camera (vertical fov 1.8 rad), so that with the
+  /// mast camera pitched 0.6 rad down, blocks up to about its own height are in view.
+  geometry::CameraModel camera{
+      .fov_y = 1.8, .aspect = 4.0 / 3.0, .near_distance = 0.1, .far_distance = 3.0};
   double near_radius = 1.3;  ///< m: blocks farther from l than this cannot touch the robot
 };
 
@@ -99,7 +104,7 @@ class GeometricOracle : public knowledge::ExternOracle {
                                   const knowledge::KnowledgeState& s);
   knowledge::ExternResult free_volume(knowledge::ObjectId o, knowledge::ObjectId l,
                                       const knowledge::KnowledgeState& s);
-  std::vector<geometry::Pose> base_candidates(knowledge::ObjectId l) const;
+  std::vector<geometry::Pose> base_candidates(knowledge::ObjectId l, double standoff) const;
 
   std::shared_ptr<const GeometricRobot> robot_;
   const StackingWorld* world_;

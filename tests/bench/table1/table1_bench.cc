@@ -1,0 +1,171 @@
+// The seed paper's Table 1: the stacking task, n = 1..12 blocks, planned with the geometric
+// oracle (server/core/geometric_oracle.h). Prints one row per n: total, symbolic planning, IK
+// and path planning time and calls, median and 90th percentile per call, collision checks.
+//
+//   kvp_table1_bench [--min 1] [--max 12] [--time-limit 300] [--table-top 0.40] [--ik-seeds 4]
+//   [--validate]
+//                    [--only isVisible|isReachableLocation|isFreeVolume]  (diagnosis)
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "knowledge/compile.h"
+#include "knowledge/parser.h"
+#include "knowledge/planner.h"
+#include "knowledge/validator.h"
+#include "server/core/geometric_oracle.h"
+#include "server/core/geometric_world.h"
+
+namespace k = kvp::knowledge;
+namespace c = kvp::server::core;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  return v[std::min(i, v.size() - 1)];
+}
+
+// Diagnosis: answers one extern kind geometrically, the others true.
+class OnlyOracle : public k::ExternOracle {
+ public:
+  OnlyOracle(k::ExternOracle& inner, std::string name) : inner_(inner), name_(std::move(name)) {}
+  std::optional<k::StateFootprint> footprint(const k::Task& task,
+                                             k::ExternAtomId e) const override {
+    return inner_.footprint(task, e);
+  }
+  k::ExternResult evaluate(const k::Task& task, k::ExternAtomId e,
+                           const k::KnowledgeState& s) override {
+    if (task.extern_atoms()[e].name != name_) return {true, ""};
+    auto r = inner_.evaluate(task, e, s);
+    if (!r.value)
+      std::printf("    false: %s: %s\n", task.extern_name(e).c_str(), r.payload.c_str());
+    return r;
+  }
+
+ private:
+  k::ExternOracle& inner_;
+  std::string name_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int min_n = 1, max_n = 12;
+  double time_limit = 300;
+  bool validate = false;
+  std::string only;  // diagnosis: geometry for this extern only
+  c::WorldLayoutOptions layout;
+  c::GeometricOracleOptions oracle_options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--min" && i + 1 < argc) {
+      min_n = std::atoi(argv[++i]);
+    } else if (a == "--max" && i + 1 < argc) {
+      max_n = std::atoi(argv[++i]);
+    } else if (a == "--time-limit" && i + 1 < argc) {
+      time_limit = std::atof(argv[++i]);
+    } else if (a == "--only" && i + 1 < argc) {
+      only = argv[++i];
+    } else if (a == "--table-top" && i + 1 < argc) {
+      layout.table_top = std::atof(argv[++i]);
+    } else if (a == "--ik-seeds" && i + 1 < argc) {
+      oracle_options.ik_seeds = std::atoi(argv[++i]);
+    } else if (a == "--validate") {
+      validate = true;
+    } else {
+      std::fprintf(stderr,
+                   "usage: kvp_table1_bench [--min N] [--max N] [--time-limit S] [--validate]\n");
+      return 2;
+    }
+  }
+  const std::string deploy = KVP_DEPLOY_DIR;
+  const auto t_robot = Clock::now();
+  auto robot = c::GeometricRobot::load(deploy + "/models/katana_robotino.urdf");
+  if (!robot) {
+    std::fprintf(stderr, "robot: %s\n", robot.error().c_str());
+    return 1;
+  }
+  std::printf("robot model loaded once in %.1f ms (not in the rows)\n", 1e3 * since(t_robot));
+  auto dtext = k::read_text_file(deploy + "/domains/mobile_manipulation.kvp");
+  if (!dtext) return 1;
+  auto domain = k::parse_domain(*dtext, "mobile_manipulation.kvp");
+  if (!domain) {
+    std::fprintf(stderr, "%s\n", domain.error().to_string().c_str());
+    return 1;
+  }
+  std::printf("%3s %-8s %5s | %8s %8s | %8s %6s %7s %7s | %7s %5s %7s %7s | %8s %6s %5s %s\n", "n",
+              "status", "steps", "total_s", "symb_s", "ik_s", "ik_n", "ik_med", "ik_p90", "path_s",
+              "path_n", "p_med", "p_p90", "coll_chk", "evals", "hits", validate ? "valid" : "");
+  int failures = 0;
+  for (int n = min_n; n <= max_n; ++n) {
+    const std::string file = fmt::format("{}/domains/problems/stacking-{:02d}.kvp", deploy, n);
+    const auto t0 = Clock::now();
+    auto ptext = k::read_text_file(file);
+    if (!ptext) return 1;
+    auto problem = k::parse_problem(*ptext, file);
+    if (!problem) return 1;
+    auto compiled = k::compile(*domain, *problem);
+    if (!compiled) {
+      std::fprintf(stderr, "%s\n", compiled.error().to_string().c_str());
+      return 1;
+    }
+    auto world = c::StackingWorld::create(compiled->task, *problem, layout);
+    if (!world) {
+      std::fprintf(stderr, "%s\n", world.error().c_str());
+      return 1;
+    }
+    c::GeometricOracle oracle(*robot, *world, oracle_options);
+    k::PlannerOptions options;
+    options.time_limit_s = time_limit;
+    OnlyOracle only_oracle(oracle, only);
+    auto result = only.empty() ? k::plan(compiled->task, oracle, options)
+                               : k::plan(compiled->task, only_oracle, options);
+    const double total = since(t0);
+    const auto& st = oracle.stats();
+    const double symbolic = total - st.total_time;
+    std::string valid;
+    if (validate && result.status == k::PlanStatus::kSolved) {
+      c::GeometricOracle check(*robot, *world, oracle_options);
+      valid = k::validate(compiled->task, result.plan, check).ok ? "yes" : "NO";
+      if (valid == "NO") ++failures;
+    }
+    if (result.status != k::PlanStatus::kSolved) {
+      ++failures;
+      // Which locations the robot cannot reach, in the initial state (a diagnosis).
+      c::GeometricOracle probe(*robot, *world, oracle_options);
+      const auto& task = compiled->task;
+      for (k::ExternAtomId e = 0; e < static_cast<k::ExternAtomId>(task.extern_atoms().size());
+           ++e) {
+        if (task.extern_atoms()[e].name != "isReachableLocation") continue;
+        if (!probe.evaluate(task, e, task.initial_state()).value) {
+          std::printf("    unreachable: %s\n", task.extern_name(e).c_str());
+        }
+      }
+    }
+    std::printf(
+        "%3d %-8s %5.0f | %8.3f %8.3f | %8.4f %6ld %7.3f %7.3f | %7.4f %5ld %7.3f %7.3f | %8ld "
+        "%6ld %5ld %s\n",
+        n, std::string(k::to_string(result.status)).c_str(), result.stats.tree_steps, total,
+        symbolic, st.ik_time(), st.ik_calls, 1e3 * quantile(st.ik_times, 0.5),
+        1e3 * quantile(st.ik_times, 0.9), st.path_time(), st.path_calls,
+        1e3 * quantile(st.path_times, 0.5), 1e3 * quantile(st.path_times, 0.9), st.collision_checks,
+        st.evaluations, result.stats.extern_cache_hits, valid.c_str());
+    std::fflush(stdout);
+  }
+  std::printf("times in s; ik_med/ik_p90/p_med/p_p90 in ms per call; symb_s = total - oracle\n");
+  return failures == 0 ? 0 : 1;
+}
