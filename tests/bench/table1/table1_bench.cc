@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
       layout.table_top = std::atof(argv[++i]);
     } else if (a == "--ik-seeds" && i + 1 < argc) {
       oracle_options.ik_seeds = std::atoi(argv[++i]);
+    } else if (a == "--table-depth" && i + 1 < argc) {
+      layout.table_depth = std::atof(argv[++i]);
+    } else if (a == "--standoff" && i + 1 < argc) {
+      oracle_options.standoff = std::atof(argv[++i]);
     } else if (a == "--validate") {
       validate = true;
     } else {
