@@ -240,4 +240,37 @@ k::ExternResult GeometricOracle::free_volume(k::ObjectId o, k::ObjectId l,
   return r;
 }
 
+namespace {
+
+class OwningStackingOracle : public k::ExternOracle {
+ public:
+  OwningStackingOracle(std::unique_ptr<StackingWorld> world,
+                       std::shared_ptr<const GeometricRobot> robot, GeometricOracleOptions options)
+      : world_(std::move(world)), oracle_(std::move(robot), *world_, std::move(options)) {}
+  std::optional<k::StateFootprint> footprint(const k::Task& task,
+                                             k::ExternAtomId e) const override {
+    return oracle_.footprint(task, e);
+  }
+  k::ExternResult evaluate(const k::Task& task, k::ExternAtomId e,
+                           const k::KnowledgeState& s) override {
+    return oracle_.evaluate(task, e, s);
+  }
+
+ private:
+  std::unique_ptr<StackingWorld> world_;  // pinned: the oracle refers to it
+  GeometricOracle oracle_;
+};
+
+}  // namespace
+
+std::expected<std::unique_ptr<k::ExternOracle>, std::string> make_stacking_oracle(
+    std::shared_ptr<const GeometricRobot> robot, const k::Task& task,
+    const k::ast::Problem& problem, const WorldLayoutOptions& layout,
+    GeometricOracleOptions options) {
+  auto world = StackingWorld::create(task, problem, layout);
+  if (!world) return std::unexpected(world.error());
+  return std::make_unique<OwningStackingOracle>(std::make_unique<StackingWorld>(std::move(*world)),
+                                                std::move(robot), std::move(options));
+}
+
 }  // namespace kvp::server::core

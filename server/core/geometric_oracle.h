@@ -112,4 +112,11 @@ class GeometricOracle : public knowledge::ExternOracle {
   GeometricOracleStats stats_;
 };
 
+/// A GeometricOracle that owns its StackingWorld, for a per-request oracle factory (e.g. a
+/// PlanningCore hook). Errors: those of StackingWorld::create.
+std::expected<std::unique_ptr<knowledge::ExternOracle>, std::string> make_stacking_oracle(
+    std::shared_ptr<const GeometricRobot> robot, const knowledge::Task& task,
+    const knowledge::ast::Problem& problem, const WorldLayoutOptions& layout = {},
+    GeometricOracleOptions options = {});
+
 }  // namespace kvp::server::core

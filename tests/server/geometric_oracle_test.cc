@@ -177,5 +177,20 @@ TEST_F(GeometricOracleTest, StackingThreePlansAndValidatesWithGeometry) {
   EXPECT_TRUE(v.ok) << v.message;
 }
 
+TEST_F(GeometricOracleTest, OwningFactoryAnswersLikeTheOracle) {
+  auto owned = make_stacking_oracle(robot(), task(), loaded_->problem);
+  ASSERT_TRUE(owned.has_value()) << owned.error();
+  GeometricOracle direct(robot(), *world_);
+  auto s = task().initial_state();
+  hold(*world_, s, object(task(), "b1"));
+  for (const auto& [name, args] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"isFreeVolume", {"b1", "g_b1"}},
+           {"isFreeVolume", {"b1", "p_b1"}},
+           {"isReachableLocation", {"s_b3"}}}) {
+    const auto e = ext(task(), name, args);
+    EXPECT_EQ((*owned)->evaluate(task(), e, s).value, direct.evaluate(task(), e, s).value) << name;
+  }
+}
+
 }  // namespace
 }  // namespace kvp::server::core
