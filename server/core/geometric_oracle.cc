@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "geometry/motion/arm_planner.h"
 #include "geometry/motion/base_planner.h"
 #include "geometry/motion/inverse_kinematics.h"
 #include "geometry/motion/robot_collision.h"
@@ -157,13 +158,24 @@ k::ExternResult GeometricOracle::reachable(k::ObjectId l, const k::KnowledgeStat
       auto result = g::solve_ik(*robot_->arm, target, robot_->park, ik, &checker);
       stats_.ik_times.push_back(since(t0));
       ++stats_.ik_calls;
+      std::string path_summary;
+      if (result && result->status == g::IkStatus::kSolved && options_.plan_motions) {
+        g::PlanOptions popt;
+        popt.time_limit = options_.path_time_limit;
+        const auto p0 = Clock::now();
+        auto path = g::plan_arm_path(*robot_->arm, robot_->park, result->q, checker, popt);
+        stats_.path_times.push_back(since(p0));
+        ++stats_.path_calls;
+        if (!path || path->status != g::PlanStatus::kSolved) continue;
+        path_summary = fmt::format("; path {} waypoints", path->path.size());
+      }
       if (result && result->status == g::IkStatus::kSolved) {
         r.value = true;
         const double yaw = std::atan2(X_WB.linear()(1, 0), X_WB.linear()(0, 0));
         std::string q;
         for (int i = 0; i < result->q.size(); ++i) q += fmt::format(" {:.4f}", result->q[i]);
-        r.payload = fmt::format("base {:.3f} {:.3f} {:.3f}; q{}", X_WB.translation().x(),
-                                X_WB.translation().y(), yaw, q);
+        r.payload = fmt::format("base {:.3f} {:.3f} {:.3f}; q{}{}", X_WB.translation().x(),
+                                X_WB.translation().y(), yaw, q, path_summary);
         break;
       }
     }

@@ -69,6 +69,13 @@ struct GeometricOracleOptions {
   geometry::CameraModel camera{
       .fov_y = 1.8, .aspect = 4.0 / 3.0, .near_distance = 0.1, .far_distance = 3.0};
   double near_radius = 1.3;  ///< m: blocks farther from l than this cannot touch the robot
+  /// Also plan the arm's path (OMPL RRTConnect, plan_arm_path) from the folded arm to each IK
+  /// solution of isReachableLocation; a solution without a path within the time limit is
+  /// rejected. Off by default: OMPL's sampling is seeded process-wide, so with it the oracle is
+  /// only deterministic in its answer when paths are easy (the ExternOracle contract asks for
+  /// equal results on equal footprints).
+  bool plan_motions = false;
+  double path_time_limit = 0.2;  ///< s per path planning call
 };
 
 /// Call counts and durations (s). Per oracle, not thread safe (one oracle per request).
@@ -76,7 +83,7 @@ struct GeometricOracleStats {
   long evaluations = 0;
   long ik_calls = 0;
   std::vector<double> ik_times;
-  long path_calls = 0;  ///< motion planning calls (none yet: see README)
+  long path_calls = 0;  ///< arm path planning calls (with plan_motions)
   std::vector<double> path_times;
   long collision_checks = 0;  ///< robot configurations + set-vs-scene queries
   long visibility_queries = 0;

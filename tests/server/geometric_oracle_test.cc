@@ -119,6 +119,18 @@ TEST_F(GeometricOracleTest, ReachableFromTheStandoffAndNotFromFarAway) {
   EXPECT_FALSE(r.value) << r.payload;
 }
 
+TEST_F(GeometricOracleTest, WithMotionPlanningTheArmPathIsPlannedAndCounted) {
+  GeometricOracleOptions options;
+  options.plan_motions = true;
+  GeometricOracle oracle(robot(), *world_, options);
+  auto r =
+      oracle.evaluate(task(), ext(task(), "isReachableLocation", {"s_b3"}), task().initial_state());
+  EXPECT_TRUE(r.value) << r.payload;
+  EXPECT_NE(r.payload.find("; path "), std::string::npos) << r.payload;
+  EXPECT_GT(oracle.stats().path_calls, 0);
+  EXPECT_EQ(oracle.stats().path_times.size(), static_cast<size_t>(oracle.stats().path_calls));
+}
+
 TEST_F(GeometricOracleTest, AnOccupiedOrUnsupportedVolumeIsNotFree) {
   GeometricOracle oracle(robot(), *world_);
   auto s = task().initial_state();

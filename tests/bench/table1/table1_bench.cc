@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <ompl/util/Console.h>
 
 #include "knowledge/compile.h"
 #include "knowledge/parser.h"
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
       layout.table_depth = std::atof(argv[++i]);
     } else if (a == "--standoff" && i + 1 < argc) {
       oracle_options.standoff = std::atof(argv[++i]);
+    } else if (a == "--plan-motions") {
+      oracle_options.plan_motions = true;
     } else if (a == "--validate") {
       validate = true;
     } else {
@@ -96,6 +99,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const std::string deploy = KVP_DEPLOY_DIR;
   const auto t_robot = Clock::now();
   auto robot = c::GeometricRobot::load(deploy + "/models/katana_robotino.urdf");
