@@ -7,7 +7,7 @@ project(KVP VERSION 0.1.0 LANGUAGES C CXX)
 #   kvp_server_core             : knowledge + geometry (no DDS)
 #   kvp_server                  : server_core + idl
 #   kvp_client                  : idl only
-#   kvp_drivers                 : idl, client, geometry
+#   kvp_drivers                 : idl (agents, simulator)
 
 set(CMAKE_CXX_STANDARD 23)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -4,7 +4,8 @@
 // Ownership: the scene keeps its own ConvexSet values, whose pieces are shared handles: adding a
 // set copies handles, never vertices; queries never copy geometry (a queried set's pieces are
 // wrapped in FCL objects that point at the same shared shapes).
-// Thread safety: const member functions may run concurrently with each other; any mutation
+// Thread safety: const member functions may be called concurrently (queries on one scene take a
+// lock: FCL was seen to race under concurrent queries); any mutation
 // (add, remove, set_pose) must not overlap any other call on the same scene.
 #pragma once
 

@@ -2,6 +2,7 @@
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fmt/format.h>
+#include <mutex>
 
 #include <algorithm>
 #include <map>
@@ -52,6 +53,10 @@ struct Scene::Impl {
   std::map<std::string, std::unique_ptr<Entry>, std::less<>> entries;
   std::size_t next_order = 0;
   fcl::DynamicAABBTreeCollisionManagerd manager;
+  // Queries are const but were seen to disagree when run concurrently on one scene
+  // (SceneQueries.ConcurrentConstQueriesAgree failed 19 of 20 runs): FCL's broad phase and
+  // narrow phase are not safe for concurrent use here, so queries on one scene are serialised.
+  mutable std::recursive_mutex query_mutex;
 
   const Entry* lookup(std::string_view name) const {
     auto it = entries.find(name);
@@ -244,6 +249,7 @@ std::vector<std::string> Scene::names() const {
 std::size_t Scene::size() const { return impl_->entries.size(); }
 
 bool Scene::collides(const ConvexSet& set, const Exclusions& exclude) const {
+  std::lock_guard query_lock(impl_->query_mutex);
   const auto ex = impl_->resolve(exclude);
   auto objs = query_objects(set);
   for (auto& o : objs) {
@@ -255,6 +261,7 @@ bool Scene::collides(const ConvexSet& set, const Exclusions& exclude) const {
 }
 
 std::vector<std::string> Scene::colliding(const ConvexSet& set, const Exclusions& exclude) const {
+  std::lock_guard query_lock(impl_->query_mutex);
   const auto ex = impl_->resolve(exclude);
   std::set<std::string> names;
   auto objs = query_objects(set);
@@ -268,6 +275,7 @@ std::vector<std::string> Scene::colliding(const ConvexSet& set, const Exclusions
 
 SceneDistance Scene::distance(const ConvexSet& set, const Exclusions& exclude,
                               double max_distance) const {
+  std::lock_guard query_lock(impl_->query_mutex);
   const auto ex = impl_->resolve(exclude);
   SceneDistance best;
   auto objs = query_objects(set);
@@ -281,6 +289,7 @@ SceneDistance Scene::distance(const ConvexSet& set, const Exclusions& exclude,
 
 std::optional<ScenePenetration> Scene::penetration(const ConvexSet& set,
                                                    const Exclusions& exclude) const {
+  std::lock_guard query_lock(impl_->query_mutex);
   const auto ex = impl_->resolve(exclude);
   std::optional<ScenePenetration> deepest;
   auto objs = query_objects(set);
@@ -294,6 +303,7 @@ std::optional<ScenePenetration> Scene::penetration(const ConvexSet& set,
 }
 
 Result<bool> Scene::collides(std::string_view name, const Exclusions& exclude) const {
+  std::lock_guard query_lock(impl_->query_mutex);
   const Entry* e = impl_->lookup(name);
   if (!e) return make_error(ErrorCode::kNotFound, fmt::format("no scene object named '{}'", name));
   auto ex = impl_->resolve(exclude);
@@ -307,6 +317,7 @@ Result<bool> Scene::collides(std::string_view name, const Exclusions& exclude) c
 }
 
 Result<SceneDistance> Scene::distance(std::string_view name, const Exclusions& exclude) const {
+  std::lock_guard query_lock(impl_->query_mutex);
   const Entry* e = impl_->lookup(name);
   if (!e) return make_error(ErrorCode::kNotFound, fmt::format("no scene object named '{}'", name));
   auto ex = impl_->resolve(exclude);
@@ -322,6 +333,7 @@ Result<SceneDistance> Scene::distance(std::string_view name, const Exclusions& e
 
 Result<bool> Scene::inside(const ConvexSet& set, std::string_view volume_name,
                            double tolerance) const {
+  std::lock_guard query_lock(impl_->query_mutex);
   const Entry* e = impl_->lookup(volume_name);
   if (!e) {
     return make_error(ErrorCode::kNotFound, fmt::format("no scene object named '{}'", volume_name));
@@ -330,6 +342,7 @@ Result<bool> Scene::inside(const ConvexSet& set, std::string_view volume_name,
 }
 
 std::vector<std::pair<std::string, std::string>> Scene::colliding_pairs() const {
+  std::lock_guard query_lock(impl_->query_mutex);
   struct PairData {
     std::set<std::pair<std::string, std::string>> pairs;
   } data;

@@ -17,6 +17,8 @@ std::expected<FullConfig, std::string> load_config(const std::string& path) {
       out.server.dds.config = dds["config"].as<std::string>("");
     }
     out.server.workers = root["workers"].as<size_t>(2);
+    out.server.instances_kept = root["instances_kept"].as<size_t>(1000);
+    out.server.engine.finished_kept = out.server.instances_kept;
     out.core.default_time_limit = root["default_time_limit"].as<double>(10.0);
     out.server.engine.default_max_replans = root["max_replans"].as<uint32_t>(3);
     if (const auto s = root["world_sources"]) {

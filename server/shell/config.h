@@ -5,6 +5,7 @@
 //   workers: 2                           # planning threads
 //   default_time_limit: 10               # s per planning attempt
 //   max_replans: 3
+//   instances_kept: 1000                 # finished requests kept for late joiners and dedup
 //   world_sources: [simulator]
 //   robots: [robotino1]
 //   domains:

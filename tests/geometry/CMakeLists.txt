@@ -5,4 +5,4 @@ target_link_libraries(kvp_geometry_tests PRIVATE kvp_geometry GTest::gtest_main)
 target_compile_definitions(kvp_geometry_tests PRIVATE
   KVP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../.."
   KVP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-gtest_discover_tests(kvp_geometry_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+kvp_discover_tests(kvp_geometry_tests LABELS unit geometry)

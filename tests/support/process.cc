@@ -1,13 +1,11 @@
 #include "process.h"
 
 #include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <thread>
 #include <utility>
 
 extern char** environ;
@@ -31,38 +29,65 @@ std::optional<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& 
     close(fds[0]);
     return std::nullopt;
   }
-  fcntl(fds[0], F_SETFL, O_NONBLOCK);
   return ChildProcess(pid, fds[0]);
+}
+
+ChildProcess::ChildProcess(pid_t pid, int out_fd) : pid_(pid), out_(std::make_shared<Output>()) {
+  // The reader owns the fd and the shared buffer outlives both sides.
+  reader_ = std::thread([out = out_, out_fd] {
+    char buf[4096];
+    while (true) {
+      const ssize_t n = read(out_fd, buf, sizeof buf);
+      if (n <= 0) break;
+      std::lock_guard lock(out->mutex);
+      out->text.append(buf, static_cast<size_t>(n));
+      out->cv.notify_all();
+    }
+    close(out_fd);
+    std::lock_guard lock(out->mutex);
+    out->eof = true;
+    out->cv.notify_all();
+  });
 }
 
 ChildProcess::ChildProcess(ChildProcess&& other) noexcept
     : pid_(std::exchange(other.pid_, -1)),
-      out_fd_(std::exchange(other.out_fd_, -1)),
       reaped_(other.reaped_),
-      output_(std::move(other.output_)) {}
+      out_(std::move(other.out_)),
+      reader_(std::move(other.reader_)) {}
 
 ChildProcess::~ChildProcess() {
   if (pid_ > 0 && !reaped_) {
     ::kill(pid_, SIGKILL);
     (void)wait(std::chrono::seconds(5));
   }
-  if (out_fd_ >= 0) close(out_fd_);
+  // The pipe reaches EOF once the child (and any process that inherited it) is gone; a
+  // grandchild still holding it must not hang the test, so give up waiting after 2 s.
+  if (reader_.joinable()) {
+    if (wait_eof(std::chrono::seconds(2))) {
+      reader_.join();
+    } else {
+      reader_.detach();  // it owns a reference to the buffer
+    }
+  }
+}
+
+bool ChildProcess::wait_eof(std::chrono::milliseconds timeout) {
+  if (!out_) return true;
+  std::unique_lock lock(out_->mutex);
+  return out_->cv.wait_for(lock, timeout, [&] { return out_->eof; });
 }
 
 bool ChildProcess::wait_for_line(const std::string& text, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (output_.find(text) == std::string::npos) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        end - std::chrono::steady_clock::now());
-    if (left.count() <= 0) return false;
-    pollfd pfd{out_fd_, POLLIN, 0};
-    if (poll(&pfd, 1, static_cast<int>(left.count())) <= 0) continue;
-    char buf[4096];
-    const ssize_t n = read(out_fd_, buf, sizeof buf);
-    if (n == 0) return output_.find(text) != std::string::npos;  // EOF: the child exited
-    if (n > 0) output_.append(buf, static_cast<size_t>(n));
-  }
-  return true;
+  std::unique_lock lock(out_->mutex);
+  return out_->cv.wait_for(lock, timeout, [&] {
+    return out_->text.find(text) != std::string::npos || out_->eof;
+  }) && out_->text.find(text) != std::string::npos;
+}
+
+std::string ChildProcess::output() const {
+  std::lock_guard lock(out_->mutex);
+  return out_->text;
 }
 
 void ChildProcess::kill(int signal) {
@@ -70,12 +95,14 @@ void ChildProcess::kill(int signal) {
 }
 
 std::optional<int> ChildProcess::wait(std::chrono::milliseconds timeout) {
+  if (reaped_ || pid_ <= 0) return std::nullopt;
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (true) {
     int status = 0;
     const pid_t r = waitpid(pid_, &status, WNOHANG);
     if (r == pid_) {
       reaped_ = true;
+      (void)wait_eof(std::chrono::seconds(1));  // so output() holds all it printed
       return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
     }
     if (r < 0) return std::nullopt;

@@ -1,13 +1,18 @@
 #pragma once
-// A child process for multi-process tests: started with posix_spawn, its stdout readable line by
-// line, killed (SIGKILL) and reaped when the object goes out of scope, so a failing test never
-// leaves processes behind.
+// A child process for multi-process tests: started with posix_spawn, its stdout drained by a
+// background thread (so a chatty child never blocks on a full pipe) and searchable line by line,
+// killed (SIGKILL) and reaped when the object goes out of scope, so a failing test never leaves
+// processes behind.
 
 #include <sys/types.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace kvp::test {
@@ -22,7 +27,7 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ~ChildProcess();
 
-  /// Waits until the child prints a line containing `text`; false on timeout or exit.
+  /// Waits until the child has printed `text`; false on timeout or when it exited without.
   bool wait_for_line(const std::string& text, std::chrono::milliseconds timeout);
 
   /// Sends a signal (default SIGKILL).
@@ -32,14 +37,23 @@ class ChildProcess {
   std::optional<int> wait(std::chrono::milliseconds timeout);
 
   pid_t pid() const { return pid_; }
-  const std::string& output() const { return output_; }
+  /// Everything printed so far.
+  std::string output() const;
 
  private:
-  ChildProcess(pid_t pid, int out_fd) : pid_(pid), out_fd_(out_fd) {}
+  struct Output {
+    std::mutex mutex;
+    std::condition_variable cv;
+    std::string text;
+    bool eof = false;
+  };
+  ChildProcess(pid_t pid, int out_fd);
+  bool wait_eof(std::chrono::milliseconds timeout);
+
   pid_t pid_ = -1;
-  int out_fd_ = -1;
   bool reaped_ = false;
-  std::string output_;
+  std::shared_ptr<Output> out_;
+  std::thread reader_;
 };
 
 }  // namespace kvp::test

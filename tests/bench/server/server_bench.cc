@@ -5,11 +5,13 @@
 // memory after each tenth of the requests (flat means no per-request leak).
 //
 //   kvp_server_bench [clients=10] [requests_per_client=100] [domain_id=120]
+// KVP_BENCH_SERVER_CONFIG selects another server configuration (default deploy/server.yaml).
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <mutex>
 #include <sstream>
