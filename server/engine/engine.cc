@@ -322,22 +322,29 @@ void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
   publish(r);
 }
 
-void Engine::send_current(Record& r, TimePoint now) {
+// The command for the current step of `r`: EXECUTE carries the action, STOP only the ids.
+msg::StepCommand Engine::command_for(const Record& r, msg::CommandKind kind) const {
   const auto& n = r.plan->nodes[*r.node];
   msg::StepCommand c;
   c.robot_id = r.robot;
   c.role = n.role;
   c.command_id = r.command_id;
-  c.kind = msg::CommandKind::kExecute;
+  c.kind = kind;
   c.request_id = r.request.request_id;
   c.revision = r.revision;
   c.step_id = n.step_id;
-  c.action = n.action;
-  c.arguments = r.sent_arguments;
-  c.motion = n.motion;
+  if (kind == msg::CommandKind::kExecute) {
+    c.action = n.action;
+    c.arguments = r.sent_arguments;
+    c.motion = n.motion;
+  }
   c.stamp = msg::now();
+  return c;
+}
+
+void Engine::send_current(Record& r, TimePoint now) {
   r.sent_at = now;
-  out_.send_command(c);
+  out_.send_command(command_for(r, msg::CommandKind::kExecute));
 }
 
 void Engine::on_step_result(const msg::StepResult& result, TimePoint now) {
@@ -435,17 +442,7 @@ void Engine::on_cancel(const msg::Cancel& cancel, TimePoint now) {
   }
   r.status.state = msg::RequestState::kCanceling;
   r.status.reason = reason;
-  const auto& n = r.plan->nodes[*r.node];
-  msg::StepCommand stop;
-  stop.robot_id = r.robot;
-  stop.role = n.role;
-  stop.command_id = r.command_id;
-  stop.kind = msg::CommandKind::kStop;
-  stop.request_id = r.request.request_id;
-  stop.revision = r.revision;
-  stop.step_id = n.step_id;
-  stop.stamp = msg::now();
-  out_.send_command(stop);
+  out_.send_command(command_for(r, msg::CommandKind::kStop));
   publish(r);
 }
 

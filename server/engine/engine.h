@@ -74,6 +74,7 @@ class Engine {
   void start_execution(Record& r, TimePoint now);
   void dispatch(Record& r, uint32_t node, TimePoint now);
   void send_current(Record& r, TimePoint now);
+  msg::StepCommand command_for(const Record& r, msg::CommandKind kind) const;
   void step_succeeded(Record& r, const msg::StepResult& result, TimePoint now);
   void step_failed(Record& r, const std::string& reason, bool can_replan, TimePoint now);
   void finish(Record& r, msg::RequestState state, const std::string& reason);
