@@ -25,7 +25,9 @@ Result<void> WaitSet::attach_reader(dds_entity_t reader, intptr_t token) {
           "dds_set_status_mask");
       !ok)
     return ok;
-  return check(dds_waitset_attach(waitset_.get(), reader, token), "dds_waitset_attach");
+  auto ok = check(dds_waitset_attach(waitset_.get(), reader, token), "dds_waitset_attach");
+  if (ok) readers_.push_back(reader);
+  return ok;
 }
 
 Result<std::vector<intptr_t>> WaitSet::wait(std::chrono::nanoseconds timeout) {
@@ -33,6 +35,10 @@ Result<std::vector<intptr_t>> WaitSet::wait(std::chrono::nanoseconds timeout) {
   const dds_return_t n = dds_waitset_wait(waitset_.get(), triggered.data(), triggered.size(),
                                           static_cast<dds_duration_t>(timeout.count()));
   if (n < 0) return std::unexpected(make_error(n, "dds_waitset_wait"));
+  for (dds_entity_t r : readers_) {
+    (void)dds_get_liveliness_changed_status(r, nullptr);
+    (void)dds_get_subscription_matched_status(r, nullptr);
+  }
   std::vector<intptr_t> out;
   for (int i = 0; i < n && i < static_cast<int>(triggered.size()); ++i) {
     out.push_back(static_cast<intptr_t>(triggered[i]));

@@ -18,7 +18,10 @@ class WaitSet {
  public:
   static Result<WaitSet> create(const Participant& participant);
 
-  /// Wakes wait() on data available or on a liveliness change of `reader`; `token` comes back.
+  /// Wakes wait() on data available or on a liveliness or match change of `reader`; `token`
+  /// comes back. A status change wakes one wait() only: wait() read-resets the change flags (the
+  /// current counts stay readable through Reader::liveliness() and matched_writers()), so an
+  /// unread status cannot keep the waitset triggered and spin its caller.
   Result<void> attach_reader(dds_entity_t reader, intptr_t token);
 
   /// Blocks until something attached triggers, wake() is called, or the timeout passes.
@@ -36,6 +39,7 @@ class WaitSet {
   WaitSet() = default;
   Entity waitset_;
   Entity guard_;
+  std::vector<dds_entity_t> readers_;
 };
 
 }  // namespace kvp::dds
