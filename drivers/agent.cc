@@ -96,10 +96,6 @@ Result<void> Agent::run() {
     auto woke = waitset_.wait(left);
     if (!woke) return std::unexpected(Error{woke.error().message});
     waitset_.reset_wake();
-    // Status changes other than data (matched, liveliness) keep the reader's condition
-    // triggered until read: read them so the wait blocks again.
-    (void)commands_.matched_writers();
-    (void)commands_.liveliness();
     finish_if_done();
     auto samples = commands_.take();
     if (!samples) return std::unexpected(Error{samples.error().message});

@@ -41,8 +41,6 @@ Result<void> Simulator::run() {
     auto woke = waitset_.wait(std::chrono::seconds(1));
     if (!woke) return std::unexpected(Error{woke.error().message});
     waitset_.reset_wake();
-    (void)reader_.matched_writers();
-    (void)reader_.liveliness();
     auto samples = reader_.take();
     if (!samples) return std::unexpected(Error{samples.error().message});
     bool changed = false;

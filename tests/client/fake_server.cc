@@ -126,10 +126,6 @@ class FakeServer {
   void loop(Clock::time_point until) {
     while (Clock::now() < until) {
       (void)waitset_.wait(std::chrono::milliseconds(5));
-      (void)requests_.matched_writers();
-      (void)cancels_.matched_writers();
-      (void)requests_.liveliness();
-      (void)cancels_.liveliness();
       if (auto samples = requests_.take()) {
         for (auto& s : *samples) {
           if (s.info.valid_data) on_request(s.data);
