@@ -11,6 +11,7 @@ add_library(kvp_pddl
   load.cc
   parser.cc
   plan_tree.cc
+  solve.cc
   translate.cc
   types.cc
   validator.cc
@@ -22,3 +23,8 @@ kvp_warnings(kvp_pddl)
 add_executable(kvp-pddl-validate tools/validate_main.cc)
 target_link_libraries(kvp-pddl-validate PRIVATE kvp_pddl)
 kvp_warnings(kvp-pddl-validate)
+
+# Command-line solver: PDDL in, validated plan out (summary, --json or --dot).
+add_executable(kvp-pddl-solve tools/solve_main.cc)
+target_link_libraries(kvp-pddl-solve PRIVATE kvp_pddl)
+kvp_warnings(kvp-pddl-solve)

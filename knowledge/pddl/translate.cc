@@ -526,6 +526,7 @@ std::expected<Translation, Error> Translator::run() {
   auto goal = conjunction(t_.goal, "the goal");
   if (!goal) return std::unexpected(goal.error());
   for (const kn::Condition& c : *goal) b_.add_goal(c);
+  out_.atom_of = atom_;
   out_.task = std::move(b_).build();
   return std::move(out_);
 }

@@ -69,8 +69,13 @@ struct Translation {
   /// come after the GroundTask's atoms. A plan branching on `informed` must be executed (and
   /// validated, ValidationOptions::branch_sources) with the value observed for `observed`.
   std::vector<ObservationLink> links;
-  /// knowledge action id -> GroundTask action index (the same order: identity today).
+  /// knowledge action id -> GroundTask action index (the same order), or kNoSource for a
+  /// knowledge-only inference action (clause propagation, see above): such steps are not PDDL
+  /// actions and are left out of a PDDL plan.
   std::vector<std::size_t> source_action;
+  static constexpr std::size_t kNoSource = static_cast<std::size_t>(-1);
+  /// GroundTask atom id -> knowledge atom id.
+  std::vector<knowledge::AtomId> atom_of;
   /// One line per approximation, e.g. "12 conditional effects on possibly unknown conditions
   /// approximated by knowledge loss (first: (switch-on left))".
   std::vector<std::string> notes;

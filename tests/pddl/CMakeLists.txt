@@ -5,11 +5,13 @@ add_executable(kvp_pddl_tests
   initial_states_test.cc
   parser_test.cc
   planner_integration_test.cc
+  solve_test.cc
   suite_test.cc
   translate_test.cc
   validator_test.cc
 )
-target_link_libraries(kvp_pddl_tests PRIVATE kvp_pddl GTest::gtest_main)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(kvp_pddl_tests PRIVATE kvp_pddl GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(kvp_pddl_tests PRIVATE
   KVP_PDDL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   KVP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -1,0 +1,213 @@
+// solve_pddl end to end on small hand-written files, and its JSON read back with nlohmann-json.
+#include "knowledge/pddl/solve.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "knowledge/pddl/dot_reader.h"
+#include "knowledge/pddl/grounder.h"
+#include "knowledge/pddl/load.h"
+#include "test_util.h"
+
+namespace kvp::pddl {
+namespace {
+
+using nlohmann::json;
+using test::data;
+
+PddlSolution solve_ok(const std::string& d, const std::string& p, PddlSolveOptions opt = {}) {
+  opt.time_limit_s = 10;
+  auto s = solve_pddl(data(d), data(p), opt);
+  EXPECT_TRUE(s.has_value()) << s.error().to_string();
+  return s ? *s : PddlSolution{};
+}
+
+// Checks the JSON form against the solution and the documented schema; returns it parsed.
+json check_json(const PddlSolution& s) {
+  const std::string text = to_json(s);
+  json j = json::parse(text);  // throws (fails the test) on malformed JSON
+  EXPECT_EQ(j["status"], std::string(to_string(s.status)));
+  EXPECT_EQ(j["reason"], s.reason);
+  EXPECT_EQ(j["problem"]["name"], s.problem_name);
+  EXPECT_EQ(j["task"]["actions"], s.task.actions);
+  EXPECT_GE(j["times"]["total_s"].get<double>(), j["times"]["plan_s"].get<double>());
+  if (s.status != PddlStatus::kSolved) return j;
+  const json& plan = j["plan"];
+  const json& nodes = plan["nodes"];
+  EXPECT_EQ(nodes.size(), s.plan.nodes.size());
+  EXPECT_EQ(plan["size"]["nodes"], s.size.nodes);
+  EXPECT_EQ(plan["size"]["branch_points"], s.size.branch_points);
+  EXPECT_EQ(plan["size"]["depth"], s.size.depth);
+  EXPECT_EQ(plan["root"], s.plan.root);
+  std::size_t branches = 0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const json& n = nodes[i];
+    EXPECT_EQ(n["id"], i);
+    const PlanNode& pn = s.plan.nodes[i];
+    const std::string kind = n["kind"];
+    auto ref_ok = [&](const json& r) {
+      return r.is_null() ||
+             (r.is_number_integer() && r.get<int>() >= 0 && r.get<std::size_t>() < nodes.size());
+    };
+    if (kind == "action") {
+      EXPECT_EQ(pn.kind, PlanNode::Kind::kAction);
+      EXPECT_EQ(n["action"], pn.action);
+      EXPECT_EQ(n["args"].get<std::vector<std::string>>(), pn.args);
+      EXPECT_TRUE(ref_ok(n["next"]));
+    } else if (kind == "branch") {
+      ++branches;
+      EXPECT_EQ(pn.kind, PlanNode::Kind::kObserve);
+      EXPECT_EQ(n["atom"], pn.label());
+      EXPECT_EQ(n["predicate"], pn.action);
+      EXPECT_TRUE(ref_ok(n["if_true"]));
+      EXPECT_TRUE(ref_ok(n["if_false"]));
+      EXPECT_FALSE(n["if_true"].is_null() && n["if_false"].is_null());
+    } else {
+      EXPECT_EQ(kind, "goal");
+      EXPECT_EQ(pn.kind, PlanNode::Kind::kGoal);
+    }
+  }
+  EXPECT_EQ(branches, s.size.branch_points);
+  EXPECT_TRUE(j["validation"]["valid"].get<bool>());
+  EXPECT_EQ(j["validation"]["states_checked"], s.validation->states_checked);
+  return j;
+}
+
+TEST(SolvePddlTest, SensingActionProducesABranchAndTheJsonSaysSo) {
+  const PddlSolution s = solve_ok("sense_domain.pddl", "sense_problem.pddl");
+  ASSERT_EQ(s.status, PddlStatus::kSolved) << s.reason;
+  ASSERT_TRUE(s.validation.has_value());
+  EXPECT_TRUE(s.validation->valid);
+  EXPECT_TRUE(s.validation->exhaustive);
+  EXPECT_EQ(s.validation->states_checked, 2u);
+  EXPECT_EQ(s.size.branch_points, 1u);
+  EXPECT_EQ(s.size.tree_branches, 1);
+  EXPECT_EQ(s.size.depth, 2);  // sense-door, then go-through or go-around
+  const json j = check_json(s);
+  bool saw_branch = false;
+  for (const json& n : j["plan"]["nodes"]) {
+    if (n["kind"] != "branch") continue;
+    saw_branch = true;
+    EXPECT_EQ(n["atom"], "(door-open)");
+    const json& t = j["plan"]["nodes"][n["if_true"].get<std::size_t>()];
+    const json& f = j["plan"]["nodes"][n["if_false"].get<std::size_t>()];
+    EXPECT_EQ(t["action"], "go-through");
+    EXPECT_EQ(f["action"], "go-around");
+  }
+  EXPECT_TRUE(saw_branch);
+  // The DOT form reads back and passes the validator on its own.
+  auto plan = read_dot_plan(to_dot(s), "solve.dot");
+  ASSERT_TRUE(plan.has_value()) << plan.error().to_string() << "\n" << to_dot(s);
+  auto input = load_pddl(data("sense_domain.pddl"), data("sense_problem.pddl"));
+  ASSERT_TRUE(input.has_value());
+  auto task = ground(*input);
+  ASSERT_TRUE(task.has_value());
+  auto v = validate(*task, *plan);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_TRUE(v->valid) << (v->failure ? v->failure->to_string() : "");
+}
+
+TEST(SolvePddlTest, OneofResolvedByObservation) {
+  const PddlSolution s = solve_ok("bombs_domain.pddl", "bombs_problem.pddl");
+  ASSERT_EQ(s.status, PddlStatus::kSolved) << s.reason;
+  EXPECT_EQ(s.validation->states_checked, 3u);  // one per member of the oneof
+  EXPECT_GE(s.size.branch_points, 1u);
+  EXPECT_EQ(s.task.oneofs, 1u);
+  EXPECT_GT(s.times.plan_s, 0);
+  check_json(s);
+}
+
+TEST(SolvePddlTest, UnsolvableInstance) {
+  const PddlSolution s = solve_ok("trap_domain.pddl", "trap_problem.pddl");
+  EXPECT_EQ(s.status, PddlStatus::kUnsolvable) << s.reason;
+  EXPECT_FALSE(s.reason.empty());
+  EXPECT_FALSE(s.validation.has_value());
+  const json j = check_json(s);
+  EXPECT_TRUE(j["plan"].is_null());
+  EXPECT_TRUE(j["validation"].is_null());
+}
+
+TEST(SolvePddlTest, CancelledSearchIsALimit) {
+  std::atomic<bool> cancel{true};
+  PddlSolveOptions opt;
+  opt.cancel = &cancel;
+  const PddlSolution s = solve_ok("bombs_domain.pddl", "bombs_problem.pddl", opt);
+  EXPECT_EQ(s.status, PddlStatus::kLimit) << s.reason;
+  check_json(s);
+}
+
+TEST(SolvePddlTest, BadInputFailsWithFileLineColumn) {
+  auto syntax = solve_pddl(data("bad_unclosed.pddl"), data("sense_problem.pddl"));
+  ASSERT_FALSE(syntax.has_value());
+  EXPECT_EQ(syntax.error().where.line, 7);
+  EXPECT_EQ(syntax.error().where.column, 1);
+  EXPECT_EQ(syntax.error().to_string().rfind(data("bad_unclosed.pddl") + ":7:1: error: ", 0), 0u)
+      << syntax.error().to_string();
+  auto undefined = solve_pddl(data("bombs_domain.pddl"), data("bad_undefined_object.pddl"));
+  ASSERT_FALSE(undefined.has_value());
+  EXPECT_EQ(undefined.error().to_string().rfind(
+                data("bad_undefined_object.pddl") + ":4:27: error: undefined object 'b2'", 0),
+            0u)
+      << undefined.error().to_string();
+  auto missing = solve_pddl(data("no_such_domain.pddl"), data("sense_problem.pddl"));
+  ASSERT_FALSE(missing.has_value());
+  EXPECT_NE(missing.error().message.find("cannot read"), std::string::npos);
+}
+
+class TempDir {
+ public:
+  TempDir() : path_(std::filesystem::temp_directory_path() / "kvp_pddl_solve_test") {
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string p = (path_ / name).string();
+    std::ofstream(p) << text;
+    return p;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+TEST(SolvePddlTest, RejectionIsAStatusWithTheSourcePosition) {
+  // A clause over an atom that actions change cannot be kept as a static constraint.
+  TempDir dir;
+  const std::string d = dir.write("d.pddl",
+                                  "(define (domain d) (:predicates (p) (q) (done))\n"
+                                  " (:action flip :effect (and (not (p)) (done))))\n");
+  const std::string p = dir.write("p.pddl",
+                                  "(define (problem x) (:domain d)\n"
+                                  "  (:init (or (p) (q) (done)))\n"
+                                  "  (:goal (done)))\n");
+  auto s = solve_pddl(d, p);
+  ASSERT_TRUE(s.has_value()) << s.error().to_string();
+  ASSERT_EQ(s->status, PddlStatus::kRejected) << s->reason;
+  ASSERT_TRUE(s->rejection.has_value());
+  EXPECT_EQ(s->rejection->where.line, 2);
+  EXPECT_EQ(s->rejection->where.column, 10);
+  const json j = check_json(*s);
+  EXPECT_EQ(j["rejection"]["line"], 2);
+  EXPECT_EQ(j["rejection"]["column"], 10);
+  EXPECT_EQ(j["rejection"]["file"], p);
+}
+
+TEST(SolvePddlTest, LooksLikePddl) {
+  TempDir dir;
+  EXPECT_TRUE(looks_like_pddl(data("sense_domain.pddl")));  // by extension
+  EXPECT_TRUE(looks_like_pddl(dir.write("pfile3", "; a comment\n\n  ( DEFINE (problem p) )")));
+  EXPECT_TRUE(looks_like_pddl(dir.write("x.PDDL", "")));
+  EXPECT_FALSE(looks_like_pddl(dir.write("d.kvp", "(domain x)")));
+  EXPECT_FALSE(looks_like_pddl(dir.write("e.txt", "(defined x)")));
+  EXPECT_FALSE(looks_like_pddl(dir.write("f.txt", "define (x)")));
+  EXPECT_FALSE(looks_like_pddl((std::filesystem::temp_directory_path() / "kvp-none").string()));
+}
+
+}  // namespace
+}  // namespace kvp::pddl
