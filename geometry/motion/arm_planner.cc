@@ -75,6 +75,7 @@ Result<ArmPlan> plan_arm_path(const KinematicChain& chain, const Eigen::VectorXd
     if (bounds.high[i] <= bounds.low[i]) bounds.high[i] = bounds.low[i] + 1e-9;
   }
   space->setBounds(bounds);
+  detail::seed_sampler(*space, options.seed);
 
   og::SimpleSetup setup(space);
   auto to_full = [&chain, &q_start, n](const ob::State* state) {
@@ -97,6 +98,17 @@ Result<ArmPlan> plan_arm_path(const KinematicChain& chain, const Eigen::VectorXd
     target[i] = x1[i];
   }
   setup.setStartAndGoalStates(start, target);
+  if (options.try_direct) {
+    // Most motions between open configurations are straight: no planner, no randomness.
+    setup.setup();
+    if (setup.getSpaceInformation()->checkMotion(start.get(), target.get())) {
+      plan.status = PlanStatus::kSolved;
+      plan.path = {q_start, goal};
+      plan.waypoints_before_simplification = 2;
+      plan.planner_checks = plan.validity_checks = checks.load();
+      return plan;
+    }
+  }
   setup.setPlanner(detail::make_planner(setup.getSpaceInformation(), options));
 
   const auto t0 = std::chrono::steady_clock::now();

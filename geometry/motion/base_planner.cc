@@ -89,6 +89,7 @@ Result<BasePlan> plan_base_path(const Se2Pose& start, const Se2Pose& goal,
   bounds.setLow(1, workspace.min_y);
   bounds.setHigh(1, workspace.max_y);
   space->setBounds(bounds);
+  detail::seed_sampler(*space, options.seed);
 
   og::SimpleSetup setup(space);
   auto to_se2 = [](const ob::State* state) {

@@ -1,5 +1,7 @@
 #include "geometry/motion/ompl_support.h"
 
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/planners/kpiece/BKPIECE1.h>
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
@@ -8,6 +10,8 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
+
+#include <boost/math/constants/constants.hpp>
 
 namespace kvp::geometry {
 
@@ -129,6 +133,74 @@ void shortcut(const ob::SpaceInformationPtr& si, og::PathGeometric& path,
     i = next;
   }
   path = shorter;
+}
+
+namespace {
+
+// Uniform sampling with its own locally seeded RNG, for the two spaces the planners use
+// (R^n for the arm, SE(2) for the base). The default samplers draw from seeds of OMPL's
+// process-wide generator, so their sequence depends on every OMPL call made before.
+class SeededSampler : public ob::StateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint32_t seed) : ob::StateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+  ~SeededSampler() override {
+    if (scratch_ != nullptr) space_->freeState(scratch_);
+  }
+  SeededSampler(const SeededSampler&) = delete;
+  SeededSampler& operator=(const SeededSampler&) = delete;
+  void sampleUniform(ob::State* state) override {
+    if (const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(space_)) {
+      auto* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
+      const auto& b = rv->getBounds();
+      for (unsigned i = 0; i < rv->getDimension(); ++i) {
+        values[i] = rng_.uniformReal(b.low[i], b.high[i]);
+      }
+      return;
+    }
+    const auto* se2 = static_cast<const ob::SE2StateSpace*>(space_);
+    const auto& b = se2->getBounds();
+    auto* s = state->as<ob::SE2StateSpace::StateType>();
+    s->setXY(rng_.uniformReal(b.low[0], b.high[0]), rng_.uniformReal(b.low[1], b.high[1]));
+    s->setYaw(rng_.uniformReal(-boost::math::constants::pi<double>(),
+                               boost::math::constants::pi<double>()));
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    // Uniform in the box of half-width `distance` around `near`, clamped to the bounds.
+    sampleUniform(state);
+    space_->copyState(scratch(), near);
+    interpolate_toward(state, distance);
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double stdDev) override {
+    sampleUniformNear(state, mean, stdDev);
+  }
+
+ private:
+  ob::State* scratch() {
+    if (scratch_ == nullptr) scratch_ = space_->allocState();
+    return scratch_;
+  }
+  // Moves `state` (a uniform sample) to within `distance` of scratch_ along the straight line.
+  void interpolate_toward(ob::State* state, double distance) {
+    const double d = space_->distance(scratch_, state);
+    if (d > distance && d > 0) space_->interpolate(scratch_, state, distance / d, state);
+  }
+
+  ob::State* scratch_ = nullptr;
+};
+
+}  // namespace
+
+void seed_sampler(ob::StateSpace& space, std::uint32_t seed) {
+  // OMPL rejects a zero seed.
+  const std::uint32_t s = seed == 0 ? 1 : seed;
+  if (dynamic_cast<ob::RealVectorStateSpace*>(&space) == nullptr &&
+      dynamic_cast<ob::SE2StateSpace*>(&space) == nullptr) {
+    return;  // other spaces keep OMPL's sampler
+  }
+  space.setStateSamplerAllocator(
+      [s](const ob::StateSpace* sp) { return std::make_shared<SeededSampler>(sp, s); });
 }
 
 PlanStatus to_status(ob::PlannerStatus status, bool exact, const std::atomic<bool>* cancel) {

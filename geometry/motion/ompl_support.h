@@ -5,7 +5,10 @@
 #include <ompl/base/PlannerStatus.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSpace.h>
+
 #include <ompl/geometric/PathGeometric.h>
+#include <cstdint>
 
 #include "geometry/motion/planning_types.h"
 
@@ -24,6 +27,10 @@ ompl::base::PlannerTerminationCondition make_termination(double seconds,
 /// simplify() adds B-spline smoothing that multiplies the waypoints.
 void shortcut(const ompl::base::SpaceInformationPtr& si, ompl::geometric::PathGeometric& path,
               const ompl::base::PlannerTerminationCondition& ptc);
+
+/// Gives `space` a uniform sampler seeded with `seed` (instead of OMPL's process-wide seed
+/// sequence), so a planner using only the space's sampler is deterministic.
+void seed_sampler(ompl::base::StateSpace& space, std::uint32_t seed);
 
 PlanStatus to_status(ompl::base::PlannerStatus status, bool exact, const std::atomic<bool>* cancel);
 

@@ -22,6 +22,12 @@ struct PlanOptions {
   double simplify_time_limit = 0.02;  ///< s
   /// RRT-family range (longest edge added at once); 0 lets OMPL choose.
   double range = 0.0;
+  /// Seed of the state sampler's random numbers (OMPL's process-wide seed is not used): equal
+  /// calls give equal paths as long as the time limit does not cut the search short.
+  std::uint32_t seed = 1;
+  /// Try the straight motion from start to goal first (checked every max_check_step); when it
+  /// is valid, the path is [start, goal] and no planner runs.
+  bool try_direct = false;
   /// Checked between planner iterations; setting it makes the call return kCancelled soon.
   /// Not owned; must outlive the call.
   const std::atomic<bool>* cancel = nullptr;

@@ -83,6 +83,57 @@ TEST_F(ArmPlanning, AroundAWallBetweenStartAndGoal) {
   expect_path_valid(plan->path, checker, options.max_check_step);
 }
 
+TEST_F(ArmPlanning, EqualSeedsGiveEqualPathsWhateverRanBefore) {
+  // OMPL's process-wide seed sequence advances with every planner; the per-call seed does not.
+  ASSERT_TRUE(scene_.add("wall", box_at({0.6, 0.0, 0.35}, {0.3, 0.01, 0.2})));
+  ASSERT_TRUE(scene_.add("floor", box_at({0.0, 0.0, -0.05}, {2.0, 2.0, 0.05})));
+  RobotCollisionChecker checker(*geometry_, &scene_);
+  const Eigen::VectorXd start = arm(0.6, 0.0, -0.3, 0.0, 0.0);
+  const Eigen::VectorXd goal = arm(-0.6, 0.0, -0.3, 0.0, 0.0);
+  PlanOptions options;
+  options.time_limit = 5.0;
+  options.simplify = false;  // the shortcut has its own time budget
+  auto first = plan_arm_path(*chain_, start, goal, checker, options);
+  ASSERT_TRUE(first.has_value());
+  ASSERT_EQ(first->status, PlanStatus::kSolved);
+  options.seed = 2;
+  auto other = plan_arm_path(*chain_, start, goal, checker, options);
+  ASSERT_TRUE(other.has_value());
+  options.seed = 1;
+  auto again = plan_arm_path(*chain_, start, goal, checker, options);
+  ASSERT_TRUE(again.has_value());
+  ASSERT_EQ(again->status, PlanStatus::kSolved);
+  ASSERT_EQ(again->path.size(), first->path.size());
+  for (size_t i = 0; i < first->path.size(); ++i) EXPECT_EQ(again->path[i], first->path[i]);
+  EXPECT_EQ(again->validity_checks, first->validity_checks);
+  // A different seed explores differently (the paths are not the same waypoints).
+  ASSERT_EQ(other->status, PlanStatus::kSolved);
+  EXPECT_FALSE(other->path.size() == first->path.size() &&
+               std::equal(other->path.begin(), other->path.end(), first->path.begin()));
+}
+
+TEST_F(ArmPlanning, DirectMotionSkipsThePlanner) {
+  ASSERT_TRUE(scene_.add("floor", box_at({0.0, 0.0, -0.05}, {2.0, 2.0, 0.05})));
+  RobotCollisionChecker checker(*geometry_, &scene_);
+  const Eigen::VectorXd start = arm(0.6, 0.5, -0.3, 0.0, 0.0);
+  const Eigen::VectorXd goal = arm(-0.6, 0.5, -0.3, 0.0, 0.0);
+  PlanOptions options;
+  options.try_direct = true;
+  auto plan = plan_arm_path(*chain_, start, goal, checker, options);
+  ASSERT_TRUE(plan.has_value());
+  ASSERT_EQ(plan->status, PlanStatus::kSolved);
+  ASSERT_EQ(plan->path.size(), 2u);
+  expect_path_valid(plan->path, checker, options.max_check_step);
+  // With a wall in between the straight motion is invalid and the planner goes around.
+  ASSERT_TRUE(scene_.add("wall", box_at({0.6, 0.0, 0.35}, {0.3, 0.01, 0.2})));
+  auto around = plan_arm_path(*chain_, arm(0.6, 0.0, -0.3, 0.0, 0.0),
+                              arm(-0.6, 0.0, -0.3, 0.0, 0.0), checker, options);
+  ASSERT_TRUE(around.has_value());
+  ASSERT_EQ(around->status, PlanStatus::kSolved);
+  EXPECT_GT(around->path.size(), 2u);
+  expect_path_valid(around->path, checker, options.max_check_step);
+}
+
 TEST_F(ArmPlanning, OtherPlannersAreSelectable) {
   RobotCollisionChecker checker(*geometry_, &scene_);
   for (PlannerType type : {PlannerType::kRRT, PlannerType::kBKPIECE1, PlannerType::kPRM}) {
