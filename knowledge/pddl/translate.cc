@@ -120,6 +120,9 @@ class Translator {
   std::vector<bool> known_init_;  // atom fixed by a unit clause
   std::vector<bool> init_value_;
   std::vector<kn::KxSet> extra_kx_;
+  // General clauses over static atoms, kept as constraints: unit-propagation actions.
+  std::vector<std::size_t> propagated_;
+  void propagation_actions();
   // Atoms that may be unknown in some reachable knowledge state: initially unknown, or the
   // target of a knowledge-loss effect (fixpoint in analyse_unknown()).
   std::vector<bool> may_be_unknown_;
@@ -189,6 +192,13 @@ std::expected<void, Error> Translator::clauses() {
     const auto& c = t_.clauses[i];
     if (c.size() == 1) {
       const auto a = static_cast<std::size_t>(c[0].atom);
+      if (known_init_[a] && init_value_[a] != c[0].positive) {
+        return std::unexpected(error(
+            t_.clause_where[i],
+            fmt::format("the :init clause {} is false in every initial state (each literal is "
+                        "known false)",
+                        clause_text(c))));
+      }
       known_init_[a] = true;
       init_value_[a] = c[0].positive;
       used[i] = true;
@@ -227,27 +237,152 @@ std::expected<void, Error> Translator::clauses() {
         "by oneof/Kx",
         as_kx + as_known + implied, as_kx, as_known, implied));
   }
-  std::size_t left = 0;
-  std::size_t first = 0;
+  // Unit propagation of the remaining clauses over the known initial literals (sound for any
+  // clause: they all hold initially): satisfied clauses are redundant, a clause with one
+  // literal left fixes it, a clause with none left contradicts :init.
+  auto lit_value = [&](const GroundLiteral& l) -> int {  // 1 true, 0 false, -1 unknown
+    const auto a = static_cast<std::size_t>(l.atom);
+    if (!known_init_[a]) return -1;
+    return init_value_[a] == l.positive ? 1 : 0;
+  };
+  std::size_t unit_propagated = 0, satisfied = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < t_.clauses.size(); ++i) {
+      if (used[i]) continue;
+      int open = 0;
+      const GroundLiteral* last = nullptr;
+      bool sat = false;
+      for (const GroundLiteral& l : t_.clauses[i]) {
+        const int v = lit_value(l);
+        if (v == 1) sat = true;
+        if (v == -1) {
+          ++open;
+          last = &l;
+        }
+      }
+      if (sat) {
+        used[i] = true;
+        ++satisfied;
+        continue;
+      }
+      if (open == 0) {
+        return std::unexpected(error(
+            t_.clause_where[i],
+            fmt::format("the :init clause {} is false in every initial state (each literal is "
+                        "known false)",
+                        clause_text(t_.clauses[i]))));
+      }
+      if (open == 1) {
+        known_init_[static_cast<std::size_t>(last->atom)] = true;
+        init_value_[static_cast<std::size_t>(last->atom)] = last->positive;
+        used[i] = true;
+        changed = true;
+        ++unit_propagated;
+      }
+    }
+  }
+  if (unit_propagated + satisfied > 0) {
+    out_.notes.push_back(fmt::format(
+        "{} :init clauses decided by unit propagation over the known literals: {} fixed a "
+        "literal, {} already satisfied",
+        unit_propagated + satisfied, unit_propagated, satisfied));
+  }
+  // Atoms that some effect (conditional or not) changes: a clause over them may stop holding
+  // after an action, so it cannot be kept as a constraint of every state.
+  std::vector<bool> changes(t_.num_atoms(), false);
+  for (const GroundAction& g : t_.actions) {
+    for (const GroundEffect& e : g.effects) {
+      for (const auto* list : {&e.add, &e.del}) {
+        for (int atom : *list) changes[static_cast<std::size_t>(atom)] = true;
+      }
+    }
+  }
+  std::size_t left = 0, first = 0, fluent = 0, first_fluent = 0;
   for (std::size_t i = 0; i < t_.clauses.size(); ++i) {
     if (used[i]) continue;
     if (left++ == 0) first = i;
+    bool is_static = true;
+    for (const GroundLiteral& l : t_.clauses[i]) {
+      is_static = is_static && !changes[static_cast<std::size_t>(l.atom)];
+    }
+    if (!is_static && fluent++ == 0) first_fluent = i;
   }
   if (left == 0) return {};
-  const std::string first_text = clause_text(t_.clauses[first]);
   if (options_.clauses == TranslateOptions::Clauses::kReject) {
     return std::unexpected(error(
         t_.clause_where[first],
         fmt::format("{} of the {} :init clauses are general disjunctions, which the knowledge "
-                    "level cannot express (first: {}); rerun with clauses weakened to drop them "
-                    "(sound, incomplete)",
-                    left, t_.clauses.size(), first_text)));
+                    "level cannot express (first: {}); rerun with clauses propagated (static "
+                    "clauses) or weakened (dropped: sound, incomplete)",
+                    left, t_.clauses.size(), clause_text(t_.clauses[first]))));
   }
-  const Location w = t_.clause_where[first];
-  out_.notes.push_back(
-      fmt::format("{} :init clauses dropped (weakened: sound, incomplete), first {} at {}:{}:{}",
-                  left, first_text, t_.problem_file, w.line, w.column));
+  if (fluent > 0 && options_.clauses == TranslateOptions::Clauses::kPropagate) {
+    return std::unexpected(error(
+        t_.clause_where[first_fluent],
+        fmt::format("{} of the {} :init clauses are general disjunctions over atoms that "
+                    "actions change (first: {}); only clauses over static atoms can be kept as "
+                    "constraints; rerun with clauses weakened to drop them (sound, incomplete)",
+                    fluent, t_.clauses.size(), clause_text(t_.clauses[first_fluent]))));
+  }
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < t_.clauses.size(); ++i) {
+    if (used[i]) continue;
+    bool is_static = true;
+    for (const GroundLiteral& l : t_.clauses[i]) {
+      is_static = is_static && !changes[static_cast<std::size_t>(l.atom)];
+    }
+    if (is_static) {
+      propagated_.push_back(i);
+    } else {
+      ++dropped;
+    }
+  }
+  if (dropped > 0) {
+    const Location w = t_.clause_where[first_fluent];
+    out_.notes.push_back(fmt::format(
+        "{} :init clauses over changing atoms dropped (weakened: sound, incomplete), first {} "
+        "at {}:{}:{}",
+        dropped, clause_text(t_.clauses[first_fluent]), t_.problem_file, w.line, w.column));
+  }
   return {};
+}
+
+// A clause l1 | ... | ln over static atoms holds in every state. For each i, an inference
+// action "K(!lj) for every j != i, and li not known => add(Kf, li)" is unit propagation on the
+// knowledge state; it changes no world atom, so a plan step of it is knowledge-only (left out
+// of PDDL plans, Translation::kNoSource). Sound; as complete as unit propagation.
+void Translator::propagation_actions() {
+  std::size_t made = 0;
+  for (std::size_t i : propagated_) {
+    const auto& c = t_.clauses[i];
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      kn::GroundAction a;
+      std::string lit = literal_text(c[k]);
+      for (char& ch : lit) {
+        if (ch == ' ') ch = '_';
+      }
+      a.name = fmt::format("infer[clause{}]{}", i, lit);
+      for (std::size_t j = 0; j < c.size(); ++j) {
+        if (j != k) a.pre.push_back(k_of(negate(c[j]), atom_));
+      }
+      a.pre.push_back(kn::Condition{c[k].positive ? kn::CondKind::kNotK : kn::CondKind::kNotKNot,
+                                    atom_[static_cast<std::size_t>(c[k].atom)], kn::kNoObject});
+      const kn::AtomId at = atom_[static_cast<std::size_t>(c[k].atom)];
+      a.effects.push_back(c[k].positive ? kn::Effect::add_kf(at) : kn::Effect::add_kf_not(at));
+      b_.add_action(std::move(a));
+      out_.source_action.push_back(Translation::kNoSource);
+      ++made;
+    }
+  }
+  if (made > 0) {
+    const Location w = t_.clause_where[propagated_[0]];
+    out_.notes.push_back(fmt::format(
+        "{} general :init clauses over static atoms kept as constraints: {} unit-propagation "
+        "(inference) actions, first clause {} at {}:{}:{}",
+        propagated_.size(), made, clause_text(t_.clauses[propagated_[0]]), t_.problem_file, w.line,
+        w.column));
+  }
 }
 
 std::set<int> Translator::precondition_codes(const GroundAction& g) {
@@ -517,6 +652,7 @@ std::expected<Translation, Error> Translator::run() {
   for (std::size_t i = 0; i < t_.actions.size(); ++i) {
     if (auto r = action(i); !r) return std::unexpected(r.error());
   }
+  propagation_actions();
   if (approximated_effects_ > 0) {
     out_.notes.push_back(fmt::format(
         "{} conditional effects whose condition may be unknown approximated by knowledge loss "

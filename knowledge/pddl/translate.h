@@ -25,9 +25,14 @@
 ///   rocksample solvable at the knowledge level;
 /// - `or` clauses of :init: a unit clause is a known literal; a clause whose literals are
 ///   pairwise exclusive by binary clauses `(or (not li) (not lj))` is a Kx set with them;
-///   a clause implied by a oneof over the same literals is dropped. Any other clause is beyond
-///   PKS (no general disjunction): rejected, or with Clauses::kWeaken dropped, which is sound
-///   (less initial knowledge) but incomplete.
+///   a clause implied by a oneof over the same literals is dropped; unit propagation over the
+///   known initial literals fixes literals and drops satisfied clauses. Any other clause is
+///   beyond PKS (no general disjunction). Over static atoms (no effect changes them) it holds
+///   in every state, so it is kept as a constraint: for each literal li, a knowledge-only
+///   inference action `K(!lj) for all j != i, !K(li) => add(Kf, li)` (unit propagation as
+///   facts become known; sound, complete as far as unit propagation goes; source_action is
+///   kNoSource). A clause over changing atoms is rejected, or with Clauses::kWeaken dropped,
+///   which is sound (less initial knowledge) but incomplete.
 /// Nothing is dropped silently: every approximation is listed in Translation::notes, and a
 /// rejection names the construct and its source position.
 
@@ -42,9 +47,13 @@
 namespace kvp::pddl {
 
 struct TranslateOptions {
-  enum class Clauses { kReject, kWeaken };
+  /// General :init clauses (after Kx sets, implied clauses and unit propagation over the known
+  /// literals): kPropagate keeps clauses over static atoms as constraints (unit-propagation
+  /// actions) and rejects the others; kWeaken does the same but drops the others (sound,
+  /// incomplete, noted); kReject rejects every general clause.
+  enum class Clauses { kPropagate, kReject, kWeaken };
   enum class UncertainEffects { kKnowledgeLoss, kReject };
-  Clauses clauses = Clauses::kReject;
+  Clauses clauses = Clauses::kPropagate;
   UncertainEffects uncertain_effects = UncertainEffects::kKnowledgeLoss;
   /// Track observation links (see Translation::links): sound and exact, off only for tests.
   bool observation_links = true;

@@ -150,17 +150,65 @@ TEST(TranslateTest, ClausesAsKxAreExactOthersRejectedOrWeakened) {
       "  (:init (or (p) (q) (r)))\n"
       "  (:goal (done)))";
   const GroundTask g2 = ground_text(d, p);
-  auto rejected = to_knowledge_task(g2);
+  TranslateOptions strict;
+  strict.clauses = TranslateOptions::Clauses::kReject;
+  auto rejected = to_knowledge_task(g2, strict);
   ASSERT_FALSE(rejected.has_value());
   EXPECT_EQ(rejected.error().where.line, 2);
   EXPECT_EQ(rejected.error().where.column, 10);
   EXPECT_NE(rejected.error().message.find("(or (p) (q) (r))"), std::string::npos);
+  // By default a clause over static atoms is kept: one inference action per literal.
+  auto kept = to_knowledge_task(g2);
+  ASSERT_TRUE(kept.has_value()) << kept.error().to_string();
+  EXPECT_EQ(kept->task.actions().size(), g2.actions.size() + 3);
+  EXPECT_EQ(
+      std::count(kept->source_action.begin(), kept->source_action.end(), Translation::kNoSource),
+      3);
+  EXPECT_NE(kept->notes.back().find("kept as constraints"), std::string::npos);
+  // Over an atom an action changes, the clause is rejected by default, dropped when weakened.
+  const std::string d3 =
+      "(define (domain d) (:predicates (p) (q) (r) (done))"
+      " (:action a :precondition (p) :effect (and (done) (not (q)))))";
+  const GroundTask g3 = ground_text(d3, p);
+  auto fluent = to_knowledge_task(g3);
+  ASSERT_FALSE(fluent.has_value());
+  EXPECT_EQ(fluent.error().where.line, 2);
+  EXPECT_NE(fluent.error().message.find("atoms that actions change"), std::string::npos);
   TranslateOptions weaken;
   weaken.clauses = TranslateOptions::Clauses::kWeaken;
-  auto weak = to_knowledge_task(g2, weaken);
+  auto weak = to_knowledge_task(g3, weaken);
   ASSERT_TRUE(weak.has_value());
   ASSERT_FALSE(weak->notes.empty());
   EXPECT_NE(weak->notes.back().find("dropped"), std::string::npos);
+}
+
+TEST(TranslateTest, ClausesArePropagatedOverKnownInitialLiterals) {
+  const std::string d =
+      "(define (domain d) (:predicates (p) (q) (r) (s) (done))"
+      " (:action a :precondition (and (p) (r)) :effect (done)))";
+  // (s) is known true: (or p (not s)) fixes p, (or q s r) is satisfied; (or (not s)) is false
+  // in every initial state.
+  const std::string p =
+      "(define (problem x) (:domain d)\n"
+      "  (:init (s) (or (p) (not (s))) (or (q) (s) (r)) (unknown (r)))\n"
+      "  (:goal (done)))";
+  auto t = to_knowledge_task(ground_text(d, p));
+  ASSERT_TRUE(t.has_value()) << t.error().to_string();
+  EXPECT_NE(t->notes[0].find("1 fixed a literal, 1 already satisfied"), std::string::npos)
+      << t->notes[0];
+  const auto& kf = t->task.initial().kf_atoms;
+  const kn::AtomId pa = t->atom_of[static_cast<std::size_t>(*ground_text(d, p).find_atom("(p)"))];
+  EXPECT_NE(std::find(kf.begin(), kf.end(), std::make_pair(pa, true)), kf.end());
+  const std::string bad =
+      "(define (problem x) (:domain d)\n"
+      "  (:init (s) (or (not (s))))\n"
+      "  (:goal (done)))";
+  auto contradiction = to_knowledge_task(ground_text(d, bad));
+  ASSERT_FALSE(contradiction.has_value());
+  EXPECT_EQ(contradiction.error().where.line, 2);
+  EXPECT_EQ(contradiction.error().where.column, 14);
+  EXPECT_NE(contradiction.error().message.find("false in every initial state"), std::string::npos)
+      << contradiction.error().message;
 }
 
 TEST(TranslateTest, DisjunctivePreconditionIsRejected) {
@@ -192,13 +240,16 @@ TEST(TranslateTest, EverySuiteInstanceTranslatesOrIsRejectedWithAReason) {
     ASSERT_TRUE(g.has_value()) << name;
     auto t = to_knowledge_task(*g);
     if (family == "wumpus") {
-      // General clauses (or (not (safe x)) (not (wumpus-at x))) ...: beyond PKS.
-      ASSERT_FALSE(t.has_value()) << name;
-      EXPECT_NE(t.error().message.find("general disjunctions"), std::string::npos);
-      EXPECT_GT(t.error().where.line, 0);
-      TranslateOptions weaken;
-      weaken.clauses = TranslateOptions::Clauses::kWeaken;
-      EXPECT_TRUE(to_knowledge_task(*g, weaken).has_value()) << name;
+      // General clauses (or (not (safe x)) (not (wumpus-at x))) ...: beyond PKS, rejected when
+      // asked to; by default kept as static constraints (inference actions).
+      TranslateOptions strict;
+      strict.clauses = TranslateOptions::Clauses::kReject;
+      auto r = to_knowledge_task(*g, strict);
+      ASSERT_FALSE(r.has_value()) << name;
+      EXPECT_NE(r.error().message.find("general disjunctions"), std::string::npos);
+      EXPECT_GT(r.error().where.line, 0);
+      ASSERT_TRUE(t.has_value()) << name << ": " << t.error().to_string();
+      EXPECT_GT(t->task.actions().size(), g->actions.size());
       ++rejected;
     } else {
       ASSERT_TRUE(t.has_value()) << name << ": " << t.error().to_string();
@@ -207,7 +258,7 @@ TEST(TranslateTest, EverySuiteInstanceTranslatesOrIsRejectedWithAReason) {
     }
   }
   EXPECT_EQ(translated, 73);
-  EXPECT_EQ(rejected, 6);
+  EXPECT_EQ(rejected, 6);  // with kReject; propagated by default
 }
 
 }  // namespace
