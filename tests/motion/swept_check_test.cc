@@ -46,13 +46,42 @@ TEST_F(SweptCheck, RejectsAThinObstacleBetweenSampledPoses) {
   EXPECT_EQ(result->object, "plate");
   EXPECT_TRUE(result->body.starts_with("katana_")) << result->body;
   EXPECT_TRUE(result->volume.inflated);
+  EXPECT_FALSE(result->certified);  // the certificate could not prove it, the hulls decided
+}
+
+TEST_F(SweptCheck, CertificateAgreesWithTheHullsNearAnObstacle) {
+  // Plates at increasing angles beyond the motion's end (0.6 rad): the nearer ones need
+  // bisection; whatever the certificate proves free, the hulls find free too.
+  for (double angle : {0.75, 0.9, 1.2}) {
+    scene_ = Scene();
+    add_plate(angle);
+    RobotCollisionChecker checker(*geometry_, &scene_);
+    const std::vector<Eigen::VectorXd> path{pan(-0.6), pan(0.0), pan(0.6)};
+    auto quick = check_swept_path(checker, path);
+    SweptCheckOptions hulls;
+    hulls.certify = false;
+    auto full = check_swept_path(checker, path, hulls);
+    ASSERT_TRUE(quick.has_value() && full.has_value());
+    EXPECT_EQ(quick->collision_free, full->collision_free) << angle;
+    EXPECT_TRUE(full->collision_free) << angle;
+    EXPECT_TRUE(quick->certified) << angle;
+  }
 }
 
 TEST_F(SweptCheck, FreeMotionPassesAndTheVolumeCoversEverySample) {
   add_plate(1.2);  // far from the motion
   RobotCollisionChecker checker(*geometry_, &scene_);
   const std::vector<Eigen::VectorXd> path{pan(-0.6), pan(0.6)};
-  auto result = check_swept_path(checker, path);
+  // The clearance certificate proves this motion free without building hulls.
+  auto quick = check_swept_path(checker, path);
+  ASSERT_TRUE(quick.has_value()) << quick.error().message;
+  EXPECT_TRUE(quick->collision_free);
+  EXPECT_TRUE(quick->certified);
+  EXPECT_GT(quick->distance_queries, 0u);
+  EXPECT_TRUE(quick->volume.set.empty());
+  SweptCheckOptions hulls;
+  hulls.certify = false;
+  auto result = check_swept_path(checker, path, hulls);
   ASSERT_TRUE(result.has_value()) << result.error().message;
   EXPECT_TRUE(result->collision_free) << result->body << " " << result->object;
   // The base does not move, so only links beyond the pan joint are swept.
