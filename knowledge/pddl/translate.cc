@@ -119,9 +119,13 @@ class Translator {
   std::vector<kn::AtomId> atom_;
   std::vector<bool> known_init_;  // atom fixed by a unit clause
   std::vector<bool> init_value_;
-  std::vector<kn::KxSet> extra_kx_;
+  std::vector<std::vector<GroundLiteral>> extra_kx_;  // exactly-one sets made from clauses
   // General clauses over static atoms, kept as constraints: unit-propagation actions.
   std::vector<std::size_t> propagated_;
+  // Exactly-one sets (oneofs, then extra_kx_) kept as constraints instead of Kx sets.
+  std::vector<std::vector<GroundLiteral>> exactly_one_constraints_;
+  std::vector<bool> changes_;  // atoms some effect (conditional or not) adds or deletes
+  void exactly_one_sets();
   void propagation_actions();
   // Atoms that may be unknown in some reachable knowledge state: initially unknown, or the
   // target of a knowledge-loss effect (fixpoint in analyse_unknown()).
@@ -215,11 +219,7 @@ std::expected<void, Error> Translator::clauses() {
       for (std::size_t y = x + 1; y < c.size() && pairwise; ++y) pairwise = exclusive(c[x], c[y]);
     }
     if (!pairwise) continue;
-    kn::KxSet kx;
-    for (const GroundLiteral& l : c) {
-      kx.literals.emplace_back(atom_[static_cast<std::size_t>(l.atom)], l.positive);
-    }
-    extra_kx_.push_back(std::move(kx));
+    extra_kx_.push_back(c);
     add_exactly_one(c);
     used[i] = true;
     ++as_kx;
@@ -288,16 +288,9 @@ std::expected<void, Error> Translator::clauses() {
         "literal, {} already satisfied",
         unit_propagated + satisfied, unit_propagated, satisfied));
   }
-  // Atoms that some effect (conditional or not) changes: a clause over them may stop holding
-  // after an action, so it cannot be kept as a constraint of every state.
-  std::vector<bool> changes(t_.num_atoms(), false);
-  for (const GroundAction& g : t_.actions) {
-    for (const GroundEffect& e : g.effects) {
-      for (const auto* list : {&e.add, &e.del}) {
-        for (int atom : *list) changes[static_cast<std::size_t>(atom)] = true;
-      }
-    }
-  }
+  // A clause over atoms that some effect changes may stop holding after an action, so it
+  // cannot be kept as a constraint of every state.
+  const std::vector<bool>& changes = changes_;
   std::size_t left = 0, first = 0, fluent = 0, first_fluent = 0;
   for (std::size_t i = 0; i < t_.clauses.size(); ++i) {
     if (used[i]) continue;
@@ -348,6 +341,53 @@ std::expected<void, Error> Translator::clauses() {
   return {};
 }
 
+// Exactly-one sets become Kx sets, except over static atoms when clause propagation or another
+// such set infers one of their atoms: a Kf effect on an atom retires the Kx sets it is in
+// (knowledge/semantics.cc), so an inference action would silently disable them. Those sets
+// (and, with TranslateOptions::static_oneofs_as_constraints, every static one) are kept as
+// constraints instead: inference actions for "at most one" and "at least one".
+void Translator::exactly_one_sets() {
+  std::vector<const std::vector<GroundLiteral>*> sets;
+  for (const auto& o : t_.oneof) sets.push_back(&o);
+  for (const auto& o : extra_kx_) sets.push_back(&o);
+  auto is_static = [&](const std::vector<GroundLiteral>& set) {
+    for (const GroundLiteral& l : set) {
+      if (changes_[static_cast<std::size_t>(l.atom)]) return false;
+    }
+    return true;
+  };
+  std::vector<bool> inferred(t_.num_atoms(), false);
+  for (std::size_t i : propagated_) {
+    for (const GroundLiteral& l : t_.clauses[i]) inferred[static_cast<std::size_t>(l.atom)] = true;
+  }
+  std::vector<bool> convert(sets.size(), false);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t k = 0; k < sets.size(); ++k) {
+      if (convert[k] || sets[k]->size() < 2 || !is_static(*sets[k])) continue;
+      bool needed = options_.static_oneofs_as_constraints;
+      for (const GroundLiteral& l : *sets[k]) {
+        needed = needed || inferred[static_cast<std::size_t>(l.atom)];
+      }
+      if (!needed) continue;
+      convert[k] = true;
+      changed = true;
+      for (const GroundLiteral& l : *sets[k]) inferred[static_cast<std::size_t>(l.atom)] = true;
+    }
+  }
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    if (convert[k]) {
+      exactly_one_constraints_.push_back(*sets[k]);
+      continue;
+    }
+    kn::KxSet kx;
+    for (const GroundLiteral& l : *sets[k]) {
+      kx.literals.emplace_back(atom_[static_cast<std::size_t>(l.atom)], l.positive);
+    }
+    b_.add_kx(std::move(kx));
+  }
+}
+
 // A clause l1 | ... | ln over static atoms holds in every state. For each i, an inference
 // action "K(!lj) for every j != i, and li not known => add(Kf, li)" is unit propagation on the
 // knowledge state; it changes no world atom, so a plan step of it is knowledge-only (left out
@@ -374,6 +414,47 @@ void Translator::propagation_actions() {
       out_.source_action.push_back(Translation::kNoSource);
       ++made;
     }
+  }
+  // Exactly one of l1..ln: "K(li) => K(!lj) for every j != i" and "K(!lj) for every j != i,
+  // li not known => K(li)".
+  std::size_t made_exactly_one = 0;
+  for (std::size_t k = 0; k < exactly_one_constraints_.size(); ++k) {
+    const auto& set = exactly_one_constraints_[k];
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      std::string lit = literal_text(set[i]);
+      for (char& ch : lit) {
+        if (ch == ' ') ch = '_';
+      }
+      kn::GroundAction most;
+      most.name = fmt::format("infer[oneof{}]others-false-given{}", k, lit);
+      most.pre.push_back(k_of(set[i], atom_));
+      kn::GroundAction least;
+      least.name = fmt::format("infer[oneof{}]{}", k, lit);
+      for (std::size_t j = 0; j < set.size(); ++j) {
+        if (j == i) continue;
+        const kn::AtomId at = atom_[static_cast<std::size_t>(set[j].atom)];
+        most.effects.push_back(set[j].positive ? kn::Effect::add_kf_not(at)
+                                               : kn::Effect::add_kf(at));
+        least.pre.push_back(k_of(negate(set[j]), atom_));
+      }
+      least.pre.push_back(
+          kn::Condition{set[i].positive ? kn::CondKind::kNotK : kn::CondKind::kNotKNot,
+                        atom_[static_cast<std::size_t>(set[i].atom)], kn::kNoObject});
+      const kn::AtomId at = atom_[static_cast<std::size_t>(set[i].atom)];
+      least.effects.push_back(set[i].positive ? kn::Effect::add_kf(at)
+                                              : kn::Effect::add_kf_not(at));
+      for (kn::GroundAction* a : {&most, &least}) {
+        b_.add_action(std::move(*a));
+        out_.source_action.push_back(Translation::kNoSource);
+        ++made_exactly_one;
+      }
+    }
+  }
+  if (made_exactly_one > 0) {
+    out_.notes.push_back(fmt::format(
+        "{} exactly-one sets over static atoms kept as constraints instead of Kx sets: {} "
+        "inference actions",
+        exactly_one_constraints_.size(), made_exactly_one));
   }
   if (made > 0) {
     const Location w = t_.clause_where[propagated_[0]];
@@ -624,6 +705,14 @@ std::expected<Translation, Error> Translator::run() {
     for (const std::string& a : p.args) args.push_back(*b_.find_object(a));
     atom_.push_back(b_.atom(p.predicate, args));
   }
+  changes_.assign(t_.num_atoms(), false);
+  for (const GroundAction& g : t_.actions) {
+    for (const GroundEffect& e : g.effects) {
+      for (const auto* list : {&e.add, &e.del}) {
+        for (int atom : *list) changes_[static_cast<std::size_t>(atom)] = true;
+      }
+    }
+  }
   known_init_.assign(t_.num_atoms(), false);
   init_value_.assign(t_.num_atoms(), false);
   for (int a : t_.init_true) {
@@ -640,14 +729,7 @@ std::expected<Translation, Error> Translator::run() {
   for (std::size_t a = 0; a < t_.num_atoms(); ++a) {
     if (known_init_[a]) b_.init_atom(atom_[a], init_value_[a]);
   }
-  for (const auto& o : t_.oneof) {
-    kn::KxSet kx;
-    for (const GroundLiteral& l : o) {
-      kx.literals.emplace_back(atom_[static_cast<std::size_t>(l.atom)], l.positive);
-    }
-    b_.add_kx(std::move(kx));
-  }
-  for (kn::KxSet& kx : extra_kx_) b_.add_kx(std::move(kx));
+  exactly_one_sets();
   if (options_.observation_links) find_links();
   for (std::size_t i = 0; i < t_.actions.size(); ++i) {
     if (auto r = action(i); !r) return std::unexpected(r.error());

@@ -57,6 +57,11 @@ struct TranslateOptions {
   UncertainEffects uncertain_effects = UncertainEffects::kKnowledgeLoss;
   /// Track observation links (see Translation::links): sound and exact, off only for tests.
   bool observation_links = true;
+  /// Keep every exactly-one set (oneof, or clauses forming one) over static atoms as
+  /// constraints (knowledge-only inference actions) instead of a Kx set. Sets that share an
+  /// atom with a propagated clause are always kept so (a Kf effect on an atom retires its Kx
+  /// sets in the knowledge semantics, so an inference would silently disable them).
+  bool static_oneofs_as_constraints = false;
   /// Conditions whose disjunctive normal form has more terms than this are rejected.
   std::size_t max_dnf_terms = 64;
 };

@@ -123,6 +123,31 @@ TEST(SolvePddlTest, OneofResolvedByObservation) {
   check_json(s);
 }
 
+TEST(SolvePddlTest, GeneralClausesPropagatedAsFactsBecomeKnown) {
+  // Whether b is safe follows from the stench and the breeze at a only through 3-literal
+  // clauses: beyond Kx sets, kept as constraints with knowledge-only inference steps.
+  const PddlSolution s = solve_ok("caves_domain.pddl", "caves_problem.pddl");
+  ASSERT_EQ(s.status, PddlStatus::kSolved) << s.reason;
+  EXPECT_TRUE(s.validation->valid);
+  EXPECT_TRUE(s.validation->exhaustive);
+  EXPECT_GT(s.task.knowledge_actions, s.task.actions);  // the inference actions
+  EXPECT_GE(s.size.branch_points, 2u);                  // stench and breeze both matter
+  // Only PDDL actions in the plan: inference steps are left out.
+  for (const PlanNode& n : s.plan.nodes) {
+    if (n.kind == PlanNode::Kind::kAction) {
+      EXPECT_TRUE(n.action == "move" || n.action == "smell" || n.action == "feel") << n.action;
+    }
+  }
+  check_json(s);
+  // Without the clauses' propagation the translation refuses rather than drop them.
+  PddlSolveOptions strict;
+  strict.translate.clauses = TranslateOptions::Clauses::kReject;
+  const PddlSolution r = solve_ok("caves_domain.pddl", "caves_problem.pddl", strict);
+  EXPECT_EQ(r.status, PddlStatus::kRejected);
+  ASSERT_TRUE(r.rejection.has_value());
+  EXPECT_EQ(r.rejection->where.line, 9);
+}
+
 TEST(SolvePddlTest, UnsolvableInstance) {
   const PddlSolution s = solve_ok("trap_domain.pddl", "trap_problem.pddl");
   EXPECT_EQ(s.status, PddlStatus::kUnsolvable) << s.reason;
