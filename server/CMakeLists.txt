@@ -5,7 +5,8 @@ add_library(kvp_server_core STATIC
   core/planning_core.cc
   core/plan_export.cc
   core/geometric_world.cc
-  core/geometric_oracle.cc)
+  core/geometric_oracle.cc
+  core/motion_payload.cc core/swept_export.cc)
 target_link_libraries(kvp_server_core PUBLIC kvp_knowledge kvp_geometry fmt::fmt)
 target_link_libraries(kvp_server_core PUBLIC kvp_motion)
 kvp_expose_headers(kvp_server_core server)

@@ -36,11 +36,12 @@
     </collision>
   </link>
 
-  <!-- Camera for perception, looking forward over the arm, pitched 0.6 rad down. -->
+  <!-- Camera for perception, looking forward over the arm, pitched 0.45 rad down (with a 1.0 rad
+       vertical field of view it sees from 0.95 rad below to 0.05 rad above the horizon). -->
   <joint name="camera_joint" type="fixed">
     <parent link="camera_mast_link"/>
     <child link="camera_link"/>
-    <origin xyz="0.03 0 0.40" rpy="0 0.6 0"/>
+    <origin xyz="0.03 0 0.40" rpy="0 0.45 0"/>
   </joint>
   <link name="camera_link">
     <collision name="housing">

@@ -27,6 +27,7 @@ Result<ArmMotion> plan_arm_motion(const KinematicChain& chain, const RobotCollis
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!swept) return std::unexpected(swept.error());
       motion.swept_checked = true;
+      motion.swept_certified = swept->certified;
       if (!swept->collision_free) {
         motion.status = PlanStatus::kSweptVolumeCollision;
         motion.swept_body = swept->body;

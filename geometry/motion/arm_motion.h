@@ -39,6 +39,7 @@ struct ArmMotion {
   ArmPlan plan;           ///< the last plan (its path when solved)
   Trajectory trajectory;  ///< when solved
   bool swept_checked = false;
+  bool swept_certified = false;  ///< the last check was proven by clearance (no hulls built)
   int attempts = 0;
   std::string swept_body;      ///< for kSweptVolumeCollision: the body and the scene object
   std::string swept_object;    ///< of the last failing check

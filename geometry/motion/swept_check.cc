@@ -102,11 +102,13 @@ bool certify_clearance(const RobotCollisionChecker& checker, const std::vector<C
           if (m < da + db) return true;
           if (depth >= options.max_certify_depth) return false;
           const Eigen::VectorXd mid = (qa + qb) / 2;
-          const double dm = clearance(mid, m);
+          const double dm = clearance(mid, m + 2 * options.min_clearance);
           if (dm < options.min_clearance) return false;
           return free(qa, mid, da, dm, depth + 1) && free(mid, qb, dm, db, depth + 1);
         };
-    double total = 0;
+    // Distances are needed up to the movement bound only (a body that barely moves, e.g. by
+    // round-off, still needs min_clearance).
+    double total = 2 * options.min_clearance;
     for (size_t i = 0; i + 1 < path.size(); ++i) total += movement(path[i], path[i + 1]);
     double d_prev = clearance(path[0], total);
     if (d_prev < options.min_clearance) return false;

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <numeric>
+#include <random>
 
 #include <fmt/format.h>
 
+#include "geometry/motion/arm_motion.h"
 #include "geometry/motion/arm_planner.h"
 #include "geometry/motion/base_planner.h"
 #include "geometry/motion/inverse_kinematics.h"
@@ -26,6 +28,13 @@ double since(Clock::time_point t0) {
 }
 
 double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
+// Payload numbers to 1 urad / 0.1 ms / 1 um: far below what the arm resolves, and the payload
+// stays short (no 1e-33 round-off residues).
+double rounded(double v, double unit) {
+  const double r = std::round(v / unit) * unit;
+  return r == 0.0 ? 0.0 : r;  // no "-0"
+}
 
 }  // namespace
 
@@ -112,7 +121,9 @@ k::ExternResult GeometricOracle::evaluate(const k::Task& task, k::ExternAtomId e
     // `home` is on the floor, in open space: the base can always go there.
     r.value = true;
     const auto& p = world_->location(l).position;
-    r.payload = fmt::format("base {:.3f} {:.3f} 0.000", p.x(), p.y());
+    MotionPayload motion;
+    motion.base_goal = {p.x(), p.y(), 0.0};
+    r.payload = encode_motion(motion);
   }
   stats_.total_time += since(t0);
   return r;
@@ -130,6 +141,41 @@ std::vector<g::Pose> GeometricOracle::base_candidates(k::ObjectId l, double stan
   return out;
 }
 
+Eigen::VectorXd GeometricOracle::ik_seed(int i) const {
+  if (i == 0) return robot_->park;
+  // Restart seeds: uniform in the arm's limits, the i-th always the same (equal footprints,
+  // equal answers).
+  std::mt19937_64 rng(static_cast<std::uint64_t>(i));
+  Eigen::VectorXd q = robot_->park;
+  const Eigen::VectorXd lo = robot_->arm->lower_limits(), hi = robot_->arm->upper_limits();
+  Eigen::VectorXd x(robot_->arm->dof());
+  for (int k = 0; k < x.size(); ++k) {
+    x[k] = std::uniform_real_distribution<double>(lo[k], hi[k])(rng);
+  }
+  robot_->arm->insert(x, q);
+  return q;
+}
+
+const std::optional<Eigen::VectorXd>& GeometricOracle::kinematic_solution(
+    const IkKey& key, int seed, const g::IkTarget& target) {
+  auto& entry = ik_cache_[key];
+  if (entry.size() <= static_cast<size_t>(seed)) entry.resize(seed + 1);
+  auto& slot = entry[seed];
+  if (slot.computed) {
+    ++stats_.ik_cache_hits;
+    return slot.q;
+  }
+  slot.computed = true;
+  g::IkOptions ik;
+  ik.max_seeds = 1;
+  const auto t0 = Clock::now();
+  auto result = g::solve_ik(*robot_->arm, target, ik_seed(seed), ik, nullptr);
+  stats_.ik_times.push_back(since(t0));
+  ++stats_.ik_calls;
+  if (result && result->status == g::IkStatus::kSolved) slot.q = result->q;
+  return slot.q;
+}
+
 k::ExternResult GeometricOracle::reachable(k::ObjectId l, const k::KnowledgeState& s) {
   const auto near = world_->blocks_near(l, options_.near_radius);
   g::Scene scene = world_->scene(s, &near);
@@ -141,48 +187,93 @@ k::ExternResult GeometricOracle::reachable(k::ObjectId l, const k::KnowledgeStat
   g::RobotCollisionChecker checker(*robot_->geometry, &scene);
   checker.set_scene_exclusions(exclude);
   const Eigen::Vector3d target_w = world_->location(l).position;
-  g::IkOptions ik;
-  ik.max_seeds = options_.ik_seeds;
   k::ExternResult r;
-  for (const g::Pose& X_WB : base_candidates(l, options_.standoff)) {
+  const auto bases = base_candidates(l, options_.standoff);
+  std::string last_failure = "no base pose free of the scene";
+  for (size_t bi = 0; bi < bases.size() && !r.value; ++bi) {
+    const g::Pose& X_WB = bases[bi];
     checker.set_base_pose(X_WB);
     if (!checker.is_valid(robot_->park)) continue;  // the base (folded arm) collides
     const Eigen::Vector3d toward = X_WB.linear().col(0);
-    for (double pitch : options_.approach_pitches) {
+    const g::Pose X_BW = X_WB.inverse();
+    for (size_t pi = 0; pi < options_.approach_pitches.size() && !r.value; ++pi) {
+      const double pitch = options_.approach_pitches[pi];
       const Eigen::Vector3d approach_w =
           std::cos(pitch) * toward - std::sin(pitch) * Eigen::Vector3d::UnitZ();
-      const g::Pose X_BW = X_WB.inverse();
       const auto target =
           g::IkTarget::position_approach(X_BW * target_w, X_BW.linear() * approach_w);
-      const auto t0 = Clock::now();
-      auto result = g::solve_ik(*robot_->arm, target, robot_->park, ik, &checker);
-      stats_.ik_times.push_back(since(t0));
-      ++stats_.ik_calls;
-      std::string path_summary;
-      if (result && result->status == g::IkStatus::kSolved && options_.plan_motions) {
-        g::PlanOptions popt;
-        popt.time_limit = options_.path_time_limit;
-        const auto p0 = Clock::now();
-        auto path = g::plan_arm_path(*robot_->arm, robot_->park, result->q, checker, popt);
-        stats_.path_times.push_back(since(p0));
-        ++stats_.path_calls;
-        if (!path || path->status != g::PlanStatus::kSolved) continue;
-        path_summary = fmt::format("; path {} waypoints", path->path.size());
-      }
-      if (result && result->status == g::IkStatus::kSolved) {
+      // Collision-free IK: the solutions of the target alone (cached, they do not depend on the
+      // state), taken in seed order, the first one free of this state's scene.
+      for (int seed = 0; seed < std::max(1, options_.ik_seeds) && !r.value; ++seed) {
+        const IkKey key{l, static_cast<int>(bi), static_cast<int>(pi)};
+        const auto& q = kinematic_solution(key, seed, target);
+        if (!q) {
+          last_failure = "no IK solution";
+          continue;
+        }
+        if (!checker.is_valid(*q)) {
+          last_failure = "IK solutions in collision";
+          continue;
+        }
+        MotionPayload motion;
+        motion.base_goal = {rounded(X_WB.translation().x(), 1e-6),
+                            rounded(X_WB.translation().y(), 1e-6),
+                            rounded(std::atan2(X_WB.linear()(1, 0), X_WB.linear()(0, 0)), 1e-6)};
+        for (int index : robot_->arm->q_indices()) {
+          motion.joint_names.push_back(
+              robot_->model->joint(robot_->model->movable_joints()[index]).name);
+        }
+        if (options_.plan_motions) {
+          auto planned = arm_motion(checker, *q);
+          if (!planned) {
+            last_failure = "no swept-checked arm motion";
+            continue;
+          }
+          motion.arm = std::move(*planned);
+        } else {
+          motion.arm.push_back({0.0, arm_values(*q)});
+        }
         r.value = true;
-        const double yaw = std::atan2(X_WB.linear()(1, 0), X_WB.linear()(0, 0));
-        std::string q;
-        for (int i = 0; i < result->q.size(); ++i) q += fmt::format(" {:.4f}", result->q[i]);
-        r.payload = fmt::format("base {:.3f} {:.3f} {:.3f}; q{}{}", X_WB.translation().x(),
-                                X_WB.translation().y(), yaw, q, path_summary);
-        break;
+        r.payload = encode_motion(motion);
       }
     }
-    if (r.value) break;
   }
+  if (!r.value) r.payload = last_failure;
   stats_.collision_checks += static_cast<long>(checker.check_count());
   return r;
+}
+
+std::vector<double> GeometricOracle::arm_values(const Eigen::VectorXd& q) const {
+  const Eigen::VectorXd x = robot_->arm->extract(q);
+  std::vector<double> out;
+  for (int i = 0; i < x.size(); ++i) out.push_back(rounded(x[i], 1e-6));
+  return out;
+}
+
+std::optional<std::vector<TimedPoint>> GeometricOracle::arm_motion(
+    const g::RobotCollisionChecker& checker, const Eigen::VectorXd& q_goal) {
+  g::ArmMotionOptions mopt;
+  mopt.plan.time_limit = options_.path_time_limit;
+  mopt.plan.try_direct = true;
+  mopt.plan.seed = 1;  // deterministic: the same inputs give the same path
+  mopt.max_attempts = 2;
+  const auto t0 = Clock::now();
+  auto motion = g::plan_arm_motion(*robot_->arm, checker, robot_->park, q_goal, mopt);
+  stats_.path_times.push_back(since(t0));
+  ++stats_.path_calls;
+  if (motion) {
+    stats_.collision_checks += static_cast<long>(motion->plan.validity_checks);
+    stats_.swept_time += motion->swept_time;
+    if (motion->swept_checked) ++stats_.swept_checks;
+    if (motion->swept_certified) ++stats_.swept_certified;
+  }
+  if (!motion || motion->status != g::PlanStatus::kSolved) return std::nullopt;
+  std::vector<TimedPoint> points;
+  for (const auto& sample : motion->trajectory.sample_at_rate(options_.trajectory_rate_hz)) {
+    if (!points.empty() && !(sample.t > points.back().t)) continue;
+    points.push_back({rounded(sample.t, 1e-4), arm_values(sample.q)});
+  }
+  return points;
 }
 
 k::ExternResult GeometricOracle::visible(k::ObjectId o, k::ObjectId l, const k::KnowledgeState& s) {

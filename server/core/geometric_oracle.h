@@ -19,8 +19,17 @@
 /// query's radius), so the planner's ExternCache reuses results across states that differ
 /// elsewhere.
 ///
-/// Payload (for extern*): "base x y yaw; q q1 q2 ..." (m, rad; arm joints in the model's
-/// configuration order) of the first solution found.
+/// Payload of isReachableLocation (extern*, carried by the plan step): encode_motion() of the
+/// first solution found (motion_payload.h): the base pose X_WB and, with plan_motions, the arm's
+/// time-parameterised trajectory from the folded arm (`park`) to the grasp configuration (tool
+/// at the block centre), planned by plan_arm_motion (direct motion first, then RRTConnect, per
+/// call seeded) and accepted only when the conservative swept-volume check passes; without
+/// plan_motions, the grasp configuration alone as one point at t = 0. When false: a short reason.
+/// Not modelled: a block held in the hand does not move with the arm in this check.
+///
+/// IK: the kinematic solutions of each (location, base candidate, approach, seed) are cached in
+/// the oracle (they depend on geometry only); a state only decides which of them is free of its
+/// scene, so the answer still depends only on the footprint. `ik_calls` counts Ceres solves.
 ///
 /// Thread safety: one oracle per planning request (ExternOracle contract); the shared robot
 /// (GeometricRobot) is immutable and may be shared by oracles on several threads.
@@ -28,16 +37,21 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <expected>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "geometry/motion/inverse_kinematics.h"
 #include "geometry/motion/kinematics.h"
+#include "geometry/motion/robot_collision.h"
 #include "geometry/motion/robot_geometry.h"
 #include "geometry/motion/robot_model.h"
 #include "geometry/view.h"
 #include "knowledge/extern_oracle.h"
 #include "server/core/geometric_world.h"
+#include "server/core/motion_payload.h"
 
 namespace kvp::server::core {
 
@@ -55,27 +69,30 @@ struct GeometricRobot {
 };
 
 struct GeometricOracleOptions {
-  double standoff = 0.40;  ///< m, base centre to location, horizontally
+  double standoff =
+      0.50;  ///< m, base centre to location, horizontally (the scenario's moveCloseTo)
   std::vector<double> base_yaw_offsets = {0.0, 0.35, -0.35};  ///< rad, around the approach
   /// Approach angles below horizontal (rad), tried in order.
   std::vector<double> approach_pitches = {1.5707963267948966, 1.0471975511965976,
                                           0.7853981633974483, 0.5235987755982988, 0.0};
-  int ik_seeds = 4;
+  int ik_seeds = 4;  ///< per approach: the folded arm, then fixed uniform restarts
   double min_visible_fraction = 0.5;
   /// Base distances (m) tried for perception: farther poses see higher stacks.
   std::vector<double> view_standoffs = {0.40, 0.70, 1.00};
-  /// The URDF gives no intrinsics: a wide-angle camera (vertical fov 1.8 rad), so that with the
-  /// mast camera pitched 0.6 rad down, blocks up to about its own height are in view.
+  /// The URDF gives no intrinsics: a webcam-like lens (vertical fov 1.0 rad, 57 degrees). With
+  /// the mast camera (0.61 m) pitched 0.45 rad down it sees from the 0.10 m platform at 0.4 m
+  /// to a 12-block stack's top from 1.0 m (a 0.8 rad lens misses the top of 11 and 12 blocks).
   geometry::CameraModel camera{
-      .fov_y = 1.8, .aspect = 4.0 / 3.0, .near_distance = 0.1, .far_distance = 3.0};
-  double near_radius = 1.3;  ///< m: blocks farther from l than this cannot touch the robot
-  /// Also plan the arm's path (OMPL RRTConnect, plan_arm_path) from the folded arm to each IK
-  /// solution of isReachableLocation; a solution without a path within the time limit is
-  /// rejected. Off by default: OMPL's sampling is seeded process-wide, so with it the oracle is
-  /// only deterministic in its answer when paths are easy (the ExternOracle contract asks for
-  /// equal results on equal footprints).
-  bool plan_motions = false;
-  double path_time_limit = 0.2;  ///< s per path planning call
+      .fov_y = 1.0, .aspect = 4.0 / 3.0, .near_distance = 0.1, .far_distance = 3.0};
+  /// m: blocks farther from l than this cannot touch the robot (standoff 0.5 + 0.79 m, the
+  /// farthest robot point from the base centre, + a block's half diagonal).
+  double near_radius = 1.35;
+  /// Also plan the arm's motion (plan_arm_motion: path, conservative swept check, timing) from
+  /// the folded arm to each collision-free IK solution of isReachableLocation; a solution
+  /// without a swept-checked motion is rejected. Deterministic (per-call planner seed).
+  bool plan_motions = true;
+  double path_time_limit = 0.2;      ///< s per path planning call
+  double trajectory_rate_hz = 10.0;  ///< payload samples of the arm trajectory (and its end)
 };
 
 /// Call counts and durations (s). Per oracle, not thread safe (one oracle per request).
@@ -85,6 +102,10 @@ struct GeometricOracleStats {
   std::vector<double> ik_times;
   long path_calls = 0;  ///< arm path planning calls (with plan_motions)
   std::vector<double> path_times;
+  long ik_cache_hits = 0;     ///< kinematic IK solutions reused from an earlier evaluation
+  long swept_checks = 0;      ///< motions swept-checked (with plan_motions)
+  long swept_certified = 0;   ///< of which proven by the clearance bound (no hulls needed)
+  double swept_time = 0;      ///< s, of the path calls' time
   long collision_checks = 0;  ///< robot configurations + set-vs-scene queries
   long visibility_queries = 0;
   double total_time = 0;  ///< s spent in evaluate()
@@ -112,11 +133,28 @@ class GeometricOracle : public knowledge::ExternOracle {
   knowledge::ExternResult free_volume(knowledge::ObjectId o, knowledge::ObjectId l,
                                       const knowledge::KnowledgeState& s);
   std::vector<geometry::Pose> base_candidates(knowledge::ObjectId l, double standoff) const;
+  struct IkKey {
+    knowledge::ObjectId location;
+    int base;
+    int approach;
+    auto operator<=>(const IkKey&) const = default;
+  };
+  struct IkSlot {
+    bool computed = false;
+    std::optional<Eigen::VectorXd> q;
+  };
+  Eigen::VectorXd ik_seed(int i) const;
+  const std::optional<Eigen::VectorXd>& kinematic_solution(const IkKey& key, int seed,
+                                                           const geometry::IkTarget& target);
+  std::vector<double> arm_values(const Eigen::VectorXd& q) const;
+  std::optional<std::vector<TimedPoint>> arm_motion(const geometry::RobotCollisionChecker& checker,
+                                                    const Eigen::VectorXd& q_goal);
 
   std::shared_ptr<const GeometricRobot> robot_;
   const StackingWorld* world_;
   GeometricOracleOptions options_;
   GeometricOracleStats stats_;
+  std::map<IkKey, std::vector<IkSlot>> ik_cache_;
 };
 
 /// A GeometricOracle that owns its StackingWorld, for a per-request oracle factory (e.g. a

@@ -42,7 +42,7 @@ struct LocationInfo {
 };
 
 struct WorldLayoutOptions {
-  double table_top = 0.40;    ///< m
+  double table_top = 0.10;    ///< m: a low workstation platform (RoboCup@Work-like 0.10 m)
   double block_size = 0.05;   ///< m, cube edge
   double table_depth = 0.40;  ///< m, along x
 };

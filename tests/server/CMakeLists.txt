@@ -14,3 +14,9 @@ target_link_libraries(kvp_server_geometric_tests PRIVATE kvp_server_core GTest::
 target_compile_definitions(kvp_server_geometric_tests PRIVATE KVP_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 kvp_warnings(kvp_server_geometric_tests)
 kvp_discover_tests(kvp_server_geometric_tests LABELS unit server)
+
+add_executable(kvp_server_motion_tests motion_payload_test.cc swept_export_test.cc)
+target_link_libraries(kvp_server_motion_tests PRIVATE kvp_server_core GTest::gtest_main)
+target_compile_definitions(kvp_server_motion_tests PRIVATE KVP_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+kvp_warnings(kvp_server_motion_tests)
+kvp_discover_tests(kvp_server_motion_tests LABELS unit server)

@@ -2,14 +2,17 @@
 // problem planned and validated with geometry.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
+#include "geometry/motion/base_planner.h"
 #include "knowledge/compile.h"
 #include "knowledge/parser.h"
 #include "knowledge/planner.h"
 #include "knowledge/validator.h"
 #include "server/core/geometric_oracle.h"
 #include "server/core/geometric_world.h"
+#include "server/core/motion_payload.h"
 
 namespace kvp::server::core {
 namespace {
@@ -85,50 +88,107 @@ class GeometricOracleTest : public ::testing::Test {
   std::unique_ptr<StackingWorld> world_;
 };
 
-TEST_F(GeometricOracleTest, LayoutMatchesTheScenarioFileForThreeBlocks) {
-  // deploy/scenarios/mobile_manipulation.yaml: s_b1 on T1, the P0 stack, parking places.
+TEST_F(GeometricOracleTest, DefaultLayoutForThreeBlocks) {
+  // The default world (geometric_world.h): platforms with the top at 0.10 m, 0.05 m blocks;
+  // s_b1 on T1, the P0 stack, parking places.
   auto at = [&](const std::string& l) { return world_->location(object(task(), l)).position; };
-  EXPECT_TRUE(at("s_b1").isApprox(Eigen::Vector3d(1.0, 1.0, 0.425)));
-  EXPECT_TRUE(at("s_b2").isApprox(Eigen::Vector3d(1.0, 0.0, 0.425)));
-  EXPECT_TRUE(at("s_b3").isApprox(Eigen::Vector3d(1.0, 0.0, 0.475)));
-  EXPECT_TRUE(at("g_b1").isApprox(Eigen::Vector3d(1.0, 0.0, 0.425)));
-  EXPECT_TRUE(at("g_b3").isApprox(Eigen::Vector3d(1.0, 0.0, 0.525)));
-  EXPECT_TRUE(at("p_b1").isApprox(Eigen::Vector3d(1.0, -0.30, 0.425)));
-  EXPECT_TRUE(at("p_b3").isApprox(Eigen::Vector3d(1.0, -0.60, 0.425)));
+  EXPECT_TRUE(at("s_b1").isApprox(Eigen::Vector3d(1.0, 1.0, 0.125)));
+  EXPECT_TRUE(at("s_b2").isApprox(Eigen::Vector3d(1.0, 0.0, 0.125)));
+  EXPECT_TRUE(at("s_b3").isApprox(Eigen::Vector3d(1.0, 0.0, 0.175)));
+  EXPECT_TRUE(at("g_b1").isApprox(Eigen::Vector3d(1.0, 0.0, 0.125)));
+  EXPECT_TRUE(at("g_b3").isApprox(Eigen::Vector3d(1.0, 0.0, 0.225)));
+  EXPECT_TRUE(at("p_b1").isApprox(Eigen::Vector3d(1.0, -0.30, 0.125)));
+  EXPECT_TRUE(at("p_b3").isApprox(Eigen::Vector3d(1.0, -0.60, 0.125)));
   EXPECT_TRUE(world_->location(object(task(), "home")).on_floor);
   // Initially every block is on its start location: 3 blocks + 2 tables.
   EXPECT_EQ(world_->scene(task().initial_state()).size(), 5u);
 }
 
-TEST_F(GeometricOracleTest, ReachableFromTheStandoffAndNotFromFarAway) {
+// The decoded motion of a true isReachableLocation payload: starts folded, ends with the tool at
+// the location, respects the velocity limits between samples.
+void expect_motion_to(const GeometricRobot& robot, const StackingWorld& world, k::ObjectId l,
+                      const std::string& payload) {
+  auto m = decode_motion(payload);
+  ASSERT_TRUE(m.has_value()) << m.error() << ": " << payload;
+  ASSERT_EQ(m->joint_names.size(), 5u);
+  ASSERT_GE(m->arm.size(), 2u);
+  const auto& chain = *robot.arm;
+  Eigen::VectorXd q = robot.park;
+  for (size_t k = 0; k < 5; ++k) EXPECT_NEAR(m->arm.front().q[k], chain.extract(q)[k], 1e-6);
+  for (size_t p = 1; p < m->arm.size(); ++p) {
+    const double dt = m->arm[p].t - m->arm[p - 1].t;
+    for (size_t k = 0; k < 5; ++k) {
+      const auto& joint = robot.model->joint(robot.model->movable_joints()[chain.q_indices()[k]]);
+      EXPECT_LE(std::abs(m->arm[p].q[k] - m->arm[p - 1].q[k]),
+                joint.limits.max_velocity * dt * 1.001 + 2e-6)
+          << joint.name << " point " << p;
+    }
+  }
+  chain.insert(Eigen::Map<const Eigen::VectorXd>(m->arm.back().q.data(), 5), q);
+  const geometry::Pose X_WB =
+      geometry::to_pose(geometry::Se2Pose{m->base_goal.x, m->base_goal.y, m->base_goal.yaw});
+  const Eigen::Vector3d tool = X_WB * chain.tip_pose(q).translation();
+  EXPECT_LT((tool - world.location(l).position).norm(), 1e-3) << payload;
+}
+
+TEST_F(GeometricOracleTest, ReachableFromTheStandoffWithASweptCheckedMotion) {
   GeometricOracle oracle(robot(), *world_);
   const auto s = task().initial_state();
   for (const char* l : {"s_b1", "s_b3", "g_b3", "p_b3"}) {
     auto r = oracle.evaluate(task(), ext(task(), "isReachableLocation", {l}), s);
-    EXPECT_TRUE(r.value) << l;
-    EXPECT_EQ(r.payload.rfind("base ", 0), 0u) << r.payload;
-    EXPECT_NE(r.payload.find("; q "), std::string::npos) << r.payload;
+    EXPECT_TRUE(r.value) << l << ": " << r.payload;
+    EXPECT_EQ(r.payload.find(';'), std::string::npos);
+    expect_motion_to(*robot(), *world_, object(task(), l), r.payload);
+    auto m = decode_motion(r.payload);
+    ASSERT_TRUE(m.has_value());
+    EXPECT_NEAR(std::hypot(m->base_goal.x - world_->location(object(task(), l)).position.x(),
+                           m->base_goal.y - world_->location(object(task(), l)).position.y()),
+                GeometricOracleOptions{}.standoff, 1e-6);
   }
   EXPECT_GT(oracle.stats().ik_calls, 0);
   EXPECT_GT(oracle.stats().collision_checks, 0);
+  EXPECT_EQ(oracle.stats().path_calls, 4);
+  EXPECT_EQ(oracle.stats().swept_checks, 4);
+  EXPECT_EQ(oracle.stats().path_times.size(), 4u);
 
   GeometricOracleOptions far;
   far.standoff = 1.2;  // the arm (reach about 0.66 m) cannot span this
   GeometricOracle far_oracle(robot(), *world_, far);
   auto r = far_oracle.evaluate(task(), ext(task(), "isReachableLocation", {"s_b1"}), s);
   EXPECT_FALSE(r.value) << r.payload;
+  EXPECT_EQ(r.payload, "no IK solution");
 }
 
-TEST_F(GeometricOracleTest, WithMotionPlanningTheArmPathIsPlannedAndCounted) {
+TEST_F(GeometricOracleTest, AnswersDependOnTheFootprintOnlyNotOnHistory) {
+  // The IK cache and the per-call planner seed: an oracle that has answered other states first
+  // gives the same payload as a fresh one.
+  const auto e = ext(task(), "isReachableLocation", {"s_b3"});
+  const auto s = task().initial_state();
+  GeometricOracle fresh(robot(), *world_);
+  const auto first = fresh.evaluate(task(), e, s);
+  GeometricOracle used(robot(), *world_);
+  auto other = s;
+  put(task(), *world_, other, "b2", "p_b2");
+  put(task(), *world_, other, "b1", "g_b1");
+  (void)used.evaluate(task(), e, other);
+  (void)used.evaluate(task(), ext(task(), "isReachableLocation", {"g_b2"}), other);
+  const auto again = used.evaluate(task(), e, s);
+  EXPECT_EQ(again.value, first.value);
+  EXPECT_EQ(again.payload, first.payload);
+  EXPECT_GT(used.stats().ik_cache_hits, 0);
+}
+
+TEST_F(GeometricOracleTest, WithoutMotionPlanningThePayloadIsTheGraspConfiguration) {
   GeometricOracleOptions options;
-  options.plan_motions = true;
+  options.plan_motions = false;
   GeometricOracle oracle(robot(), *world_, options);
   auto r =
       oracle.evaluate(task(), ext(task(), "isReachableLocation", {"s_b3"}), task().initial_state());
-  EXPECT_TRUE(r.value) << r.payload;
-  EXPECT_NE(r.payload.find("; path "), std::string::npos) << r.payload;
-  EXPECT_GT(oracle.stats().path_calls, 0);
-  EXPECT_EQ(oracle.stats().path_times.size(), static_cast<size_t>(oracle.stats().path_calls));
+  ASSERT_TRUE(r.value) << r.payload;
+  auto m = decode_motion(r.payload);
+  ASSERT_TRUE(m.has_value()) << m.error();
+  ASSERT_EQ(m->arm.size(), 1u);
+  EXPECT_EQ(oracle.stats().path_calls, 0);
 }
 
 TEST_F(GeometricOracleTest, AnOccupiedOrUnsupportedVolumeIsNotFree) {
@@ -187,6 +247,17 @@ TEST_F(GeometricOracleTest, StackingThreePlansAndValidatesWithGeometry) {
   GeometricOracle check(robot(), *world_);
   auto v = k::validate(task(), result.plan, check);
   EXPECT_TRUE(v.ok) << v.message;
+  // Every moveCloseTo step carries a swept-checked motion (or, to `home`, a base pose).
+  int motions = 0;
+  for (const auto& node : result.plan.nodes()) {
+    for (const auto& payload : node.payloads) {
+      auto m = decode_motion(payload);
+      ASSERT_TRUE(m.has_value()) << m.error();
+      if (!m->arm.empty()) ++motions;
+    }
+  }
+  EXPECT_GT(motions, 0);
+  EXPECT_EQ(oracle.stats().swept_checks, oracle.stats().path_calls);
 }
 
 TEST_F(GeometricOracleTest, OwningFactoryAnswersLikeTheOracle) {

@@ -172,6 +172,8 @@ int main(int argc, char** argv) {
         1e3 * quantile(st.ik_times, 0.9), st.path_time(), st.path_calls,
         1e3 * quantile(st.path_times, 0.5), 1e3 * quantile(st.path_times, 0.9), st.collision_checks,
         st.evaluations, result.stats.extern_cache_hits, valid.c_str());
+    std::printf("    swept: %ld checks (%ld by clearance), %.3f s; IK cache hits %ld\n",
+                st.swept_checks, st.swept_certified, st.swept_time, st.ik_cache_hits);
     std::fflush(stdout);
   }
   std::printf("times in s; ik_med/ik_p90/p_med/p_p90 in ms per call; symb_s = total - oracle\n");
