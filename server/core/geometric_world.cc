@@ -27,6 +27,18 @@ int find_type(const k::Task& task, const std::string& name) {
 std::expected<StackingWorld, std::string> StackingWorld::create(const k::Task& task,
                                                                 const k::ast::Problem& problem,
                                                                 const WorldLayoutOptions& options) {
+  return build(task, problem, options, nullptr, {});
+}
+
+std::expected<StackingWorld, std::string> StackingWorld::create(
+    const k::Task& task, const k::ast::Problem& problem, const WorldLayoutOptions& options,
+    const std::map<std::string, LocationInfo>& locations, std::vector<TableBox> tables) {
+  return build(task, problem, options, &locations, std::move(tables));
+}
+
+std::expected<StackingWorld, std::string> StackingWorld::build(
+    const k::Task& task, const k::ast::Problem& problem, const WorldLayoutOptions& options,
+    const std::map<std::string, LocationInfo>* given, std::vector<TableBox> given_tables) {
   StackingWorld w;
   w.task_ = &task;
   w.options_ = options;
@@ -106,6 +118,24 @@ std::expected<StackingWorld, std::string> StackingWorld::create(const k::Task& t
     level[l] = depth;
   }
 
+  if (given != nullptr) {
+    if (auto ok = w.place_explicit(*given, std::move(given_tables), related, level); !ok) {
+      return std::unexpected(ok.error());
+    }
+  } else {
+    w.place_generated(root, related, level);
+  }
+  if (auto ok = w.check_initial_placement(); !ok) return std::unexpected(ok.error());
+  return w;
+}
+
+void StackingWorld::place_generated(const std::function<int(int)>& root,
+                                    const std::vector<char>& related,
+                                    const std::vector<int>& level) {
+  const k::Task& task = *task_;
+  const WorldLayoutOptions& options = options_;
+  StackingWorld& w = *this;
+  const int n = static_cast<int>(task.objects().size());
   // Positions: group the related locations by their root.
   std::map<int, std::vector<k::ObjectId>> groups;
   for (k::ObjectId l = 0; l < n; ++l) {
@@ -158,7 +188,98 @@ std::expected<StackingWorld, std::string> StackingWorld::create(const k::Task& t
       w.locations_[l].on_floor = true;
     }
   }
-  return w;
+}
+
+std::expected<void, std::string> StackingWorld::place_explicit(
+    const std::map<std::string, LocationInfo>& given, std::vector<TableBox> tables,
+    const std::vector<char>& related, const std::vector<int>& level) {
+  const int n = static_cast<int>(task_->objects().size());
+  for (const auto& [name, info] : given) {
+    k::ObjectId l = -1;
+    for (k::ObjectId o = 0; o < n; ++o) {
+      if (task_->objects()[o].name == name) l = o;
+    }
+    if (l < 0 || !is_location_[l]) {
+      return std::unexpected(
+          fmt::format("world file: location {}: not a location of the problem", name));
+    }
+    if (!info.position.allFinite() || !std::isfinite(info.approach_yaw)) {
+      return std::unexpected(fmt::format("world file: location {}: pose not finite", name));
+    }
+  }
+  for (k::ObjectId l = 0; l < n; ++l) {
+    if (!is_location_[l]) continue;
+    const std::string& name = task_->objects()[l].name;
+    auto it = given.find(name);
+    if (it == given.end()) {
+      if (related[l]) {
+        return std::unexpected(fmt::format("world file: location {} has no pose", name));
+      }
+      locations_[l].position = Eigen::Vector3d(0.0, -1.0, 0.0);
+      locations_[l].on_floor = true;
+      continue;
+    }
+    locations_[l] = it->second;
+    locations_[l].on_floor = !related[l];
+  }
+  if (!tables.empty()) {
+    tables_ = std::move(tables);
+    return {};
+  }
+  // Derived: a table under every location on a table (level 0), from the floor to the block's
+  // bottom face, table_depth along x and 0.15 m wide (one pad per distinct position).
+  const double half_block = options_.block_size / 2;
+  for (k::ObjectId l = 0; l < n; ++l) {
+    if (!is_location_[l] || !related[l] || level[l] != 0) continue;
+    const Eigen::Vector3d& p = locations_[l].position;
+    const bool seen = std::any_of(tables_.begin(), tables_.end(), [&](const TableBox& t) {
+      return (t.center.head<2>() - p.head<2>()).norm() < 1e-6;
+    });
+    if (seen) continue;
+    const double top = p.z() - half_block;
+    if (!(top > 0)) {
+      return std::unexpected(
+          fmt::format("world file: location {}: on a table but z = {} (a table needs z > {})",
+                      task_->objects()[l].name, p.z(), half_block));
+    }
+    tables_.push_back({"table_" + task_->objects()[l].name, Eigen::Vector3d(p.x(), p.y(), top / 2),
+                       Eigen::Vector3d(options_.table_depth / 2, 0.075, top / 2)});
+  }
+  return {};
+}
+
+std::expected<void, std::string> StackingWorld::check_initial_placement() const {
+  // Blocks as the initial knowledge places them, shrunk by 1 mm so resting contact is fine.
+  const k::KnowledgeState s = task_->initial_state();
+  std::vector<std::pair<k::ObjectId, k::ObjectId>> placed;  // block, location
+  for (k::ObjectId b : blocks_) {
+    if (auto l = block_location(s, b)) placed.emplace_back(b, *l);
+  }
+  const double shrink = 0.001;
+  for (size_t i = 0; i < placed.size(); ++i) {
+    const auto [b, l] = placed[i];
+    const g::ConvexSet set = block_at(l, shrink);
+    for (size_t j = i + 1; j < placed.size(); ++j) {
+      const auto [c, m] = placed[j];
+      g::Scene other;
+      (void)other.add(name(c), block_at(m, shrink));
+      if (other.collides(set)) {
+        return std::unexpected(fmt::format("world: blocks {} (at {}) and {} (at {}) overlap",
+                                           name(b), name(l), name(c), name(m)));
+      }
+    }
+    for (const auto& t : tables_) {
+      g::Scene table;
+      g::ConvexSet box({*g::make_box(t.half_extents)});
+      (void)box.set_pose(g::make_translation(t.center.x(), t.center.y(), t.center.z()));
+      (void)table.add(t.name, std::move(box));
+      if (table.collides(set)) {
+        return std::unexpected(
+            fmt::format("world: block {} at {} is inside {}", name(b), name(l), t.name));
+      }
+    }
+  }
+  return {};
 }
 
 std::vector<k::ObjectId> StackingWorld::blocks_near(k::ObjectId l, double radius) const {

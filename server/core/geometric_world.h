@@ -12,12 +12,13 @@
 ///  - the largest other position: P0 at (1.0, 0.0);
 ///  - every further position k = 1, 2, ...: its own table T<k> at (1.0, 1.0 k);
 ///  - `home` (and any location in no relation): on the floor at (0.0, -1.0, 0.0), no table.
-/// For n = 3 this is deploy/scenarios/mobile_manipulation.yaml. A location's position is the
-/// centre of a block placed there: z = table_top + block/2 + level * block. Bases approach every
-/// table from -x (yaw 0). World frame, metres.
+/// A location's position is the centre of a block placed there: z = table_top + block/2 +
+/// level * block (defaults: 0.10 m platforms, 0.05 m blocks, so z = 0.125 + 0.05 level). Bases
+/// approach every table from -x (yaw 0). World frame, metres.
 
 #include <Eigen/Core>
 #include <expected>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -57,6 +58,22 @@ class StackingWorld {
                                                           const knowledge::ast::Problem& problem,
                                                           const WorldLayoutOptions& options = {});
 
+  /// With the location poses given by a world/scene file (e.g. the `locations:` of
+  /// deploy/scenarios/mobile_manipulation.yaml: name -> block-centre position, approach yaw;
+  /// world frame, m, rad) instead of the generated layout. The static relations still come from
+  /// the problem (levels, candidates); `on_floor` is derived (a location in no relation). Tables:
+  /// `tables` when given, else one derived pad under each distinct location on a table (level 0),
+  /// from the floor to the block's bottom face, table_depth x 0.15 m. Errors name the element: a
+  /// name that is not a location of the problem, a related location without a pose, a non-finite
+  /// pose, a table location too low for a table.
+  static std::expected<StackingWorld, std::string> create(
+      const knowledge::Task& task, const knowledge::ast::Problem& problem,
+      const WorldLayoutOptions& options, const std::map<std::string, LocationInfo>& locations,
+      std::vector<TableBox> tables = {});
+  // Both: the blocks where the initial knowledge places them must not overlap each other or a
+  // table (checked 1 mm shrunk): "world: blocks b1 (at s_b1) and b2 (at s_b2) overlap",
+  // "world: block b1 at s_b1 is inside table_P0".
+
   const WorldLayoutOptions& options() const { return options_; }
   /// Indexed by ObjectId (entries of non-location objects are unused).
   const LocationInfo& location(knowledge::ObjectId l) const { return locations_.at(l); }
@@ -87,6 +104,18 @@ class StackingWorld {
   geometry::ConvexSet block_at(knowledge::ObjectId l, double shrink = 0.0) const;
 
  private:
+  static std::expected<StackingWorld, std::string> build(
+      const knowledge::Task& task, const knowledge::ast::Problem& problem,
+      const WorldLayoutOptions& options, const std::map<std::string, LocationInfo>* given,
+      std::vector<TableBox> given_tables);
+  void place_generated(const std::function<int(int)>& root, const std::vector<char>& related,
+                       const std::vector<int>& level);
+  std::expected<void, std::string> place_explicit(const std::map<std::string, LocationInfo>& given,
+                                                  std::vector<TableBox> tables,
+                                                  const std::vector<char>& related,
+                                                  const std::vector<int>& level);
+  std::expected<void, std::string> check_initial_placement() const;
+
   const knowledge::Task* task_ = nullptr;
   WorldLayoutOptions options_;
   std::vector<LocationInfo> locations_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "geometry/motion/base_planner.h"
@@ -258,6 +259,72 @@ TEST_F(GeometricOracleTest, StackingThreePlansAndValidatesWithGeometry) {
   }
   EXPECT_GT(motions, 0);
   EXPECT_EQ(oracle.stats().swept_checks, oracle.stats().path_calls);
+}
+
+// The scenario file's locations (deploy/scenarios/mobile_manipulation.yaml form) for the
+// default layout of three blocks.
+std::map<std::string, LocationInfo> scenario_locations() {
+  std::map<std::string, LocationInfo> m;
+  auto at = [&](const char* name, double x, double y, double z) {
+    m[name].position = Eigen::Vector3d(x, y, z);
+  };
+  at("home", 0.0, -1.0, 0.0);
+  at("s_b1", 1.0, 1.0, 0.125);
+  at("s_b2", 1.0, 0.0, 0.125);
+  at("s_b3", 1.0, 0.0, 0.175);
+  at("g_b1", 1.0, 0.0, 0.125);
+  at("g_b2", 1.0, 0.0, 0.175);
+  at("g_b3", 1.0, 0.0, 0.225);
+  at("p_b1", 1.0, -0.30, 0.125);
+  at("p_b2", 1.0, -0.45, 0.125);
+  at("p_b3", 1.0, -0.60, 0.125);
+  return m;
+}
+
+TEST_F(GeometricOracleTest, WorldFromExplicitLocationsDerivesTablesAndAnswers) {
+  auto w = StackingWorld::create(task(), loaded_->problem, {}, scenario_locations());
+  ASSERT_TRUE(w.has_value()) << w.error();
+  EXPECT_TRUE(w->location(object(task(), "g_b3")).position.isApprox(Eigen::Vector3d(1, 0, 0.225)));
+  EXPECT_TRUE(w->location(object(task(), "home")).on_floor);
+  // Pads under s_b1, s_b2 (= g_b1) and the three parking places.
+  EXPECT_EQ(w->tables().size(), 5u);
+  for (const auto& t : w->tables()) {
+    EXPECT_NEAR(t.center.z() + t.half_extents.z(), 0.10, 1e-9) << t.name;
+  }
+  GeometricOracle oracle(robot(), *w);
+  auto s = task().initial_state();
+  auto r = oracle.evaluate(task(), ext(task(), "isReachableLocation", {"s_b3"}), s);
+  EXPECT_TRUE(r.value) << r.payload;
+  expect_motion_to(*robot(), *w, object(task(), "s_b3"), r.payload);
+  hold(*w, s, object(task(), "b1"));
+  EXPECT_TRUE(oracle.evaluate(task(), ext(task(), "isFreeVolume", {"b1", "p_b1"}), s).value);
+  EXPECT_FALSE(oracle.evaluate(task(), ext(task(), "isFreeVolume", {"b1", "g_b1"}), s).value);
+}
+
+TEST_F(GeometricOracleTest, ObjectsPlacedInCollisionAreErrorsNamingThem) {
+  auto expect_error = [&](const std::map<std::string, LocationInfo>& locations,
+                          std::vector<TableBox> tables, const std::string& says) {
+    auto w = StackingWorld::create(task(), loaded_->problem, {}, locations, std::move(tables));
+    ASSERT_FALSE(w.has_value()) << says;
+    EXPECT_NE(w.error().find(says), std::string::npos) << w.error();
+  };
+  auto overlapping = scenario_locations();
+  overlapping["s_b1"].position = Eigen::Vector3d(1.0, 0.02, 0.125);  // into b2 at s_b2
+  expect_error(overlapping, {}, "blocks b1 (at s_b1) and b2 (at s_b2) overlap");
+  // A given table whose top is above s_b1's block centre.
+  std::vector<TableBox> tables = {
+      {"table_T1", Eigen::Vector3d(1.0, 1.0, 0.075), Eigen::Vector3d(0.2, 0.15, 0.075)},
+      {"table_P0", Eigen::Vector3d(1.0, -0.3, 0.05), Eigen::Vector3d(0.2, 0.45, 0.05)}};
+  expect_error(scenario_locations(), tables, "block b1 at s_b1 is inside table_T1");
+  auto unknown = scenario_locations();
+  unknown["kitchen"].position = Eigen::Vector3d(3, 3, 0.5);
+  expect_error(unknown, {}, "location kitchen: not a location of the problem");
+  auto missing = scenario_locations();
+  missing.erase("g_b2");
+  expect_error(missing, {}, "location g_b2 has no pose");
+  auto sunk = scenario_locations();
+  sunk["p_b3"].position.z() = 0.01;
+  expect_error(sunk, {}, "location p_b3: on a table but z = 0.01");
 }
 
 TEST_F(GeometricOracleTest, OwningFactoryAnswersLikeTheOracle) {
