@@ -2,8 +2,10 @@
 // oracle (server/core/geometric_oracle.h). Prints one row per n: total, symbolic planning, IK
 // and path planning time and calls, median and 90th percentile per call, collision checks.
 //
-//   kvp_table1_bench [--min 1] [--max 12] [--time-limit 300] [--table-top 0.40] [--ik-seeds 4]
-//   [--validate]
+// With no options the oracle's and the layout's defaults (the default world, arm motions planned
+// and swept-checked); the options below only vary them:
+//   kvp_table1_bench [--min 1] [--max 12] [--time-limit 300] [--table-top 0.10] [--ik-seeds 4]
+//   [--standoff 0.5] [--table-depth 0.4] [--no-plan-motions] [--validate]
 //                    [--only isVisible|isReachableLocation|isFreeVolume]  (diagnosis)
 #include <algorithm>
 #include <chrono>
@@ -90,7 +92,9 @@ int main(int argc, char** argv) {
     } else if (a == "--standoff" && i + 1 < argc) {
       oracle_options.standoff = std::atof(argv[++i]);
     } else if (a == "--plan-motions") {
-      oracle_options.plan_motions = true;
+      oracle_options.plan_motions = true;  // the default; kept for old command lines
+    } else if (a == "--no-plan-motions") {
+      oracle_options.plan_motions = false;
     } else if (a == "--validate") {
       validate = true;
     } else {
