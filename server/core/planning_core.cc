@@ -52,6 +52,13 @@ std::expected<PlanningCore, std::string> PlanningCore::create(const CoreConfig& 
                                            spec.name, spec.file, action.name));
       }
     }
+    if (!spec.standing_problem.empty()) {
+      auto standing = k::parse_problem(spec.standing_problem, spec.standing_problem_file);
+      if (!standing) return std::unexpected(standing.error().to_string());
+      if (auto ok = k::compile(*ast, *standing); !ok) {
+        return std::unexpected(ok.error().to_string());
+      }
+    }
     impl->domains[spec.name] = {spec, std::move(*ast)};
   }
   return PlanningCore(std::move(impl));
@@ -124,6 +131,30 @@ std::expected<k::KnowledgeState, std::string> replay(const k::Task& task,
   return s;
 }
 
+// A goal-only request: the standing problem with the request's goal. The goal is parsed as the
+// goal section of a one-line problem header, so its errors point into the request's goal text
+// (line 2 is the goal's first line).
+std::expected<k::ast::Problem, k::Error> standing_problem(const DomainSpec& spec,
+                                                          const Request& request) {
+  const std::string goal_file = fmt::format("request:{}:goal", request.request_id);
+  if (spec.standing_problem.empty()) {
+    return std::unexpected(
+        k::Error{goal_file, 0, 0,
+                 fmt::format("domain '{}' has no standing problem: send a problem, not only a goal",
+                             spec.name)});
+  }
+  if (request.goal.empty()) {
+    return std::unexpected(k::Error{goal_file, 0, 0, "the request has neither problem nor goal"});
+  }
+  auto standing = k::parse_problem(spec.standing_problem, spec.standing_problem_file);
+  if (!standing) return standing;
+  auto goal = k::parse_problem(
+      fmt::format("problem goal for {} goal:\n{}", standing->domain_name, request.goal), goal_file);
+  if (!goal) return std::unexpected(goal.error());
+  standing->goal = std::move(goal->goal);
+  return standing;
+}
+
 }  // namespace
 
 Plan PlanningCore::plan(const Request& request) const {
@@ -137,13 +168,22 @@ Plan PlanningCore::plan(const Request& request) const {
   }
   const auto& domain = it->second;
   const std::string file = fmt::format("request:{}", request.request_id);
-  auto problem = k::parse_problem(request.problem, file);
+  auto problem = request.problem.empty() ? standing_problem(domain.spec, request)
+                                         : k::parse_problem(request.problem, file);
   if (!problem) return invalid(problem.error().to_string());
   auto compiled = k::compile(domain.ast, *problem);
   if (!compiled) return invalid(compiled.error().to_string());
   const k::Task& task = compiled->task;
 
-  k::SymbolicOracle oracle(compiled->oracle);
+  std::unique_ptr<k::ExternOracle> owned_oracle;
+  if (domain.spec.oracle) {
+    auto made = domain.spec.oracle(task, *problem);
+    if (!made) return invalid(fmt::format("the world of the problem: {}", made.error()));
+    owned_oracle = std::move(*made);
+  } else {
+    owned_oracle = std::make_unique<k::SymbolicOracle>(compiled->oracle);
+  }
+  k::ExternOracle& oracle = *owned_oracle;
   std::optional<k::KnowledgeState> start;
   if (!request.history.empty()) {
     k::ExternCache replay_cache(task, oracle);
@@ -182,8 +222,7 @@ Plan PlanningCore::plan(const Request& request) const {
     if (impl_->config.validate) {
       k::ValidatorOptions vopt;
       vopt.start = options.start;
-      k::SymbolicOracle check_oracle(compiled->oracle);
-      auto v = k::validate(task, result.plan, check_oracle, vopt);
+      auto v = k::validate(task, result.plan, oracle, vopt);
       if (!v.ok) {
         // A planner bug must not reach a robot: report it instead of executing.
         out.status = Status::kInvalid;

@@ -11,19 +11,39 @@
 // its own oracle and search state); the domains are parsed once at create().
 
 #include <expected>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "knowledge/ast.h"
+#include "knowledge/extern_oracle.h"
+#include "knowledge/task.h"
 #include "server/core/types.h"
 
 namespace kvp::server::core {
+
+/// Makes the extern oracle of one request from its compiled task and parsed problem, e.g. the
+/// geometric oracle on the world the problem implies (make_stacking_oracle). The oracle is
+/// owned by that request: it answers the search, the replay of executed steps and the
+/// validation, so all three see the same externs. Called on planning threads, possibly
+/// concurrently: the factory itself must be thread safe. An error makes the request INVALID
+/// with the reason.
+using OracleFactory =
+    std::function<std::expected<std::unique_ptr<knowledge::ExternOracle>, std::string>(
+        const knowledge::Task&, const knowledge::ast::Problem&)>;
 
 struct DomainSpec {
   std::string name;                   ///< the name requests use
   std::string file;                   ///< path of the domain file
   std::map<std::string, Role> roles;  ///< action name -> agent role; every action needs one
+  /// Empty: externs answered by the problem's own `oracle:` rules (knowledge::SymbolicOracle).
+  OracleFactory oracle;
+  /// Problem text a goal-only request plans from (its goal replaced by the request's); empty:
+  /// such requests are INVALID. The standing description of the world the server serves.
+  std::string standing_problem;
+  std::string standing_problem_file;  ///< where it came from, for error messages
 };
 
 struct CoreConfig {

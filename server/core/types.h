@@ -28,8 +28,11 @@ struct ExecutedStep {
 
 struct Request {
   std::string request_id;
-  std::string domain;     ///< a name of the core's configuration
-  std::string problem;    ///< problem text in the domain's language
+  std::string domain;   ///< a name of the core's configuration
+  std::string problem;  ///< problem text in the domain's language
+  /// Used when `problem` is empty: a goal formula (the language of a problem's `goal:`
+  /// section), planned from the domain's standing problem (DomainSpec::standing_problem).
+  std::string goal;
   double time_limit = 0;  ///< s; 0: the configured default
   std::vector<ExecutedStep> history;
   const std::atomic<bool>* cancel = nullptr;

@@ -1,9 +1,13 @@
 #include "server/shell/config.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
+
+#include "knowledge/parser.h"
+#include "server/core/geometric_oracle.h"
 
 namespace kvp::server {
 
@@ -17,8 +21,8 @@ std::expected<FullConfig, std::string> load_config(const std::string& path) {
       out.server.dds.config = dds["config"].as<std::string>("");
     }
     out.server.workers = root["workers"].as<size_t>(2);
-    out.server.instances_kept = root["instances_kept"].as<size_t>(1000);
-    out.server.engine.finished_kept = out.server.instances_kept;
+    out.server.instances_kept = std::max<size_t>(1, root["instances_kept"].as<size_t>(200));
+    out.server.engine.finished_kept = root["finished_kept"].as<size_t>(1000);
     out.core.default_time_limit = root["default_time_limit"].as<double>(10.0);
     out.server.engine.default_max_replans = root["max_replans"].as<uint32_t>(3);
     if (const auto s = root["world_sources"]) {
@@ -44,6 +48,36 @@ std::expected<FullConfig, std::string> load_config(const std::string& path) {
                                              kv.first.as<std::string>(), role.error()));
         }
         spec.roles[kv.first.as<std::string>()] = *role;
+      }
+      if (const auto g = d["geometry"]) {
+        // The geometric oracle of the stacking world (server/core/geometric_oracle.h): one
+        // robot model loaded here, shared read-only by the oracles of concurrent requests.
+        const auto urdf = g["robot"].as<std::string>("");
+        if (urdf.empty()) {
+          return std::unexpected(
+              fmt::format("{}: domain {}: geometry needs 'robot' (a URDF file)", path, spec.name));
+        }
+        auto robot = core::GeometricRobot::load(
+            std::filesystem::path(urdf).is_absolute() ? urdf : (base / urdf).string());
+        if (!robot) {
+          return std::unexpected(
+              fmt::format("{}: domain {}: geometry: {}", path, spec.name, robot.error()));
+        }
+        spec.oracle = [robot = *robot](const knowledge::Task& task,
+                                       const knowledge::ast::Problem& problem) {
+          return core::make_stacking_oracle(robot, task, problem);
+        };
+      }
+      if (const auto standing = d["standing_problem"]) {
+        const auto f = standing.as<std::string>();
+        spec.standing_problem_file =
+            std::filesystem::path(f).is_absolute() ? f : (base / f).string();
+        auto text = knowledge::read_text_file(spec.standing_problem_file);
+        if (!text) {
+          return std::unexpected(fmt::format("{}: domain {}: standing_problem: {}", path, spec.name,
+                                             text.error().to_string()));
+        }
+        spec.standing_problem = std::move(*text);
       }
       out.core.domains.push_back(std::move(spec));
     }

@@ -5,7 +5,8 @@
 //   workers: 2                           # planning threads
 //   default_time_limit: 10               # s per planning attempt
 //   max_replans: 3
-//   instances_kept: 1000                 # finished requests kept for late joiners and dedup
+//   instances_kept: 200                  # finished requests kept on the wire for late joiners
+//   finished_kept: 1000                  # finished requests remembered to drop duplicates
 //   world_sources: [simulator]
 //   robots: [robotino1]
 //   domains:

@@ -51,16 +51,11 @@ PlanJobResult CorePlanner::plan(const PlanJob& job, const WorldView&) {
   PlanJobResult result;
   result.request_id = job.request_id;
   result.revision = job.revision;
-  if (job.request.problem.empty()) {
-    result.plan.status = msg::PlanStatus::kInvalid;
-    result.plan.reason =
-        "this server plans from a problem text: the request has a goal but no problem";
-    return result;
-  }
   core::Request request;
   request.request_id = job.request_id;
   request.domain = job.request.domain;
   request.problem = job.request.problem;
+  request.goal = job.request.goal;
   request.time_limit = job.request.options.time_limit;
   request.cancel = job.cancel.get();
   for (const auto& step : job.history) {

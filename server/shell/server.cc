@@ -1,6 +1,7 @@
 #include "server/shell/server.h"
 
 #include <deque>
+#include <map>
 #include <mutex>
 
 #include <fmt/format.h>
@@ -30,16 +31,23 @@ struct Server::Impl final : Outbox {
   std::optional<dds::Reader<msg::WorldState>> worlds;
   std::optional<dds::Reader<msg::StepResult>> results;
   std::optional<dds::Reader<msg::AgentStatus>> agents;
-  std::optional<dds::Writer<msg::Plan>> plans;
+  // Plans and statuses are written by a generation of writers; see rotate_writers().
+  struct Generation {
+    dds::Writer<msg::Plan> plans;
+    dds::Writer<msg::ExecutionStatus> statuses;
+  };
+  std::optional<Generation> current, previous;
+  size_t finished_in_generation = 0;
+  // The last plan and status of every request not yet terminal, republished by a new generation.
+  std::map<std::string, std::pair<std::optional<msg::Plan>, std::optional<msg::ExecutionStatus>>>
+      live;
   std::optional<dds::Writer<msg::StepCommand>> commands;
-  std::optional<dds::Writer<msg::ExecutionStatus>> statuses;
   std::optional<dds::WaitSet> waitset;
   ServerCounters* counters = nullptr;
 
   WorldView world;  // owned by the I/O thread; jobs get a copy
   std::mutex done_mutex;
-  std::deque<PlanJobResult> done;        // finished jobs, handed from workers to the I/O thread
-  std::deque<std::string> finished_ids;  // for unregistering old plan/status instances
+  std::deque<PlanJobResult> done;  // finished jobs, handed from workers to the I/O thread
   // WorkerPool last: destroyed first, so no job outlives the members it uses.
   WorkerPool pool;
 
@@ -50,11 +58,19 @@ struct Server::Impl final : Outbox {
   }
   void publish_plan(const msg::Plan& p) override {
     counters->plans.fetch_add(1);
-    if (auto ok = plans->write(p); !ok) spdlog::error("plan: {}", ok.error().message);
+    if (auto ok = current->plans.write(p); !ok) spdlog::error("plan: {}", ok.error().message);
+    live[p.request_id].first = p;
   }
   void publish_status(const msg::ExecutionStatus& s) override {
-    if (auto ok = statuses->write(s); !ok) spdlog::error("status: {}", ok.error().message);
-    if (msg::is_terminal(s.state)) forget_old(s.request_id);
+    if (auto ok = current->statuses.write(s); !ok) {
+      spdlog::error("status: {}", ok.error().message);
+    }
+    if (!msg::is_terminal(s.state)) {
+      live[s.request_id].second = s;
+      return;
+    }
+    live.erase(s.request_id);
+    if (++finished_in_generation >= config.instances_kept) rotate_writers();
   }
   void start_planning(PlanJob job) override {
     auto snapshot = std::make_shared<WorldView>(world);
@@ -76,19 +92,41 @@ struct Server::Impl final : Outbox {
     });
   }
 
-  // Keeps the last `instances_kept` finished requests on the wire for late joiners and lets
-  // the writers forget older ones, so memory stays flat however many requests come.
-  void forget_old(const std::string& id) {
-    finished_ids.push_back(id);
-    while (finished_ids.size() > config.instances_kept) {
-      msg::Plan p;
-      p.request_id = finished_ids.front();
-      (void)plans->unregister(p);
-      msg::ExecutionStatus s;
-      s.request_id = finished_ids.front();
-      (void)statuses->unregister(s);
-      finished_ids.pop_front();
+  // Bounds what the transient-local plan and status writers hold. Cyclone 0.10 keeps the last
+  // sample of an unregistered instance in the writer's history (and its key in the instance
+  // map), so unregistering finished requests does not free them; deleting the writer does.
+  // Each generation of writers carries `instances_kept` finished requests: at the end of one,
+  // a new generation starts, the live requests' last plan and status are written again by it
+  // (so late joiners still get them), and the generation before the last is deleted. Late
+  // joiners therefore see the last instances_kept..2*instances_kept finished requests. The
+  // writers do not autodispose: deleting an old generation must not dispose an instance the
+  // new one carries on.
+  static dds::QosProfile handover(dds::QosProfile profile) {
+    profile.autodispose = false;
+    return profile;
+  }
+  dds::Result<Generation> make_generation() {
+    auto p = dds::Writer<msg::Plan>::create(participant, handover(msg::Topic<msg::Plan>::qos()));
+    if (!p) return std::unexpected(p.error());
+    auto s = dds::Writer<msg::ExecutionStatus>::create(
+        participant, handover(msg::Topic<msg::ExecutionStatus>::qos()));
+    if (!s) return std::unexpected(s.error());
+    return Generation{std::move(*p), std::move(*s)};
+  }
+  void rotate_writers() {
+    auto next = make_generation();
+    if (!next) {
+      spdlog::error("new plan/status writers: {} (keeping the old ones)", next.error().message);
+      return;
     }
+    for (const auto& [id, last] : live) {
+      if (last.first) (void)next->plans.write(*last.first);
+      if (last.second) (void)next->statuses.write(*last.second);
+    }
+    previous = std::move(current);  // the one before is deleted here
+    current.emplace(std::move(*next));
+    finished_in_generation = 0;
+    counters->writer_generations.fetch_add(1);
   }
 
   void answer_invalid(const msg::PlanRequest& r, const std::string& reason) {
@@ -186,10 +224,11 @@ dds::Result<std::unique_ptr<Server>> Server::create(ServerConfig config,
   KVP_OPEN(worlds, Reader, WorldState)
   KVP_OPEN(results, Reader, StepResult)
   KVP_OPEN(agents, Reader, AgentStatus)
-  KVP_OPEN(plans, Writer, Plan)
   KVP_OPEN(commands, Writer, StepCommand)
-  KVP_OPEN(statuses, Writer, ExecutionStatus)
 #undef KVP_OPEN
+  auto generation = impl->make_generation();
+  if (!generation) return std::unexpected(generation.error());
+  impl->current.emplace(std::move(*generation));
   auto ws = dds::WaitSet::create(p);
   if (!ws) return std::unexpected(ws.error());
   impl->waitset.emplace(std::move(*ws));

@@ -31,7 +31,9 @@ struct ServerConfig {
   std::vector<std::string> world_sources = {"simulator"};  ///< WorldState sources planned from
   std::vector<std::string> robots;  ///< robots expected (others when they appear)
   double tick_period = 0.05;        ///< s between engine clock ticks
-  size_t instances_kept = 1000;     ///< finished requests' plan/status kept on the wire
+  /// Finished requests' plans and statuses kept on the wire for late joiners: at least this
+  /// many, at most twice (writer generations, server.cc).
+  size_t instances_kept = 200;
 };
 
 struct ServerCounters {
@@ -40,6 +42,7 @@ struct ServerCounters {
   std::atomic<uint64_t> plans{0};
   std::atomic<uint64_t> commands{0};
   std::atomic<uint64_t> rejected_world_states{0};
+  std::atomic<uint64_t> writer_generations{0};  ///< plan/status writer rotations
 };
 
 class Server {

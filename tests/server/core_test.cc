@@ -181,3 +181,118 @@ TEST(PlanningCore, RejectsADomainWithAnUnmappedAction) {
   ASSERT_FALSE(made);
   EXPECT_NE(made.error().find("lift"), std::string::npos);
 }
+
+namespace {
+
+// Answers every extern with one value and counts the calls: shows which oracle the core asks.
+class ConstantOracle : public kvp::knowledge::ExternOracle {
+ public:
+  ConstantOracle(bool value, std::atomic<int>& calls) : value_(value), calls_(calls) {}
+  std::optional<kvp::knowledge::StateFootprint> footprint(
+      const kvp::knowledge::Task&, kvp::knowledge::ExternAtomId) const override {
+    return kvp::knowledge::StateFootprint{};  // reads nothing: one call per extern atom
+  }
+  kvp::knowledge::ExternResult evaluate(const kvp::knowledge::Task&, kvp::knowledge::ExternAtomId,
+                                        const kvp::knowledge::KnowledgeState&) override {
+    calls_.fetch_add(1);
+    return {value_, "constant"};
+  }
+
+ private:
+  bool value_;
+  std::atomic<int>& calls_;
+};
+
+CoreConfig with_oracle(bool value, std::atomic<int>& calls) {
+  auto c = config();
+  c.domains[0].oracle = [value, &calls](const kvp::knowledge::Task&,
+                                        const kvp::knowledge::ast::Problem&)
+      -> std::expected<std::unique_ptr<kvp::knowledge::ExternOracle>, std::string> {
+    return std::make_unique<ConstantOracle>(value, calls);
+  };
+  return c;
+}
+
+}  // namespace
+
+TEST(PlanningCore, TheDomainsOracleFactoryAnswersTheExterns) {
+  const auto problem = read(kDeploy + "/domains/problems/stacking-02.kvp");
+  std::atomic<int> calls{0};
+  auto yes = PlanningCore::create(with_oracle(true, calls));
+  ASSERT_TRUE(yes) << yes.error();
+  auto solved = yes->plan({.request_id = "y", .domain = "mobile_manipulation", .problem = problem});
+  ASSERT_EQ(solved.status, Status::kSolved) << solved.reason;
+  EXPECT_GT(calls.load(), 0);
+  // The payload of the extern* precondition (isReachableLocation) reaches the moveCloseTo steps.
+  for (const auto& n : solved.nodes) {
+    if (n.action == "moveCloseTo") {
+      EXPECT_NE(n.payload.find("constant"), std::string::npos);
+    }
+  }
+
+  // Nothing reachable, visible or free: the same problem has no plan, whatever its own rules.
+  std::atomic<int> none{0};
+  auto no = PlanningCore::create(with_oracle(false, none));
+  ASSERT_TRUE(no);
+  auto unsolved =
+      no->plan({.request_id = "n", .domain = "mobile_manipulation", .problem = problem});
+  EXPECT_NE(unsolved.status, Status::kSolved);
+  EXPECT_GT(none.load(), 0);
+}
+
+TEST(PlanningCore, AnOracleFactoryErrorMakesTheRequestInvalid) {
+  auto c = config();
+  c.domains[0].oracle = [](const kvp::knowledge::Task&, const kvp::knowledge::ast::Problem&)
+      -> std::expected<std::unique_ptr<kvp::knowledge::ExternOracle>, std::string> {
+    return std::unexpected("location s_b1 is inside table T1");
+  };
+  auto made = PlanningCore::create(c);
+  ASSERT_TRUE(made);
+  auto plan = made->plan({.request_id = "w",
+                          .domain = "mobile_manipulation",
+                          .problem = read(kDeploy + "/domains/problems/stacking-02.kvp")});
+  EXPECT_EQ(plan.status, Status::kInvalid);
+  EXPECT_NE(plan.reason.find("inside table T1"), std::string::npos) << plan.reason;
+}
+
+TEST(PlanningCore, AGoalOnlyRequestPlansFromTheStandingProblem) {
+  auto c = config();
+  c.domains[1].standing_problem = read(kDeploy + "/domains/problems/force-02.kvp");
+  c.domains[1].standing_problem_file = "force-02.kvp";
+  auto made = PlanningCore::create(c);
+  ASSERT_TRUE(made) << made.error();
+  auto plan = made->plan(
+      {.request_id = "g", .domain = "force_sensing", .goal = "K(on(c2, target)) & K(handEmpty)"});
+  ASSERT_EQ(plan.status, Status::kSolved) << plan.reason;
+  expect_well_formed(plan);
+  bool moves_c2 = false;
+  for (const auto& n : plan.nodes) {
+    for (const auto& a : n.arguments) EXPECT_NE(a, "c1") << n.action;  // c1 is not in the goal
+    moves_c2 |= n.action == "grasp" && n.arguments[0] == "c2";
+  }
+  EXPECT_TRUE(moves_c2);
+
+  auto unknown =
+      made->plan({.request_id = "g2", .domain = "force_sensing", .goal = "K(on(c7, target))"});
+  EXPECT_EQ(unknown.status, Status::kInvalid);
+  EXPECT_NE(unknown.reason.find("c7"), std::string::npos) << unknown.reason;
+
+  auto syntax = made->plan({.request_id = "g3", .domain = "force_sensing", .goal = "K(on(c1,"});
+  EXPECT_EQ(syntax.status, Status::kInvalid);
+  EXPECT_NE(syntax.reason.find("request:g3:goal:"), std::string::npos) << syntax.reason;
+
+  auto no_standing =
+      made->plan({.request_id = "g4", .domain = "mobile_manipulation", .goal = "K(handEmpty)"});
+  EXPECT_EQ(no_standing.status, Status::kInvalid);
+  EXPECT_NE(no_standing.reason.find("no standing problem"), std::string::npos)
+      << no_standing.reason;
+}
+
+TEST(PlanningCore, ABadStandingProblemIsRejectedAtCreation) {
+  auto c = config();
+  c.domains[1].standing_problem = "problem p for force_sensing\nobjects:\n  c1 : nothing\n";
+  c.domains[1].standing_problem_file = "standing.kvp";
+  auto made = PlanningCore::create(c);
+  ASSERT_FALSE(made);
+  EXPECT_NE(made.error().find("standing.kvp"), std::string::npos) << made.error();
+}

@@ -5,7 +5,8 @@
 // memory after each tenth of the requests (flat means no per-request leak).
 //
 //   kvp_server_bench [clients=10] [requests_per_client=100] [domain_id=120]
-// KVP_BENCH_SERVER_CONFIG selects another server configuration (default deploy/server.yaml).
+// KVP_BENCH_SERVER_CONFIG selects another server configuration (default deploy/server.yaml);
+// KVP_BENCH_SERVER_PREFIX runs the server under a tool, e.g. "heaptrack -o /tmp/server".
 
 #include <algorithm>
 #include <atomic>
@@ -60,8 +61,16 @@ int main(int argc, char** argv) {
   const std::string deploy = KVP_DEPLOY_DIR;
   const std::string problem = read(deploy + "/domains/problems/force-02.kvp");
 
-  auto server = test::ChildProcess::spawn(
-      {KVP_SERVER_BIN, "--config", deploy + "/server.yaml", "--domain-id", std::to_string(domain)});
+  std::vector<std::string> command;
+  if (const char* prefix = std::getenv("KVP_BENCH_SERVER_PREFIX")) {
+    std::istringstream words(prefix);
+    for (std::string w; words >> w;) command.push_back(w);
+  }
+  const char* config = std::getenv("KVP_BENCH_SERVER_CONFIG");
+  command.insert(command.end(),
+                 {KVP_SERVER_BIN, "--config", config ? config : deploy + "/server.yaml",
+                  "--domain-id", std::to_string(domain)});
+  auto server = test::ChildProcess::spawn(command);
   if (!server || !server->wait_for_line("up", 20s)) {
     fmt::print(stderr, "kvp-server did not start\n");
     return 1;
