@@ -124,6 +124,8 @@ class Translator {
   std::vector<std::size_t> propagated_;
   // Exactly-one sets (oneofs, then extra_kx_) kept as constraints instead of Kx sets.
   std::vector<std::vector<GroundLiteral>> exactly_one_constraints_;
+  std::vector<kn::AtomId> validity_;  // per constraint set: its "still valid" atom, or -1
+  std::vector<std::vector<kn::AtomId>> invalidates_;  // per GroundTask action
   std::vector<bool> changes_;  // atoms some effect (conditional or not) adds or deletes
   void exactly_one_sets();
   void propagation_actions();
@@ -344,9 +346,11 @@ std::expected<void, Error> Translator::clauses() {
 // Exactly-one sets become Kx sets, except over static atoms when clause propagation or another
 // such set infers one of their atoms: a Kf effect on an atom retires the Kx sets it is in
 // (knowledge/semantics.cc), so an inference action would silently disable them. Those sets
-// (and, with TranslateOptions::static_oneofs_as_constraints, every static one) are kept as
-// constraints instead: inference actions for "at most one" and "at least one".
+// (and more, by TranslateOptions::exactly_one) are kept as constraints instead: inference
+// actions for "at most one" and "at least one", guarded for a set over changing atoms by a
+// validity atom that every action touching the set makes known false.
 void Translator::exactly_one_sets() {
+  using E = TranslateOptions::ExactlyOne;
   std::vector<const std::vector<GroundLiteral>*> sets;
   for (const auto& o : t_.oneof) sets.push_back(&o);
   for (const auto& o : extra_kx_) sets.push_back(&o);
@@ -364,10 +368,12 @@ void Translator::exactly_one_sets() {
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t k = 0; k < sets.size(); ++k) {
-      if (convert[k] || sets[k]->size() < 2 || !is_static(*sets[k])) continue;
-      bool needed = options_.static_oneofs_as_constraints;
+      if (convert[k] || sets[k]->size() < 2) continue;
+      const bool fixed = is_static(*sets[k]);
+      bool needed = options_.exactly_one == E::kAllAsConstraints ||
+                    (fixed && options_.exactly_one == E::kStaticAsConstraints);
       for (const GroundLiteral& l : *sets[k]) {
-        needed = needed || inferred[static_cast<std::size_t>(l.atom)];
+        needed = needed || (fixed && inferred[static_cast<std::size_t>(l.atom)]);
       }
       if (!needed) continue;
       convert[k] = true;
@@ -375,9 +381,27 @@ void Translator::exactly_one_sets() {
       for (const GroundLiteral& l : *sets[k]) inferred[static_cast<std::size_t>(l.atom)] = true;
     }
   }
+  invalidates_.assign(t_.actions.size(), {});
   for (std::size_t k = 0; k < sets.size(); ++k) {
     if (convert[k]) {
+      kn::AtomId valid = -1;
+      if (!is_static(*sets[k])) {
+        valid = b_.atom(fmt::format("valid[oneof{}]", exactly_one_constraints_.size()), {});
+        b_.init_atom(valid, true);
+        std::set<int> atoms;
+        for (const GroundLiteral& l : *sets[k]) atoms.insert(l.atom);
+        for (std::size_t ai = 0; ai < t_.actions.size(); ++ai) {
+          bool touches = false;
+          for (const GroundEffect& e : t_.actions[ai].effects) {
+            for (const auto* list : {&e.add, &e.del}) {
+              for (int atom : *list) touches = touches || atoms.contains(atom);
+            }
+          }
+          if (touches) invalidates_[ai].push_back(valid);
+        }
+      }
       exactly_one_constraints_.push_back(*sets[k]);
+      validity_.push_back(valid);
       continue;
     }
     kn::KxSet kx;
@@ -430,6 +454,10 @@ void Translator::propagation_actions() {
       most.pre.push_back(k_of(set[i], atom_));
       kn::GroundAction least;
       least.name = fmt::format("infer[oneof{}]{}", k, lit);
+      if (validity_[k] >= 0) {
+        most.pre.push_back(kn::Condition::k(validity_[k]));
+        least.pre.push_back(kn::Condition::k(validity_[k]));
+      }
       for (std::size_t j = 0; j < set.size(); ++j) {
         if (j == i) continue;
         const kn::AtomId at = atom_[static_cast<std::size_t>(set[j].atom)];
@@ -451,10 +479,10 @@ void Translator::propagation_actions() {
     }
   }
   if (made_exactly_one > 0) {
-    out_.notes.push_back(fmt::format(
-        "{} exactly-one sets over static atoms kept as constraints instead of Kx sets: {} "
-        "inference actions",
-        exactly_one_constraints_.size(), made_exactly_one));
+    out_.notes.push_back(
+        fmt::format("{} exactly-one sets kept as constraints instead of Kx sets: {} "
+                    "inference actions",
+                    exactly_one_constraints_.size(), made_exactly_one));
   }
   if (made > 0) {
     const Location w = t_.clause_where[propagated_[0]];
@@ -684,6 +712,7 @@ std::expected<void, Error> Translator::action(std::size_t index) {
     if (!approximated) continue;
     if (approximated_effects_++ == 0) first_approximated_ = g.label();
   }
+  for (kn::AtomId valid : invalidates_[index]) a.effects.push_back(kn::Effect::add_kf_not(valid));
   if (g.observe)
     a.effects.push_back(kn::Effect::add_kw(atom_[static_cast<std::size_t>(*g.observe)]));
   link_effects(index, a);

@@ -57,11 +57,16 @@ struct TranslateOptions {
   UncertainEffects uncertain_effects = UncertainEffects::kKnowledgeLoss;
   /// Track observation links (see Translation::links): sound and exact, off only for tests.
   bool observation_links = true;
-  /// Keep every exactly-one set (oneof, or clauses forming one) over static atoms as
-  /// constraints (knowledge-only inference actions) instead of a Kx set. Sets that share an
-  /// atom with a propagated clause are always kept so (a Kf effect on an atom retires its Kx
-  /// sets in the knowledge semantics, so an inference would silently disable them).
-  bool static_oneofs_as_constraints = false;
+  /// How exactly-one sets (oneof, or clauses forming one) are expressed. kKx: Kx sets.
+  /// kStaticAsConstraints: those over static atoms become knowledge-only inference actions
+  /// ("K(li) => K(!lj) for all j != i", "K(!lj) for all j != i => K(li)"). kAllAsConstraints:
+  /// every set, a set over changing atoms guarded by an auxiliary "still valid" atom that any
+  /// action with an effect on one of its atoms makes known false (what the knowledge semantics
+  /// does to a Kx set). Without Kx sets the planner may reuse sub-plans (it cannot with them).
+  /// Sets that share an atom with a propagated clause are kept as constraints in any case: a
+  /// Kf effect on an atom retires its Kx sets, so an inference would silently disable them.
+  enum class ExactlyOne { kKx, kStaticAsConstraints, kAllAsConstraints };
+  ExactlyOne exactly_one = ExactlyOne::kKx;
   /// Conditions whose disjunctive normal form has more terms than this are rejected.
   std::size_t max_dnf_terms = 64;
 };

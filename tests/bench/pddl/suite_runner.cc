@@ -6,6 +6,8 @@
 //
 // Usage: kvp_pddl_suite_runner [--time-limit S=10] [--suite DIR] [--family F]...
 //                              [--memory-limit MB=0 (none)]
+//                              [--static-oneofs-as-constraints | --oneofs-as-constraints]
+// The last two select TranslateOptions::exactly_one (for comparisons; default Kx sets).
 // Exit status: 0 when no plan failed validation, 1 otherwise, 77 when the suite is absent.
 #include <fmt/core.h>
 #include <poll.h>
@@ -51,6 +53,9 @@ std::string one_line(std::string s, std::size_t max = 120) {
 }
 
 // Child side: solve, write one tab-separated record to `fd`.
+kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
+    kvp::pddl::TranslateOptions::ExactlyOne::kKx;
+
 [[noreturn]] void run_child(int fd, const std::string& domain, const std::string& problem,
                             double limit, long memory_mb) {
   if (memory_mb > 0) {
@@ -60,6 +65,7 @@ std::string one_line(std::string s, std::size_t max = 120) {
   }
   kvp::pddl::PddlSolveOptions opt;
   opt.time_limit_s = limit;
+  opt.translate.exactly_one = g_exactly_one;
   std::string record;
   auto s = kvp::pddl::solve_pddl(domain, problem, opt);
   if (!s) {
@@ -189,12 +195,17 @@ int main(int argc, char** argv) {
       dir = argv[++i];
     } else if (a == "--family" && i + 1 < argc) {
       only.insert(argv[++i]);
+    } else if (a == "--static-oneofs-as-constraints") {
+      g_exactly_one = kvp::pddl::TranslateOptions::ExactlyOne::kStaticAsConstraints;
+    } else if (a == "--oneofs-as-constraints") {
+      g_exactly_one = kvp::pddl::TranslateOptions::ExactlyOne::kAllAsConstraints;
     } else if (a == "--memory-limit" && i + 1 < argc) {
       memory_mb = std::atol(argv[++i]);
     } else {
-      fmt::print(stderr,
-                 "usage: kvp_pddl_suite_runner [--time-limit S] [--suite DIR] [--family F]... "
-                 "[--memory-limit MB]\n");
+      fmt::print(
+          stderr,
+          "usage: kvp_pddl_suite_runner [--time-limit S] [--suite DIR] [--family F]... "
+          "[--memory-limit MB] [--static-oneofs-as-constraints | --oneofs-as-constraints]\n");
       return 2;
     }
   }
