@@ -1,0 +1,117 @@
+// kvp-server as an in-process library object on real Cyclone DDS (loopback): what late joiners
+// find on the wire while the server's plan/status writer generations turn over (server.cc).
+// DDS domains 130-139.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <map>
+#include <thread>
+
+#include "idl/dds/typed.h"
+#include "idl/msg/time.h"
+#include "server/core/planning_core.h"
+#include "server/shell/core_planner.h"
+#include "server/shell/server.h"
+
+using namespace kvp;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kDeploy = KVP_DEPLOY_DIR;
+
+std::shared_ptr<const server::core::PlanningCore> force_core() {
+  server::core::CoreConfig c;
+  c.domains.push_back({"force_sensing",
+                       kDeploy + "/domains/force_sensing.kvp",
+                       {{"grasp", server::core::Role::kArm},
+                        {"lift", server::core::Role::kForceSensor},
+                        {"transferFast", server::core::Role::kArm},
+                        {"transferUpright", server::core::Role::kArm},
+                        {"putDown", server::core::Role::kArm}}});
+  auto made = server::core::PlanningCore::create(c);
+  if (!made) throw std::runtime_error(made.error());
+  return std::make_shared<const server::core::PlanningCore>(std::move(*made));
+}
+
+msg::PlanRequest request(const std::string& id, msg::Mode mode) {
+  msg::PlanRequest r;
+  r.request_id = id;
+  r.client_id = "wire-test";
+  r.domain = "force_sensing";
+  r.problem =
+      "problem p for force_sensing\nobjects:\n  c1 : container\n  source target : table\n"
+      "init:\n  K(handEmpty)\n  K(on(c1, source))\ngoal:\n  K(on(c1, target)) & K(handEmpty)\n";
+  r.options.mode = mode;
+  if (mode == msg::Mode::kPlanAndExecute) r.robot_ids = {"r1"};
+  r.stamp = msg::now();
+  return r;
+}
+
+// Latest status per request id seen by `reader` within `for_how_long`.
+std::map<std::string, msg::ExecutionStatus> collect(dds::Reader<msg::ExecutionStatus>& reader,
+                                                    std::chrono::milliseconds for_how_long) {
+  std::map<std::string, msg::ExecutionStatus> seen;
+  const auto until = std::chrono::steady_clock::now() + for_how_long;
+  while (std::chrono::steady_clock::now() < until) {
+    if (auto got = reader.take()) {
+      for (auto& s : *got) {
+        if (s.info.valid_data) seen[s.data.request_id] = s.data;
+      }
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  return seen;
+}
+
+}  // namespace
+
+TEST(ServerWire, LateJoinersGetLiveRequestsAndTheLastFinishedAcrossWriterGenerations) {
+  server::ServerConfig config;
+  config.dds.domain_id = 130;
+  config.instances_kept = 1;  // a new writer generation after every finished request
+  config.robots = {"r1"};     // no agents: a request to execute on r1 stays live, waiting
+  config.engine.robot_wait = 30.0;
+  auto srv = server::Server::create(config, std::make_shared<server::CorePlanner>(force_core()));
+  ASSERT_TRUE(srv) << srv.error().message;
+  (*srv)->start();
+
+  auto participant = dds::Participant::create({.domain_id = 130});
+  ASSERT_TRUE(participant);
+  auto requests = dds::Writer<msg::PlanRequest>::create(*participant);
+  auto statuses = dds::Reader<msg::ExecutionStatus>::create(*participant);
+  ASSERT_TRUE(requests && statuses);
+
+  ASSERT_TRUE(requests->write(request("live", msg::Mode::kPlanAndExecute)));
+  auto wait_for = [&](const std::string& id, bool terminal) {
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (std::chrono::steady_clock::now() < until) {
+      for (const auto& [rid, s] : collect(*statuses, 50ms)) {
+        if (rid == id && msg::is_terminal(s.state) == terminal) return true;
+      }
+    }
+    return false;
+  };
+  ASSERT_TRUE(wait_for("live", false));
+  for (const char* id : {"done1", "done2", "done3"}) {
+    ASSERT_TRUE(requests->write(request(id, msg::Mode::kPlanOnly)));
+    ASSERT_TRUE(wait_for(id, true)) << id;
+  }
+  EXPECT_GE((*srv)->counters().writer_generations.load(), 3u);
+
+  // A late joiner: the live request (rewritten by each new generation) and the last finished
+  // one are there; the first finished one went with its generation.
+  auto late = dds::Participant::create({.domain_id = 130});
+  ASSERT_TRUE(late);
+  auto late_statuses = dds::Reader<msg::ExecutionStatus>::create(*late);
+  ASSERT_TRUE(late_statuses);
+  auto seen = collect(*late_statuses, 1500ms);
+  ASSERT_TRUE(seen.contains("live"));
+  EXPECT_FALSE(msg::is_terminal(seen["live"].state)) << static_cast<int>(seen["live"].state);
+  ASSERT_TRUE(seen.contains("done3"));
+  EXPECT_EQ(seen["done3"].state, msg::RequestState::kSucceeded);
+  EXPECT_FALSE(seen.contains("done1"));
+
+  (*srv)->stop();
+}
