@@ -128,6 +128,7 @@ class Translator {
   std::vector<std::vector<kn::AtomId>> invalidates_;  // per GroundTask action
   std::vector<bool> changes_;  // atoms some effect (conditional or not) adds or deletes
   void exactly_one_sets();
+  bool knowledge_noop(const GroundAction& g) const;
   void propagation_actions();
   // Atoms that may be unknown in some reachable knowledge state: initially unknown, or the
   // target of a knowledge-loss effect (fixpoint in analyse_unknown()).
@@ -654,6 +655,18 @@ void Translator::link_effects(std::size_t index, kn::GroundAction& a) const {
   }
 }
 
+// An action that changes no atom and senses nothing that can be unknown changes no knowledge
+// state (the observed atom is known initially and nothing ever changes or forgets it): no plan
+// needs it, so it is left out (wumpus senses every cell, most of whose stench is known).
+bool Translator::knowledge_noop(const GroundAction& g) const {
+  for (const GroundEffect& e : g.effects) {
+    if (!e.add.empty() || !e.del.empty()) return false;
+  }
+  if (!g.observe) return true;
+  const auto p = static_cast<std::size_t>(*g.observe);
+  return !may_be_unknown_[p] && !changes_[p];
+}
+
 std::expected<void, Error> Translator::action(std::size_t index) {
   const GroundAction& g = t_.actions[index];
   kn::GroundAction a;
@@ -760,8 +773,18 @@ std::expected<Translation, Error> Translator::run() {
   }
   exactly_one_sets();
   if (options_.observation_links) find_links();
+  std::size_t useless = 0;
   for (std::size_t i = 0; i < t_.actions.size(); ++i) {
+    if (knowledge_noop(t_.actions[i])) {
+      ++useless;
+      continue;
+    }
     if (auto r = action(i); !r) return std::unexpected(r.error());
+  }
+  if (useless > 0) {
+    out_.notes.push_back(fmt::format(
+        "{} actions left out: no effect, and sensing (if at all) an atom that is always known",
+        useless));
   }
   propagation_actions();
   if (approximated_effects_ > 0) {

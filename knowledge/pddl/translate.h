@@ -88,7 +88,9 @@ struct Translation {
   /// come after the GroundTask's atoms. A plan branching on `informed` must be executed (and
   /// validated, ValidationOptions::branch_sources) with the value observed for `observed`.
   std::vector<ObservationLink> links;
-  /// knowledge action id -> GroundTask action index (the same order), or kNoSource for a
+  /// knowledge action id -> GroundTask action index (the same order; actions without any
+  /// effect on knowledge, e.g. sensing an atom that is always known, are left out), or
+  /// kNoSource for a
   /// knowledge-only inference action (clause propagation, see above): such steps are not PDDL
   /// actions and are left out of a PDDL plan.
   std::vector<std::size_t> source_action;

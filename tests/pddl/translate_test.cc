@@ -253,7 +253,13 @@ TEST(TranslateTest, EverySuiteInstanceTranslatesOrIsRejectedWithAReason) {
       ++rejected;
     } else {
       ASSERT_TRUE(t.has_value()) << name << ": " << t.error().to_string();
-      EXPECT_EQ(t->task.actions().size(), g->actions.size());
+      // Actions without any effect on knowledge are left out; the others keep their source.
+      EXPECT_LE(t->task.actions().size(), g->actions.size());
+      ASSERT_EQ(t->source_action.size(), t->task.actions().size());
+      for (std::size_t i = 0; i < t->source_action.size(); ++i) {
+        ASSERT_NE(t->source_action[i], Translation::kNoSource) << name;
+        EXPECT_EQ(t->task.actions()[i].name, g->actions[t->source_action[i]].name) << name;
+      }
       ++translated;
     }
   }
