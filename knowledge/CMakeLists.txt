@@ -19,10 +19,8 @@ target_link_libraries(kvp_knowledge PUBLIC fmt::fmt)
 kvp_warnings(kvp_knowledge)
 kvp_expose_headers(kvp_knowledge knowledge)
 
-# kvp-plan: the command-line planner (CLI11 only here; the library stays std + fmt).
-add_executable(kvp-plan tools/kvp_plan.cc)
-target_link_libraries(kvp-plan PRIVATE kvp_knowledge)
-kvp_warnings(kvp-plan)
+# kvp-plan, the command-line planner, is built in server/ (it joins the knowledge level, the
+# PDDL front end and the geometric oracle).
 
 # libFuzzer target for the language front end, only with -DKVP_FUZZ=ON (knowledge/README.md,
 # "Fuzzing"). With clang: -fsanitize=fuzzer. With GCC (clang 14 cannot compile libstdc++ 12's

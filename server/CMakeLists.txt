@@ -19,6 +19,7 @@ add_library(kvp_server STATIC
   shell/core_planner.cc
   shell/server.cc
   shell/worker_pool.cc
+  shell/world_file.cc
   shell/world_scene.cc)
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(kvp_server PUBLIC kvp_server_core kvp_idl PRIVATE yaml-cpp)
@@ -32,3 +33,9 @@ kvp_warnings(kvp-server)
 add_executable(kvp-scene tools/kvp_scene_main.cc)
 target_link_libraries(kvp-scene PRIVATE kvp_server CLI11::CLI11)
 kvp_warnings(kvp-scene)
+
+# kvp-plan: plan from files (KVP language or PDDL), optionally with geometry and motions.
+add_executable(kvp-plan tools/kvp_plan_main.cc)
+target_link_libraries(kvp-plan PRIVATE kvp_server kvp_pddl CLI11::CLI11)
+target_compile_definitions(kvp-plan PRIVATE KVP_MODELS_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
+kvp_warnings(kvp-plan)

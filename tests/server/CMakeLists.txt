@@ -26,3 +26,14 @@ target_link_libraries(kvp_server_wire_tests PRIVATE kvp_server GTest::gtest_main
 target_compile_definitions(kvp_server_wire_tests PRIVATE KVP_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 kvp_warnings(kvp_server_wire_tests)
 kvp_discover_tests(kvp_server_wire_tests LABELS integration server)
+
+find_package(nlohmann_json REQUIRED)
+add_executable(kvp_plan_cli_tests kvp_plan_cli_test.cc)
+target_link_libraries(kvp_plan_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(kvp_plan_cli_tests PRIVATE
+  KVP_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
+  KVP_PDDL_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/pddl/data"
+  KVP_PLAN_BIN="$<TARGET_FILE:kvp-plan>")
+add_dependencies(kvp_plan_cli_tests kvp-plan)
+kvp_warnings(kvp_plan_cli_tests)
+kvp_discover_tests(kvp_plan_cli_tests LABELS unit server cli)

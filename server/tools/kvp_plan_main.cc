@@ -1,0 +1,272 @@
+// kvp-plan: plans from files and prints the plan.
+//
+//   kvp-plan DOMAIN PROBLEM [--format text|json|dot] [--time-limit S] [--stats] [--validate]
+//            [--geometry] [--world WORLD.yaml] [--robot URDF] [--gltf OUT.glb]
+//
+// DOMAIN/PROBLEM in the KVP language (deploy/domains/) or contingent PDDL (CLG dialect: a .pddl
+// file or one starting with "(define"). KVP externs are answered by the problem's `oracle:`
+// rules, or with --geometry / --world by the geometric oracle of the stacking world
+// (server/core/geometric_oracle.h): IK, collision, viewing cones and swept-checked arm
+// motions for the robot model (--robot, default deploy/models/katana_robotino.urdf), on the
+// generated layout or on the location poses of a world file (a scenario file's `locations:`).
+// The text form then lists each step's motion; --gltf writes the scene and the plan's swept
+// volumes. Exit status: 0 solved (and valid when checked), 1 no plan, 2 bad input.
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <functional>
+#include <memory>
+
+#include "knowledge/compile.h"
+#include "knowledge/parser.h"
+#include "knowledge/pddl/solve.h"
+#include "knowledge/planner.h"
+#include "knowledge/validator.h"
+#include "server/core/geometric_oracle.h"
+#include "server/core/motion_payload.h"
+#include "server/core/swept_export.h"
+#include "server/shell/world_file.h"
+
+namespace k = kvp::knowledge;
+namespace core = kvp::server::core;
+
+namespace {
+
+struct Options {
+  std::string domain, problem, format = "text";
+  double time_limit = 60;
+  bool stats = false, validate = false, geometry = false;
+  std::string world, robot = std::string(KVP_MODELS_DIR) + "/katana_robotino.urdf", gltf;
+};
+
+std::string stats_json(const k::PlannerStats& s) {
+  return fmt::format(
+      "{{\"search_time_s\": {:.6f}, \"expanded\": {}, \"generated\": {}, \"evaluated\": {}, "
+      "\"plan_steps\": {}, \"branch_points\": {}, \"tree_steps\": {:.0f}, \"tree_leaves\": "
+      "{:.0f}, \"goal_tiers\": {}, \"searches\": {}, \"reused\": {}, \"extern_calls\": {}, "
+      "\"extern_cache_hits\": {}, \"peak_memory_bytes\": {}}}",
+      s.search_time_s, s.expanded, s.generated, s.evaluated, s.plan_steps, s.branch_points,
+      s.tree_steps, s.tree_leaves, s.goal_tiers, s.searches, s.reused, s.extern_calls,
+      s.extern_cache_hits, s.peak_memory_bytes);
+}
+
+int bad_input(const Options& o, const std::string& message) {
+  std::fprintf(stderr, "%s\n", message.c_str());
+  if (o.format == "json") {
+    fmt::print("{{\"status\": \"invalid_input\", \"error\": {}}}\n", k::json_quote(message));
+  }
+  return 2;
+}
+
+// PDDL: the front end's one call (knowledge/pddl/solve.h) does plan and validation.
+int plan_pddl(const Options& o) {
+  kvp::pddl::PddlSolveOptions opt;
+  opt.time_limit_s = o.time_limit;
+  auto s = kvp::pddl::solve_pddl(o.domain, o.problem, opt);
+  if (!s) return bad_input(o, s.error().to_string());
+  const bool solved = s->status == kvp::pddl::PddlStatus::kSolved;
+  if (o.format == "json") {
+    fmt::print("{}\n", kvp::pddl::to_json(*s));
+  } else if (o.format == "dot" && solved) {
+    fmt::print("{}", kvp::pddl::to_dot(*s));
+  } else if (solved) {
+    // One line per node, indented by depth; shared sub-plans are printed once and referred to.
+    std::vector<int> printed(s->plan.nodes.size(), 0);
+    std::function<void(int, int)> print = [&](int n, int depth) {
+      const std::string pad(2 * depth, ' ');
+      if (n < 0) return;
+      if (printed[n] && s->plan.nodes[n].kind != kvp::pddl::PlanNode::Kind::kGoal) {
+        fmt::print("{}(see {})\n", pad, s->plan.nodes[n].label());
+        return;
+      }
+      printed[n] = 1;
+      const auto& node = s->plan.nodes[n];
+      if (node.kind == kvp::pddl::PlanNode::Kind::kObserve) {
+        fmt::print("{}if {} is true:\n", pad, node.label());
+        print(node.if_true, depth + 1);
+        fmt::print("{}if {} is false:\n", pad, node.label());
+        print(node.if_false, depth + 1);
+      } else if (node.kind == kvp::pddl::PlanNode::Kind::kAction) {
+        fmt::print("{}{}\n", pad, node.label());
+        print(node.next, depth);
+      } else {
+        fmt::print("{}goal\n", pad);
+      }
+    };
+    print(s->plan.root, 0);
+  } else {
+    std::fprintf(stderr, "%s: %s\n", std::string(kvp::pddl::to_string(s->status)).c_str(),
+                 s->reason.c_str());
+  }
+  if (o.stats && o.format != "json") {
+    std::fprintf(stderr,
+                 "status %s, total %.3f s (plan %.3f s, validate %.3f s), expanded %ld, plan "
+                 "nodes %zu, branch points %zu, depth %d, ground actions %zu\n",
+                 std::string(kvp::pddl::to_string(s->status)).c_str(), s->times.total_s,
+                 s->times.plan_s, s->times.validate_s, s->expanded, s->size.nodes,
+                 s->size.branch_points, s->size.depth, s->task.actions);
+  }
+  return solved ? 0 : 1;
+}
+
+// The motions of a plan's steps, in node order: for the text form and --gltf.
+std::vector<std::pair<std::string, core::MotionPayload>> motions_of(const k::Task& task,
+                                                                    const k::PlanTree& plan) {
+  std::vector<std::pair<std::string, core::MotionPayload>> out;
+  for (const auto& n : plan.nodes()) {
+    if (n.kind != k::PlanNode::Kind::kStep) continue;
+    for (const auto& payload : n.payloads) {
+      if (!core::is_motion_payload(payload)) continue;
+      auto m = core::decode_motion(payload);
+      if (m) out.emplace_back(task.action_name(n.action), std::move(*m));
+    }
+  }
+  return out;
+}
+
+std::string summary(const core::MotionPayload& m) {
+  std::string s = fmt::format("base to ({:.3f}, {:.3f}, {:.3f} rad)", m.base_goal.x, m.base_goal.y,
+                              m.base_goal.yaw);
+  if (!m.arm.empty()) {
+    s += fmt::format(", arm {} joints, {} points, {:.2f} s", m.joint_names.size(), m.arm.size(),
+                     m.arm.back().t);
+  }
+  return s;
+}
+
+int plan_kvp(const Options& o) {
+  auto domain_text = k::read_text_file(o.domain);
+  if (!domain_text) return bad_input(o, domain_text.error().to_string());
+  auto problem_text = k::read_text_file(o.problem);
+  if (!problem_text) return bad_input(o, problem_text.error().to_string());
+  auto domain = k::parse_domain(*domain_text, o.domain);
+  if (!domain) return bad_input(o, domain.error().to_string());
+  auto problem = k::parse_problem(*problem_text, o.problem);
+  if (!problem) return bad_input(o, problem.error().to_string());
+  auto compiled = k::compile(*domain, *problem);
+  if (!compiled) return bad_input(o, compiled.error().to_string());
+  const k::Task& task = compiled->task;
+
+  // The oracle: the problem's rules, or geometry.
+  std::unique_ptr<k::ExternOracle> oracle;
+  std::shared_ptr<const core::GeometricRobot> robot;
+  std::unique_ptr<core::StackingWorld> world;
+  core::GeometricOracle* geometric = nullptr;
+  if (o.geometry || !o.world.empty()) {
+    auto loaded = core::GeometricRobot::load(o.robot);
+    if (!loaded) return bad_input(o, fmt::format("{}: {}", o.robot, loaded.error()));
+    robot = *loaded;
+    std::expected<core::StackingWorld, std::string> made = std::unexpected("");
+    if (o.world.empty()) {
+      made = core::StackingWorld::create(task, *problem);
+    } else {
+      auto locations = kvp::server::load_world_locations(o.world);
+      if (!locations) return bad_input(o, locations.error());
+      made = core::StackingWorld::create(task, *problem, {}, *locations);
+    }
+    if (!made) return bad_input(o, fmt::format("{}: {}", o.world, made.error()));
+    world = std::make_unique<core::StackingWorld>(std::move(*made));
+    auto g = std::make_unique<core::GeometricOracle>(robot, *world);
+    geometric = g.get();
+    oracle = std::move(g);
+  } else {
+    oracle = std::make_unique<k::SymbolicOracle>(compiled->oracle);
+  }
+
+  k::PlannerOptions opt;
+  opt.time_limit_s = o.time_limit;
+  k::PlanResult r = k::plan(task, *oracle, opt);
+  const bool solved = r.status == k::PlanStatus::kSolved;
+  std::string validation;
+  if (o.validate && solved) {
+    k::ValidationResult v = k::validate(task, r.plan, *oracle);
+    validation = v.ok ? "valid" : "INVALID: " + v.message;
+  }
+  const auto motions = solved ? motions_of(task, r.plan)
+                              : std::vector<std::pair<std::string, core::MotionPayload>>{};
+  int rc = solved ? (validation.rfind("INVALID", 0) == 0 ? 1 : 0)
+                  : (r.status == k::PlanStatus::kInvalidInput ? 2 : 1);
+  if (solved && !o.gltf.empty()) {
+    std::vector<core::MotionPayload> m;
+    for (const auto& [step, motion] : motions) m.push_back(motion);
+    auto written = core::write_plan_volumes(*robot, *world, task.initial_state(), m, o.gltf);
+    if (!written) {
+      std::fprintf(stderr, "%s: %s\n", o.gltf.c_str(), written.error().c_str());
+      rc = 2;
+    }
+  }
+
+  if (o.format == "json") {
+    fmt::print("{{\"status\": \"{}\"", k::to_string(r.status));
+    if (!r.reason.empty()) fmt::print(", \"reason\": {}", k::json_quote(r.reason));
+    fmt::print(", \"plan\": {}", solved ? k::to_json(task, r.plan) : "null");
+    if (!validation.empty()) fmt::print(", \"validation\": {}", k::json_quote(validation));
+    fmt::print(", \"stats\": {}}}\n", stats_json(r.stats));
+    return rc;
+  }
+  if (solved) {
+    fmt::print("{}", o.format == "dot" ? k::to_dot(task, r.plan) : k::to_text(task, r.plan));
+    if (o.format == "text" && geometric) {
+      fmt::print("motions ({}):\n", motions.size());
+      for (const auto& [step, motion] : motions) fmt::print("  {}: {}\n", step, summary(motion));
+    }
+  } else {
+    std::fprintf(stderr, "%s: %s\n", std::string(k::to_string(r.status)).c_str(), r.reason.c_str());
+  }
+  if (!validation.empty()) std::fprintf(stderr, "validation: %s\n", validation.c_str());
+  if (o.stats) {
+    const auto& s = r.stats;
+    std::fprintf(stderr,
+                 "status %s, search %.3f s, expanded %ld, generated %ld, evaluated %ld, "
+                 "plan steps %ld, branch points %ld, unfolded tree %.0f steps / %.0f leaves, "
+                 "goal tiers %d, ground actions %zu, peak memory %zu bytes\n",
+                 std::string(k::to_string(r.status)).c_str(), s.search_time_s, s.expanded,
+                 s.generated, s.evaluated, s.plan_steps, s.branch_points, s.tree_steps,
+                 s.tree_leaves, s.goal_tiers, task.actions().size(), s.peak_memory_bytes);
+    if (geometric) {
+      const auto& g = geometric->stats();
+      std::fprintf(stderr,
+                   "geometry: %ld evaluations, IK %ld calls %.3f s, paths %ld calls %.3f s, "
+                   "collision checks %ld, %.3f s in all\n",
+                   g.evaluations, g.ik_calls, g.ik_time(), g.path_calls, g.path_time(),
+                   g.collision_checks, g.total_time);
+    }
+  }
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"kvp-plan: knowledge-level contingent planner (PKS semantics), KVP or PDDL"};
+  Options o;
+  app.add_option("DOMAIN", o.domain, "domain file (.kvp or PDDL)")->required();
+  app.add_option("PROBLEM", o.problem, "problem file (.kvp or PDDL)")->required();
+  app.add_option("--format", o.format, "output format")
+      ->check(CLI::IsMember({"text", "json", "dot"}));
+  app.add_option("--time-limit", o.time_limit, "time limit in seconds")->check(CLI::PositiveNumber);
+  app.add_flag("--stats", o.stats, "print search statistics (text: on stderr)");
+  app.add_flag("--validate", o.validate, "validate the plan over all branches");
+  app.add_flag("--geometry", o.geometry,
+               "answer the externs with the geometric oracle on the generated world layout");
+  app.add_option("--world", o.world,
+                 "world file (a scenario's locations:): geometry on these location poses");
+  app.add_option("--robot", o.robot, "robot model (URDF) for geometry");
+  app.add_option("--gltf", o.gltf, "write the scene and the plan's swept volumes (.glb/.gltf)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  const bool pddl = kvp::pddl::looks_like_pddl(o.domain);
+  if (pddl && (o.geometry || !o.world.empty() || !o.gltf.empty())) {
+    return bad_input(o, "--geometry, --world and --gltf apply to KVP domains, not to PDDL");
+  }
+  if (!o.gltf.empty() && !o.geometry && o.world.empty()) {
+    return bad_input(o, "--gltf needs --geometry or --world (the motions come from geometry)");
+  }
+  // PDDL plans are always validated (solve_pddl), so --validate changes nothing there.
+  return pddl ? plan_pddl(o) : plan_kvp(o);
+}
