@@ -127,6 +127,11 @@ class Translator {
   std::vector<kn::AtomId> validity_;  // per constraint set: its "still valid" atom, or -1
   std::vector<std::vector<kn::AtomId>> invalidates_;  // per GroundTask action
   std::vector<bool> changes_;  // atoms some effect (conditional or not) adds or deletes
+  // Atoms some action senses. Inference actions never make them known: a plan branches on a
+  // sensed atom (it is Kw), and a sub-plan reused where the atom was inferred rather than
+  // observed would branch on a value the executor never saw (the validator rejects that).
+  // The executor learns them by sensing; what they would tell is still inferred from them.
+  std::vector<bool> sensed_;
   void exactly_one_sets();
   bool knowledge_noop(const GroundAction& g) const;
   void propagation_actions();
@@ -419,9 +424,61 @@ void Translator::exactly_one_sets() {
 // of PDDL plans, Translation::kNoSource). Sound; as complete as unit propagation.
 void Translator::propagation_actions() {
   std::size_t made = 0;
+  // Ex falso: knowledge under which a kept constraint is false describes no world state (the
+  // inferred literals are entailed by :init and the observations), so the branch that led
+  // there cannot happen at execution; an inference action declares the goal known there.
+  // Without it the planner would have to plan for such impossible outcomes (only Kx
+  // contradictions are detected by the knowledge semantics).
+  std::vector<kn::Effect> goal_effects;
+  if (options_.ex_falso && t_.goal.is_conjunction_of_literals()) {
+    std::vector<GroundLiteral> goal;
+    t_.goal.collect_literals(goal);
+    for (const GroundLiteral& l : goal) {
+      const kn::AtomId at = atom_[static_cast<std::size_t>(l.atom)];
+      goal_effects.push_back(l.positive ? kn::Effect::add_kf(at) : kn::Effect::add_kf_not(at));
+    }
+  }
+  std::size_t contradictions = 0;
+  auto add_contradiction = [&](std::string name, std::vector<kn::Condition> pre) {
+    if (goal_effects.empty()) return;
+    kn::GroundAction a;
+    a.name = std::move(name);
+    a.pre = std::move(pre);
+    a.effects = goal_effects;
+    b_.add_action(std::move(a));
+    out_.source_action.push_back(Translation::kNoSource);
+    ++contradictions;
+  };
+  for (std::size_t i : propagated_) {
+    std::vector<kn::Condition> all_false;
+    for (const GroundLiteral& l : t_.clauses[i]) all_false.push_back(k_of(negate(l), atom_));
+    add_contradiction(fmt::format("infer[clause{}]contradiction", i), std::move(all_false));
+  }
+  for (std::size_t k = 0; k < exactly_one_constraints_.size(); ++k) {
+    const auto& set = exactly_one_constraints_[k];
+    std::vector<kn::Condition> guard;
+    if (validity_[k] >= 0) guard.push_back(kn::Condition::k(validity_[k]));
+    std::vector<kn::Condition> all_false = guard;
+    for (const GroundLiteral& l : set) all_false.push_back(k_of(negate(l), atom_));
+    add_contradiction(fmt::format("infer[oneof{}]contradiction", k), std::move(all_false));
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      for (std::size_t j = i + 1; j < set.size(); ++j) {
+        std::vector<kn::Condition> two = guard;
+        two.push_back(k_of(set[i], atom_));
+        two.push_back(k_of(set[j], atom_));
+        add_contradiction(fmt::format("infer[oneof{}]contradiction{}-{}", k, i, j), std::move(two));
+      }
+    }
+  }
+  if (contradictions > 0) {
+    out_.notes.push_back(fmt::format(
+        "{} ex-falso actions: where a kept constraint is known false the branch cannot happen",
+        contradictions));
+  }
   for (std::size_t i : propagated_) {
     const auto& c = t_.clauses[i];
     for (std::size_t k = 0; k < c.size(); ++k) {
+      if (sensed_[static_cast<std::size_t>(c[k].atom)]) continue;  // see sensed_
       kn::GroundAction a;
       std::string lit = literal_text(c[k]);
       for (char& ch : lit) {
@@ -461,10 +518,11 @@ void Translator::propagation_actions() {
       }
       for (std::size_t j = 0; j < set.size(); ++j) {
         if (j == i) continue;
+        least.pre.push_back(k_of(negate(set[j]), atom_));
+        if (sensed_[static_cast<std::size_t>(set[j].atom)]) continue;  // see sensed_
         const kn::AtomId at = atom_[static_cast<std::size_t>(set[j].atom)];
         most.effects.push_back(set[j].positive ? kn::Effect::add_kf_not(at)
                                                : kn::Effect::add_kf(at));
-        least.pre.push_back(k_of(negate(set[j]), atom_));
       }
       least.pre.push_back(
           kn::Condition{set[i].positive ? kn::CondKind::kNotK : kn::CondKind::kNotKNot,
@@ -473,6 +531,8 @@ void Translator::propagation_actions() {
       least.effects.push_back(set[i].positive ? kn::Effect::add_kf(at)
                                               : kn::Effect::add_kf_not(at));
       for (kn::GroundAction* a : {&most, &least}) {
+        if (a == &most && most.effects.empty()) continue;
+        if (a == &least && sensed_[static_cast<std::size_t>(set[i].atom)]) continue;
         b_.add_action(std::move(*a));
         out_.source_action.push_back(Translation::kNoSource);
         ++made_exactly_one;
@@ -754,6 +814,10 @@ std::expected<Translation, Error> Translator::run() {
         for (int atom : *list) changes_[static_cast<std::size_t>(atom)] = true;
       }
     }
+  }
+  sensed_.assign(t_.num_atoms(), false);
+  for (const GroundAction& g : t_.actions) {
+    if (g.observe) sensed_[static_cast<std::size_t>(*g.observe)] = true;
   }
   known_init_.assign(t_.num_atoms(), false);
   init_value_.assign(t_.num_atoms(), false);

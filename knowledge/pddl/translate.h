@@ -67,6 +67,10 @@ struct TranslateOptions {
   /// Kf effect on an atom retires its Kx sets, so an inference would silently disable them.
   enum class ExactlyOne { kKx, kStaticAsConstraints, kAllAsConstraints };
   ExactlyOne exactly_one = ExactlyOne::kKx;
+  /// For constraints kept as inference actions: also an action "constraint known false =>
+  /// goal known" (such knowledge describes no world state, so the branch that led to it never
+  /// happens and needs no plan). Off: the planner plans for those impossible outcomes too.
+  bool ex_falso = true;
   /// Conditions whose disjunctive normal form has more terms than this are rejected.
   std::size_t max_dnf_terms = 64;
 };

@@ -157,13 +157,19 @@ TEST(TranslateTest, ClausesAsKxAreExactOthersRejectedOrWeakened) {
   EXPECT_EQ(rejected.error().where.line, 2);
   EXPECT_EQ(rejected.error().where.column, 10);
   EXPECT_NE(rejected.error().message.find("(or (p) (q) (r))"), std::string::npos);
-  // By default a clause over static atoms is kept: one inference action per literal.
+  // By default a clause over static atoms is kept: one inference action per literal, plus one
+  // ex-falso action (all three known false: no world state, the goal is declared known).
   auto kept = to_knowledge_task(g2);
   ASSERT_TRUE(kept.has_value()) << kept.error().to_string();
-  EXPECT_EQ(kept->task.actions().size(), g2.actions.size() + 3);
+  EXPECT_EQ(kept->task.actions().size(), g2.actions.size() + 4);
   EXPECT_EQ(
       std::count(kept->source_action.begin(), kept->source_action.end(), Translation::kNoSource),
-      3);
+      4);
+  TranslateOptions no_ex_falso;
+  no_ex_falso.ex_falso = false;
+  auto plain = to_knowledge_task(g2, no_ex_falso);
+  ASSERT_TRUE(plain.has_value());
+  EXPECT_EQ(plain->task.actions().size(), g2.actions.size() + 3);
   EXPECT_NE(kept->notes.back().find("kept as constraints"), std::string::npos);
   // Over an atom an action changes, the clause is rejected by default, dropped when weakened.
   const std::string d3 =
