@@ -10,9 +10,15 @@ robots: [robotino1, lwr1]
 domains:
   - name: mobile_manipulation
     file: domains/mobile_manipulation.kvp
+    # Externs answered by geometry: IK, collision, viewing cones and swept-checked arm motions
+    # on the world the problem implies (server/core/geometric_oracle.h); plans carry the motions.
+    geometry: {robot: models/katana_robotino.urdf}
+    # What a goal-only request plans from (the demo's world: deploy/scenarios/*.yaml).
+    standing_problem: domains/problems/stacking-03.kvp
     roles: {moveCloseTo: base, perceive: base, pickUp: arm, putDown: arm,
             checkFreeSpaceOnTable: arm, checkFreeSpaceOnObject: arm}
   - name: force_sensing
     file: domains/force_sensing.kvp
+    standing_problem: domains/problems/force-03.kvp
     # lift is the force-sensor agent's: it lifts and weighs (see deploy/scenarios/force_sensing.yaml)
     roles: {grasp: arm, lift: force, transferFast: arm, transferUpright: arm, putDown: arm}

@@ -5,21 +5,21 @@
 # (deploy/domains/mobile_manipulation.kvp): if either changes, change this file, not the code.
 name: mobile_manipulation
 
-# Named locations (world frame, metres). Table P0 (top at z = 0.40) at x = 1.0, y = 0; table T1
+# Named locations (world frame, metres). Table P0 (a 0.10 m platform: top at z = 0.10) at x = 1.0, y = 0; table T1
 # at x = 1.0, y = 1.0; parking places p_* on P0's left. Blocks are 0.05 m cubes: a location's
 # pose is the centre of the block placed there. `yaw` is the direction a base approaches from
 # (moveCloseTo stands the base `standoff` metres before the location along it).
 locations:
   - {name: home, pose: [0.0, -1.0, 0.0]}
-  - {name: s_b1, pose: [1.0, 1.0, 0.425]}    # on T1
-  - {name: s_b2, pose: [1.0, 0.0, 0.425]}    # P0, on the table
-  - {name: s_b3, pose: [1.0, 0.0, 0.475]}    # P0, on b2
-  - {name: g_b1, pose: [1.0, 0.0, 0.425]}    # P0, on the table (overlaps s_b2)
-  - {name: g_b2, pose: [1.0, 0.0, 0.475]}    # P0, on b1
-  - {name: g_b3, pose: [1.0, 0.0, 0.525]}    # P0, on b2
-  - {name: p_b1, pose: [1.0, -0.30, 0.425]}  # parking places on P0
-  - {name: p_b2, pose: [1.0, -0.45, 0.425]}
-  - {name: p_b3, pose: [1.0, -0.60, 0.425]}
+  - {name: s_b1, pose: [1.0, 1.0, 0.125]}    # on T1
+  - {name: s_b2, pose: [1.0, 0.0, 0.125]}    # P0, on the table
+  - {name: s_b3, pose: [1.0, 0.0, 0.175]}    # P0, on b2
+  - {name: g_b1, pose: [1.0, 0.0, 0.125]}    # P0, on the table (overlaps s_b2)
+  - {name: g_b2, pose: [1.0, 0.0, 0.175]}    # P0, on b1
+  - {name: g_b3, pose: [1.0, 0.0, 0.225]}    # P0, on b2
+  - {name: p_b1, pose: [1.0, -0.30, 0.125]}  # parking places on P0
+  - {name: p_b2, pose: [1.0, -0.45, 0.125]}
+  - {name: p_b3, pose: [1.0, -0.60, 0.125]}
 
 # `attributes` are observable (in WorldState "simulator"); `hidden` only in "simulator/truth".
 objects:

@@ -1,5 +1,9 @@
 #include "server/shell/core_planner.h"
 
+#include <fmt/format.h>
+
+#include "server/core/motion_payload.h"
+
 namespace kvp::server {
 
 core::Outcome to_core(const msg::Outcome& o) {
@@ -28,6 +32,32 @@ msg::PlanStatus to_wire(core::Status s) {
 }
 }  // namespace
 
+std::expected<msg::Motion, std::string> motion_from_payload(const std::string& payload) {
+  msg::Motion motion;
+  size_t begin = 0;
+  while (begin <= payload.size()) {
+    const size_t end = std::min(payload.find(';', begin), payload.size());
+    const std::string_view part(payload.data() + begin, end - begin);
+    begin = end + 1;
+    if (!core::is_motion_payload(part)) continue;
+    auto m = core::decode_motion(part);
+    if (!m) return std::unexpected(m.error());
+    motion.joints.joint_names = m->joint_names;
+    for (const auto& p : m->arm) motion.joints.points.push_back({p.t, p.q, {}});
+    for (const auto& p : m->base) {
+      motion.base.push_back({p.t, {p.q.at(0), p.q.at(1), p.q.at(2)}});
+    }
+    // Without a base path the base's goal pose is the one point, reached when the arm's
+    // motion ends (agents read the last base point as where the step leaves the base).
+    if (m->base.empty()) {
+      const double t = m->arm.empty() ? 0.0 : m->arm.back().t;
+      motion.base.push_back({t, {m->base_goal.x, m->base_goal.y, m->base_goal.yaw}});
+    }
+    break;  // one motion per step
+  }
+  return motion;
+}
+
 msg::Plan to_wire(const core::Plan& plan) {
   msg::Plan out;
   out.status = to_wire(plan.status);
@@ -41,6 +71,17 @@ msg::Plan to_wire(const core::Plan& plan) {
     w.arguments = n.arguments;
     w.role = static_cast<msg::Role>(n.role);
     w.sensed = n.sensed;
+    auto motion = motion_from_payload(n.payload);
+    if (!motion) {
+      // An oracle bug must not reach a robot: the whole plan is refused.
+      msg::Plan refused;
+      refused.status = msg::PlanStatus::kInvalid;
+      refused.reason = fmt::format("internal error: the motion of step {} ({}): {}", n.step_id,
+                                   n.action, motion.error());
+      refused.planning_time = plan.planning_time;
+      return refused;
+    }
+    w.motion = std::move(*motion);
     for (const auto& e : n.edges) w.edges.push_back({to_wire(e.outcome), e.child});
     out.nodes.push_back(std::move(w));
   }

@@ -2,7 +2,9 @@
 // The worker pool's Planner backed by the planning core: converts a wire request (and the
 // executed history) to a core request and the core's plan back to a wire plan.
 
+#include <expected>
 #include <memory>
+#include <string>
 
 #include "server/core/planning_core.h"
 #include "server/shell/planner.h"
@@ -19,8 +21,11 @@ class CorePlanner final : public Planner {
   std::shared_ptr<const core::PlanningCore> core_;
 };
 
-/// Conversions, exposed for tests.
+/// Conversions, exposed for tests. A step's motion comes from the motion payload among its
+/// ';'-joined extern* payloads (server/core/motion_payload.h); a payload that does not decode
+/// makes the plan INVALID with the reason.
 msg::Plan to_wire(const core::Plan& plan);
+std::expected<msg::Motion, std::string> motion_from_payload(const std::string& payload);
 core::Outcome to_core(const msg::Outcome& o);
 
 }  // namespace kvp::server

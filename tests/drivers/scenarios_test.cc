@@ -91,8 +91,8 @@ TEST(Scenarios, MobileManipulationStackingThreeRunsToTheGoal) {
     ASSERT_EQ(rs.back().state, msg::StepState::kSucceeded) << s.action << ": " << rs.back().reason;
   }
   const auto goal = [](const msg::WorldState& w) {
-    return at(w, "b1", 1.0, 0.0, 0.425) && at(w, "b2", 1.0, 0.0, 0.475) &&
-           at(w, "b3", 1.0, 0.0, 0.525);
+    return at(w, "b1", 1.0, 0.0, 0.125) && at(w, "b2", 1.0, 0.0, 0.175) &&
+           at(w, "b3", 1.0, 0.0, 0.225);
   };
   EXPECT_TRUE(bench.world_until("simulator", goal, 5s));
 }

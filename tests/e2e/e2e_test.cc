@@ -105,6 +105,18 @@ TEST(EndToEnd, MobileManipulationSucceeds) {
   for (const auto& n : outcome->plan->nodes) pickups += n.action == "pickUp";
   EXPECT_EQ(pickups, 5);
   EXPECT_FLOAT_EQ(outcome->status.progress, 1.0f);
+  // deploy/server.yaml plans this domain with geometry: each base move carries the swept-checked
+  // arm motion and the base pose the oracle found, 0.5 m before the location (s_b1 at x 1.0).
+  for (const auto& n : outcome->plan->nodes) {
+    if (n.action != "moveCloseTo") continue;
+    EXPECT_EQ(n.motion.joints.joint_names.size(), 5u) << n.arguments[0];
+    EXPECT_GE(n.motion.joints.points.size(), 2u) << n.arguments[0];
+    ASSERT_FALSE(n.motion.base.empty()) << n.arguments[0];
+    if (n.arguments[0] == "s_b1") {
+      EXPECT_NEAR(n.motion.base.back().pose.x, 0.5, 1e-6);
+      EXPECT_NEAR(n.motion.base.back().pose.y, 1.0, 1e-6);
+    }
+  }
 }
 
 TEST(EndToEnd, ForceSensingTakesTheBranchesTheTruthSelects) {

@@ -21,7 +21,7 @@ target_compile_definitions(kvp_server_motion_tests PRIVATE KVP_DEPLOY_DIR="${PRO
 kvp_warnings(kvp_server_motion_tests)
 kvp_discover_tests(kvp_server_motion_tests LABELS unit server)
 
-add_executable(kvp_server_wire_tests server_wire_test.cc)
+add_executable(kvp_server_wire_tests server_wire_test.cc core_planner_test.cc)
 target_link_libraries(kvp_server_wire_tests PRIVATE kvp_server GTest::gtest_main)
 target_compile_definitions(kvp_server_wire_tests PRIVATE KVP_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 kvp_warnings(kvp_server_wire_tests)
