@@ -56,6 +56,7 @@ struct GroundAction {
   GroundFormula precondition;
   std::vector<GroundEffect> effects;
   std::optional<int> observe;  ///< Sensed atom (value read after the effects), if a sensing action.
+  Location where;              ///< Position of its schema `(:action` in the domain file.
 
   /// "(name a1 a2)".
   [[nodiscard]] std::string label() const;
@@ -96,6 +97,7 @@ struct GroundTask {
   std::vector<Location> oneof_where;                ///< Source position of each oneof.
   std::vector<Location> clause_where;               ///< Source position of each clause.
   GroundFormula goal;
+  Location goal_where;  ///< Position of the goal formula in the problem file.
   GroundingStats stats;
 
   [[nodiscard]] std::size_t num_atoms() const { return atom_names.size(); }

@@ -626,6 +626,7 @@ std::expected<GroundTask, Error> Grounder::run() {
     GroundAction action;
     action.name = s.name;
     action.schema = s.index;
+    action.where = d.actions[static_cast<std::size_t>(s.index)].where;
     for (int o : binding) action.args.push_back(object_names_[o]);
     action.precondition = simplify_formula(s.precondition, binding, false);
     if (action.precondition.kind == GroundFormula::Kind::kFalse) continue;
@@ -656,6 +657,7 @@ std::expected<GroundTask, Error> Grounder::run() {
     goal = compile_formula(p.goal, none);
   }
   task_.goal = simplify_formula(goal, {}, false);
+  task_.goal_where = p.goal.where;
   for (const AtomInfo& a : atoms_) {
     if (a.task_id < 0) continue;
     if (a.init_true) task_.init_true.push_back(a.task_id);

@@ -96,7 +96,8 @@ class Translator {
     return s + ")";
   }
   std::expected<std::vector<kn::Condition>, Error> conjunction(const GroundFormula& f,
-                                                               const std::string& what) const;
+                                                               const std::string& what,
+                                                               const Error& where) const;
   std::expected<void, Error> clauses();
   std::expected<void, Error> action(std::size_t index);
   void analyse_unknown();
@@ -143,16 +144,18 @@ class Translator {
   std::string first_approximated_;
 };
 
-std::expected<std::vector<kn::Condition>, Error> Translator::conjunction(
-    const GroundFormula& f, const std::string& what) const {
+std::expected<std::vector<kn::Condition>, Error> Translator::conjunction(const GroundFormula& f,
+                                                                         const std::string& what,
+                                                                         const Error& where) const {
   std::vector<kn::Condition> out;
   if (f.kind == GroundFormula::Kind::kFalse)
     return std::vector<kn::Condition>{kn::Condition::never()};
   if (!f.is_conjunction_of_literals()) {
-    return std::unexpected(
-        error({}, fmt::format("{} is not a conjunction of literals; the knowledge level has no "
-                              "disjunctive queries",
-                              what)));
+    Error e = where;
+    e.message = fmt::format(
+        "{} is not a conjunction of literals; the knowledge level has no disjunctive queries",
+        what);
+    return std::unexpected(std::move(e));
   }
   std::vector<GroundLiteral> lits;
   f.collect_literals(lits);
@@ -732,7 +735,8 @@ std::expected<void, Error> Translator::action(std::size_t index) {
   kn::GroundAction a;
   a.name = g.name;
   for (const std::string& arg : g.args) a.args.push_back(*b_.find_object(arg));
-  auto pre = conjunction(g.precondition, "the precondition of " + g.label());
+  auto pre = conjunction(g.precondition, "the precondition of " + g.label(),
+                         make_error(t_.domain_file, g.where, ""));
   if (!pre) return std::unexpected(pre.error());
   a.pre = std::move(*pre);
   const std::set<int> pre_codes = precondition_codes(g);
@@ -758,9 +762,10 @@ std::expected<void, Error> Translator::action(std::size_t index) {
     auto dnf = to_dnf(e.condition, options_.max_dnf_terms);
     if (!dnf) {
       return std::unexpected(
-          error({}, fmt::format("a conditional effect of {} has a condition with more than {} "
-                                "disjunctive terms",
-                                g.label(), options_.max_dnf_terms)));
+          make_error(t_.domain_file, g.where,
+                     fmt::format("a conditional effect of {} has a condition with more than {} "
+                                 "disjunctive terms",
+                                 g.label(), options_.max_dnf_terms)));
     }
     bool approximated = false;
     for (const Term& term : *dnf) {
@@ -771,10 +776,11 @@ std::expected<void, Error> Translator::action(std::size_t index) {
       a.conditional.push_back(std::move(known));
       if (!needs_loss(term, pre_codes)) continue;
       if (options_.uncertain_effects == TranslateOptions::UncertainEffects::kReject) {
-        return std::unexpected(error(
-            {}, fmt::format("{} has a conditional effect whose condition may be unknown at plan "
-                            "time; the knowledge level cannot express its outcome exactly",
-                            g.label())));
+        return std::unexpected(make_error(
+            t_.domain_file, g.where,
+            fmt::format("{} has a conditional effect whose condition may be unknown at plan "
+                        "time; the knowledge level cannot express its outcome exactly",
+                        g.label())));
       }
       kn::ConditionalEffect maybe;
       for (const GroundLiteral& l : term) maybe.condition.push_back(maybe_of(l, atom_));
@@ -857,7 +863,7 @@ std::expected<Translation, Error> Translator::run() {
         "(sound, incomplete; first in {})",
         approximated_effects_, first_approximated_));
   }
-  auto goal = conjunction(t_.goal, "the goal");
+  auto goal = conjunction(t_.goal, "the goal", error(t_.goal_where, ""));
   if (!goal) return std::unexpected(goal.error());
   for (const kn::Condition& c : *goal) b_.add_goal(c);
   out_.atom_of = atom_;

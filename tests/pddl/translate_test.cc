@@ -227,6 +227,8 @@ TEST(TranslateTest, DisjunctivePreconditionIsRejected) {
   auto t = to_knowledge_task(ground_text(d, p));
   ASSERT_FALSE(t.has_value());
   EXPECT_NE(t.error().message.find("precondition of (a) is not a conjunction"), std::string::npos);
+  EXPECT_EQ(t.error().where.line, 1);  // the (:action of the schema, in the domain
+  EXPECT_EQ(t.error().where.column, 49);
 }
 
 TEST(TranslateTest, EverySuiteInstanceTranslatesOrIsRejectedWithAReason) {

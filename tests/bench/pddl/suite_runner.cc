@@ -7,7 +7,9 @@
 // Usage: kvp_pddl_suite_runner [--time-limit S=10] [--suite DIR] [--family F]...
 //                              [--memory-limit MB=0 (none)]
 //                              [--static-oneofs-as-constraints | --oneofs-as-constraints]
-// The last two select TranslateOptions::exactly_one (for comparisons; default Kx sets).
+//                              [--no-ex-falso]
+// The last ones select TranslateOptions::exactly_one (default Kx sets) and switch off
+// TranslateOptions::ex_falso, for comparisons.
 // Exit status: 0 when no plan failed validation, 1 otherwise, 77 when the suite is absent.
 #include <fmt/core.h>
 #include <poll.h>
@@ -53,6 +55,7 @@ std::string one_line(std::string s, std::size_t max = 120) {
 }
 
 // Child side: solve, write one tab-separated record to `fd`.
+bool g_ex_falso = true;
 kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
     kvp::pddl::TranslateOptions::ExactlyOne::kKx;
 
@@ -66,6 +69,7 @@ kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
   kvp::pddl::PddlSolveOptions opt;
   opt.time_limit_s = limit;
   opt.translate.exactly_one = g_exactly_one;
+  opt.translate.ex_falso = g_ex_falso;
   std::string record;
   auto s = kvp::pddl::solve_pddl(domain, problem, opt);
   if (!s) {
@@ -195,6 +199,8 @@ int main(int argc, char** argv) {
       dir = argv[++i];
     } else if (a == "--family" && i + 1 < argc) {
       only.insert(argv[++i]);
+    } else if (a == "--no-ex-falso") {
+      g_ex_falso = false;
     } else if (a == "--static-oneofs-as-constraints") {
       g_exactly_one = kvp::pddl::TranslateOptions::ExactlyOne::kStaticAsConstraints;
     } else if (a == "--oneofs-as-constraints") {
@@ -202,10 +208,10 @@ int main(int argc, char** argv) {
     } else if (a == "--memory-limit" && i + 1 < argc) {
       memory_mb = std::atol(argv[++i]);
     } else {
-      fmt::print(
-          stderr,
-          "usage: kvp_pddl_suite_runner [--time-limit S] [--suite DIR] [--family F]... "
-          "[--memory-limit MB] [--static-oneofs-as-constraints | --oneofs-as-constraints]\n");
+      fmt::print(stderr,
+                 "usage: kvp_pddl_suite_runner [--time-limit S] [--suite DIR] [--family F]... "
+                 "[--memory-limit MB] [--static-oneofs-as-constraints | --oneofs-as-constraints] "
+                 "[--no-ex-falso]\n");
       return 2;
     }
   }
