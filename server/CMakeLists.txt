@@ -4,6 +4,7 @@
 add_library(kvp_server_core STATIC
   core/planning_core.cc
   core/plan_export.cc
+  core/world_facts.cc
   core/geometric_world.cc
   core/geometric_oracle.cc
   core/motion_payload.cc core/swept_export.cc)

@@ -155,7 +155,45 @@ std::expected<k::ast::Problem, k::Error> standing_problem(const DomainSpec& spec
   return standing;
 }
 
+struct LoadedProblem {
+  k::ast::Problem problem;
+  std::unique_ptr<k::CompiledProblem> compiled;  // heap: the task is referred to by address
+};
+
+// The request's problem (its text, or the standing problem with its goal), compiled.
+std::expected<LoadedProblem, std::string> load_problem(const DomainSpec& spec,
+                                                       const k::ast::Domain& domain,
+                                                       const Request& request) {
+  const std::string file = fmt::format("request:{}", request.request_id);
+  auto problem = request.problem.empty() ? standing_problem(spec, request)
+                                         : k::parse_problem(request.problem, file);
+  if (!problem) return std::unexpected(problem.error().to_string());
+  auto compiled = k::compile(domain, *problem);
+  if (!compiled) return std::unexpected(compiled.error().to_string());
+  return LoadedProblem{std::move(*problem),
+                       std::make_unique<k::CompiledProblem>(std::move(*compiled))};
+}
+
 }  // namespace
+
+std::optional<std::string> PlanningCore::contradiction(const Request& request) const {
+  auto it = impl_->domains.find(request.domain);
+  if (it == impl_->domains.end() || it->second.spec.object_at.empty() || request.seen.empty()) {
+    return std::nullopt;
+  }
+  auto loaded = load_problem(it->second.spec, it->second.ast, request);
+  if (!loaded) return std::nullopt;  // plan() reports bad requests; nothing to compare here
+  const k::Task& task = loaded->compiled->task;
+  k::SymbolicOracle oracle(loaded->compiled->oracle);
+  k::ExternCache cache(task, oracle);
+  auto s = replay(task, request.history, cache);
+  if (!s) return std::nullopt;
+  auto changes = apply_seen(task, it->second.spec.object_at, request.seen, *s);
+  if (changes.empty()) return std::nullopt;
+  std::string out;
+  for (const auto& c : changes) out += (out.empty() ? "" : "; ") + c;
+  return out;
+}
 
 Plan PlanningCore::plan(const Request& request) const {
   const auto started = std::chrono::steady_clock::now();
@@ -167,17 +205,14 @@ Plan PlanningCore::plan(const Request& request) const {
     return invalid(fmt::format("unknown domain '{}'", request.domain));
   }
   const auto& domain = it->second;
-  const std::string file = fmt::format("request:{}", request.request_id);
-  auto problem = request.problem.empty() ? standing_problem(domain.spec, request)
-                                         : k::parse_problem(request.problem, file);
-  if (!problem) return invalid(problem.error().to_string());
-  auto compiled = k::compile(domain.ast, *problem);
-  if (!compiled) return invalid(compiled.error().to_string());
+  auto loaded = load_problem(domain.spec, domain.ast, request);
+  if (!loaded) return invalid(loaded.error());
+  auto& [problem, compiled] = *loaded;
   const k::Task& task = compiled->task;
 
   std::unique_ptr<k::ExternOracle> owned_oracle;
   if (domain.spec.oracle) {
-    auto made = domain.spec.oracle(task, *problem);
+    auto made = domain.spec.oracle(task, problem);
     if (!made) return invalid(fmt::format("the world of the problem: {}", made.error()));
     owned_oracle = std::move(*made);
   } else {
@@ -191,6 +226,12 @@ Plan PlanningCore::plan(const Request& request) const {
     if (!s) return invalid("cannot replan: " + s.error());
     start = std::move(*s);
   }
+  std::vector<std::string> corrections;
+  if (!domain.spec.object_at.empty() && !request.seen.empty()) {
+    k::KnowledgeState s = start ? *start : task.initial_state();
+    corrections = apply_seen(task, domain.spec.object_at, request.seen, s);
+    if (!corrections.empty()) start = std::move(s);
+  }
 
   k::PlannerOptions options;
   options.time_limit_s =
@@ -201,6 +242,7 @@ Plan PlanningCore::plan(const Request& request) const {
   k::PlanResult result = k::plan(task, oracle, options);
 
   Plan out;
+  out.world_corrections = std::move(corrections);
   out.expanded = result.stats.expanded;
   out.reason = result.reason;
   switch (result.status) {

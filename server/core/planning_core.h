@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,10 @@ struct DomainSpec {
   /// such requests are INVALID. The standing description of the world the server serves.
   std::string standing_problem;
   std::string standing_problem_file;  ///< where it came from, for error messages
+  /// The relation "object is at location" of the domain (a predicate rel(o, l) or a function
+  /// rel(o) = l), through which Request::seen corrects the knowledge; empty: the world state is
+  /// not used.
+  std::string object_at;
 };
 
 struct CoreConfig {
@@ -59,6 +64,11 @@ class PlanningCore {
   static std::expected<PlanningCore, std::string> create(const CoreConfig& config);
 
   Plan plan(const Request& request) const;
+  /// Whether the world (request.seen) contradicts the knowledge after request.history: the
+  /// corrections it would make, joined ("c2 is at target, not at source; ..."), or nullopt when
+  /// none (or the domain has no object_at). Cheap: compiles and replays, no search; externs are
+  /// not evaluated (taken as holding).
+  std::optional<std::string> contradiction(const Request& request) const;
   bool has_domain(const std::string& name) const;
   std::vector<std::string> domain_names() const;
 

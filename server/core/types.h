@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "server/core/world_facts.h"
+
 namespace kvp::server::core {
 
 /// Which robot-side agent executes a step (same values as the wire's ROLE_*).
@@ -35,6 +37,9 @@ struct Request {
   std::string goal;
   double time_limit = 0;  ///< s; 0: the configured default
   std::vector<ExecutedStep> history;
+  /// Where the world state shows objects (DomainSpec::object_at says what that means): where it
+  /// contradicts the knowledge (after the history), the world wins (world_facts.h).
+  std::vector<SeenObject> seen;
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -63,7 +68,8 @@ struct Plan {
   double planning_time = 0;  ///< s
   std::vector<Node> nodes;   ///< nodes[0] is the root; children come after their parents
   long expanded = 0;
-  std::string text, json, dot;  ///< the knowledge-level plan printed (when solved)
+  std::string text, json, dot;                 ///< the knowledge-level plan printed (when solved)
+  std::vector<std::string> world_corrections;  ///< knowledge the world state overruled
 };
 
 }  // namespace kvp::server::core

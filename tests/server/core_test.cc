@@ -296,3 +296,48 @@ TEST(PlanningCore, ABadStandingProblemIsRejectedAtCreation) {
   ASSERT_FALSE(made);
   EXPECT_NE(made.error().find("standing.kvp"), std::string::npos) << made.error();
 }
+
+TEST(PlanningCore, TheWorldOverrulesKnowledgeItContradicts) {
+  auto c = config();
+  c.domains[1].object_at = "on";
+  auto made = PlanningCore::create(c);
+  ASSERT_TRUE(made) << made.error();
+  const auto problem = read(kDeploy + "/domains/problems/force-02.kvp");
+  Request r{.request_id = "w", .domain = "force_sensing", .problem = problem};
+  // Seen where the knowledge has them, or at a location it does not know: nothing to correct.
+  r.seen = {{"c1", {"source"}}, {"c2", {"source"}}, {"nobody", {"target"}}};
+  EXPECT_FALSE(made->contradiction(r));
+  // Someone moved c2 to the target already.
+  r.seen = {{"c1", {"source"}}, {"c2", {"target"}}};
+  auto why = made->contradiction(r);
+  ASSERT_TRUE(why);
+  EXPECT_EQ(*why, "c2 is at target, not at source");
+  auto plan = made->plan(r);
+  ASSERT_EQ(plan.status, Status::kSolved) << plan.reason;
+  ASSERT_EQ(plan.world_corrections.size(), 1u);
+  for (const auto& n : plan.nodes) {
+    for (const auto& a : n.arguments) EXPECT_NE(a, "c2") << n.action;  // nothing left to do on c2
+  }
+  // A domain without object_at ignores the world.
+  r.domain = "mobile_manipulation";
+  r.problem = read(kDeploy + "/domains/problems/stacking-02.kvp");
+  EXPECT_FALSE(made->contradiction(r));
+}
+
+TEST(PlanningCore, AFunctionRelationIsCorrectedToo) {
+  auto c = config();
+  c.domains[0].object_at = "getObjectLocation";
+  auto made = PlanningCore::create(c);
+  ASSERT_TRUE(made);
+  Request r{.request_id = "m",
+            .domain = "mobile_manipulation",
+            .problem = read(kDeploy + "/domains/problems/stacking-02.kvp")};
+  // stacking-02: b1 starts at s_b1; seen on a parking place.
+  r.seen = {{"b1", {"p_b1"}}};
+  auto why = made->contradiction(r);
+  ASSERT_TRUE(why);
+  EXPECT_EQ(*why, "b1 is at p_b1, not at s_b1");
+  // Seen at two coinciding locations, one of them the known one: consistent.
+  r.seen = {{"b1", {"g_b2", "s_b1"}}};
+  EXPECT_FALSE(made->contradiction(r));
+}

@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// What the world state shows, as knowledge: where objects are. A domain names the relation that
+/// says an object is at a named location, either a predicate `rel(object, location)` (e.g.
+/// force_sensing's `on(c, t)`) or a function `rel(object) = location` (mobile_manipulation's
+/// `getObjectLocation(b)`). An object seen at a named location contradicts knowledge that puts
+/// it elsewhere; apply_seen() corrects the knowledge, so that replanning starts from the world
+/// as it is. Only contradictions change anything: what the knowledge does not know it keeps not
+/// knowing (perception actions stay in plans), and an object seen at no named location (in a
+/// hand, in transit) tells nothing.
+
+#include <string>
+#include <vector>
+
+#include "knowledge/state.h"
+#include "knowledge/task.h"
+
+namespace kvp::server::core {
+
+/// One object of a world state: the named locations its pose is at (several where locations
+/// coincide, e.g. a stack slot named twice). Names are the problem's.
+struct SeenObject {
+  std::string object;
+  std::vector<std::string> locations;
+};
+
+/// Corrects `s` where it contradicts `seen`, for the relation named `relation` (predicate or
+/// function, see the file comment); Kx inference is applied afterwards. Objects, locations or
+/// atoms the task does not have are ignored (the world holds more than a problem). Returns one
+/// line per correction, e.g. "c2 is at target, not at source". Seen at one location, the object
+/// becomes known there; at several (coinciding) ones, its location becomes unknown.
+std::vector<std::string> apply_seen(const knowledge::Task& task, const std::string& relation,
+                                    const std::vector<SeenObject>& seen,
+                                    knowledge::KnowledgeState& s);
+
+}  // namespace kvp::server::core
