@@ -57,6 +57,10 @@ std::expected<std::shared_ptr<const GeometricRobot>, std::string> GeometricRobot
   if (!camera) return std::unexpected(camera.error().message);
   robot->camera = std::make_unique<g::KinematicChain>(std::move(*camera));
   // The folded arm of deploy/scenarios/mobile_manipulation.yaml (lifts 2.0, -2.0, -1.0).
+  // Links that touch a held block: the gripper body and the fingers.
+  for (const char* name : {"katana_gripper_link", "katana_r_finger_link", "katana_l_finger_link"}) {
+    if (robot->model->find_link(name)) robot->gripper_links.emplace_back(name);
+  }
   robot->park = robot->model->home_configuration();
   const std::pair<const char*, double> folded[] = {{"katana_motor2_lift_joint", 2.0},
                                                    {"katana_motor3_lift_joint", -2.0},
@@ -85,6 +89,12 @@ std::optional<k::StateFootprint> GeometricOracle::footprint(const k::Task& task,
   for (k::ObjectId b : world_->blocks_near(l, radius)) {
     if (world_->location_term(b) >= 0) fp.terms.push_back(world_->location_term(b));
     if (world_->in_hand_atom(b) >= 0) fp.atoms.push_back(world_->in_hand_atom(b));
+  }
+  // Which block the hand holds moves with the arm (carry_held_object).
+  if (atom.name == "isReachableLocation" && options_.carry_held_object) {
+    for (k::ObjectId b : world_->blocks()) {
+      if (world_->in_hand_atom(b) >= 0) fp.atoms.push_back(world_->in_hand_atom(b));
+    }
   }
   // The queried object itself (isVisible / isFreeVolume) is excluded or placed by the query,
   // but its inHand and location still decide whether it is in the scene.
@@ -179,14 +189,29 @@ const std::optional<Eigen::VectorXd>& GeometricOracle::kinematic_solution(
 k::ExternResult GeometricOracle::reachable(k::ObjectId l, const k::KnowledgeState& s) {
   const auto near = world_->blocks_near(l, options_.near_radius);
   g::Scene scene = world_->scene(s, &near);
-  // The block at l (if any) is the one grasped: the fingers close around it.
+  g::RobotCollisionChecker checker(*robot_->geometry, &scene);
+  bool holding = false;
+  if (options_.carry_held_object) {
+    for (k::ObjectId b : world_->blocks()) {
+      const k::AtomId a = world_->in_hand_atom(b);
+      if (a < 0 || s.kf(a) != k::Truth::kTrue || holding) continue;
+      holding = true;
+      const double h = world_->options().block_size / 2 - 0.001;
+      // The block centre at the tool frame (the grasp puts the tool at the block centre).
+      (void)checker.attach({world_->name(b), robot_->model->link(robot_->arm->tip_link()).name,
+                            g::ConvexSet({*g::make_box(Eigen::Vector3d::Constant(h))}),
+                            robot_->gripper_links});
+    }
+  }
+  // The block at l (if any) is the one grasped: the fingers close around it. Holding a block,
+  // a block at l is never a motion's goal (putDown needs isFreeVolume there), so excluding it
+  // too costs nothing and keeps the search's answers those of the grasp.
   g::Exclusions exclude;
   for (k::ObjectId b : near) {
     if (world_->block_location(s, b) == l) exclude.push_back(world_->name(b));
   }
-  g::RobotCollisionChecker checker(*robot_->geometry, &scene);
   checker.set_scene_exclusions(exclude);
-  const Eigen::Vector3d target_w = world_->location(l).position;
+  const Eigen::Vector3d location_w = world_->location(l).position;
   k::ExternResult r;
   const auto bases = base_candidates(l, options_.standoff);
   std::string last_failure = "no base pose free of the scene";
@@ -200,12 +225,16 @@ k::ExternResult GeometricOracle::reachable(k::ObjectId l, const k::KnowledgeStat
       const double pitch = options_.approach_pitches[pi];
       const Eigen::Vector3d approach_w =
           std::cos(pitch) * toward - std::sin(pitch) * Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d target_w =
+          holding ? Eigen::Vector3d(location_w - options_.place_retreat * approach_w +
+                                    options_.place_lift * Eigen::Vector3d::UnitZ())
+                  : location_w;
       const auto target =
           g::IkTarget::position_approach(X_BW * target_w, X_BW.linear() * approach_w);
       // Collision-free IK: the solutions of the target alone (cached, they do not depend on the
       // state), taken in seed order, the first one free of this state's scene.
       for (int seed = 0; seed < std::max(1, options_.ik_seeds) && !r.value; ++seed) {
-        const IkKey key{l, static_cast<int>(bi), static_cast<int>(pi)};
+        const IkKey key{l, static_cast<int>(bi), static_cast<int>(pi), holding};
         const auto& q = kinematic_solution(key, seed, target);
         if (!q) {
           last_failure = "no IK solution";

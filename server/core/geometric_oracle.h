@@ -25,7 +25,8 @@
 /// at the block centre), planned by plan_arm_motion (direct motion first, then RRTConnect, per
 /// call seeded) and accepted only when the conservative swept-volume check passes; without
 /// plan_motions, the grasp configuration alone as one point at t = 0. When false: a short reason.
-/// Not modelled: a block held in the hand does not move with the arm in this check.
+/// Holding a block (carry_held_object), the block moves with the tool frame in every check and
+/// the motion ends at the pre-place pose (place_retreat back along the approach, place_lift up).
 ///
 /// IK: the kinematic solutions of each (location, base candidate, approach, seed) are cached in
 /// the oracle (they depend on geometry only); a state only decides which of them is free of its
@@ -61,7 +62,8 @@ struct GeometricRobot {
   std::unique_ptr<geometry::RobotGeometry> geometry;
   std::unique_ptr<geometry::KinematicChain> arm;
   std::unique_ptr<geometry::KinematicChain> camera;
-  Eigen::VectorXd park;  ///< arm folded (IK seed and perception posture)
+  Eigen::VectorXd park;                    ///< arm folded (IK seed and perception posture)
+  std::vector<std::string> gripper_links;  ///< links allowed to touch a held object
 
   /// Loads deploy/models/katana_robotino.urdf (or another model with chains arm and camera).
   static std::expected<std::shared_ptr<const GeometricRobot>, std::string> load(
@@ -91,6 +93,14 @@ struct GeometricOracleOptions {
   /// the folded arm to each collision-free IK solution of isReachableLocation; a solution
   /// without a swept-checked motion is rejected. Deterministic (per-call planner seed).
   bool plan_motions = true;
+  /// A block known to be in the hand moves with the tool frame (1 mm shrunk, axis-aligned with
+  /// the tool frame) in every check of isReachableLocation, and the arm's goal is then the
+  /// pre-place pose: `place_retreat` m back along the approach and `place_lift` m up (the last
+  /// straight move onto the support is the drivers' guarded move). The footprint then includes
+  /// every inHand atom.
+  bool carry_held_object = true;
+  double place_retreat = 0.03;
+  double place_lift = 0.01;
   double path_time_limit = 0.2;      ///< s per path planning call
   double trajectory_rate_hz = 10.0;  ///< payload samples of the arm trajectory (and its end)
 };
@@ -137,6 +147,7 @@ class GeometricOracle : public knowledge::ExternOracle {
     knowledge::ObjectId location;
     int base;
     int approach;
+    bool pre_place = false;  // the target backed off by place_retreat (holding a block)
     auto operator<=>(const IkKey&) const = default;
   };
   struct IkSlot {

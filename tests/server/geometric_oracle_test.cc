@@ -107,6 +107,15 @@ TEST_F(GeometricOracleTest, DefaultLayoutForThreeBlocks) {
 
 // The decoded motion of a true isReachableLocation payload: starts folded, ends with the tool at
 // the location, respects the velocity limits between samples.
+// Returns the tool's final position (world frame).
+Eigen::Vector3d final_tool(const GeometricRobot& robot, const MotionPayload& m) {
+  Eigen::VectorXd q = robot.park;
+  robot.arm->insert(Eigen::Map<const Eigen::VectorXd>(m.arm.back().q.data(), 5), q);
+  const geometry::Pose X_WB =
+      geometry::to_pose(geometry::Se2Pose{m.base_goal.x, m.base_goal.y, m.base_goal.yaw});
+  return X_WB * robot.arm->tip_pose(q).translation();
+}
+
 void expect_motion_to(const GeometricRobot& robot, const StackingWorld& world, k::ObjectId l,
                       const std::string& payload) {
   auto m = decode_motion(payload);
@@ -125,10 +134,7 @@ void expect_motion_to(const GeometricRobot& robot, const StackingWorld& world, k
           << joint.name << " point " << p;
     }
   }
-  chain.insert(Eigen::Map<const Eigen::VectorXd>(m->arm.back().q.data(), 5), q);
-  const geometry::Pose X_WB =
-      geometry::to_pose(geometry::Se2Pose{m->base_goal.x, m->base_goal.y, m->base_goal.yaw});
-  const Eigen::Vector3d tool = X_WB * chain.tip_pose(q).translation();
+  const Eigen::Vector3d tool = final_tool(robot, *m);
   EXPECT_LT((tool - world.location(l).position).norm(), 1e-3) << payload;
 }
 
@@ -177,6 +183,39 @@ TEST_F(GeometricOracleTest, AnswersDependOnTheFootprintOnlyNotOnHistory) {
   EXPECT_EQ(again.value, first.value);
   EXPECT_EQ(again.payload, first.payload);
   EXPECT_GT(used.stats().ik_cache_hits, 0);
+}
+
+TEST_F(GeometricOracleTest, AHeldBlockMovesWithTheArmToThePrePlacePose) {
+  auto s = task().initial_state();
+  put(task(), *world_, s, "b1", "p_b1");
+  hold(*world_, s, object(task(), "b1"));
+  const auto e = ext(task(), "isReachableLocation", {"p_b2"});
+  GeometricOracle oracle(robot(), *world_);
+  // Every block's inHand decides what the arm carries.
+  const auto fp = oracle.footprint(task(), e);
+  ASSERT_TRUE(fp.has_value());
+  for (const char* b : {"b1", "b2", "b3"}) {
+    const auto a = world_->in_hand_atom(object(task(), b));
+    EXPECT_TRUE(std::find(fp->atoms.begin(), fp->atoms.end(), a) != fp->atoms.end()) << b;
+  }
+  auto r = oracle.evaluate(task(), e, s);
+  ASSERT_TRUE(r.value) << r.payload;
+  auto m = decode_motion(r.payload);
+  ASSERT_TRUE(m.has_value()) << m.error();
+  // The motion ends 3 cm back along the approach and 1 cm up from the place pose.
+  const GeometricOracleOptions defaults;
+  const Eigen::Vector3d place = world_->location(object(task(), "p_b2")).position;
+  const Eigen::Vector3d tool = final_tool(*robot(), *m);
+  EXPECT_GE(tool.z(), place.z() + defaults.place_lift - 1e-3);
+  const Eigen::Vector3d lifted = place + defaults.place_lift * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR((tool - lifted).norm(), defaults.place_retreat, 1e-3);
+  // Not carrying: the same state's motion ends at the place pose itself.
+  GeometricOracleOptions empty_hand;
+  empty_hand.carry_held_object = false;
+  GeometricOracle plain(robot(), *world_, empty_hand);
+  auto p = plain.evaluate(task(), e, s);
+  ASSERT_TRUE(p.value) << p.payload;
+  expect_motion_to(*robot(), *world_, object(task(), "p_b2"), p.payload);
 }
 
 TEST_F(GeometricOracleTest, WithoutMotionPlanningThePayloadIsTheGraspConfiguration) {
