@@ -20,5 +20,8 @@ domains:
   - name: force_sensing
     file: domains/force_sensing.kvp
     standing_problem: domains/problems/force-03.kvp
+    # A container the world state shows within 0.15 m of a table's location is on that table:
+    # where that contradicts what the plan assumes, the server replans before the next step.
+    world_facts: {object_at: on, within: 0.15}
     # lift is the force-sensor agent's: it lifts and weighs (see deploy/scenarios/force_sensing.yaml)
     roles: {grasp: arm, lift: force, transferFast: arm, transferUpright: arm, putDown: arm}

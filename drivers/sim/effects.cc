@@ -79,6 +79,20 @@ msg::Pose carry(const msg::Pose& pose, const msg::Pose2D& from, const msg::Pose2
   return out;
 }
 
+std::optional<msg::WorldState> displacement(const msg::WorldState& truth, const std::string& object,
+                                            const std::string& location) {
+  const auto* o = find_object(truth, object);
+  const auto* l = find_location(truth, location);
+  if (o == nullptr || l == nullptr) return std::nullopt;
+  msg::WorldState change;
+  msg::ObjectState moved;
+  moved.id = o->id;
+  moved.pose = l->pose;
+  moved.attributes = {{kHeldBy, ""}};
+  change.objects.push_back(std::move(moved));
+  return change;
+}
+
 Effects compute_effects(const ActionSpec& spec, const std::vector<std::string>& arguments,
                         const msg::WorldState& truth, const std::string& robot_id,
                         const std::vector<msg::BaseTrajectoryPoint>& base_path) {

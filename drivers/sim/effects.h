@@ -3,6 +3,7 @@
 // current truth) to the changes it makes and the sensing outcome, and the rigid motion of held
 // objects with the base. No DDS, no timing (drivers/sim/sim_backend.h adds those).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,11 @@ bool reflects(const msg::WorldState& truth, const msg::WorldState& changes);
 
 /// The value of an object's attribute in the truth, if present.
 const std::string* find_attribute(const msg::ObjectState& object, const std::string& key);
+
+/// The change "object is now at location" (pose of the location, held by nobody), or nullopt
+/// when the truth has no such object or location.
+std::optional<msg::WorldState> displacement(const msg::WorldState& truth, const std::string& object,
+                                            const std::string& location);
 
 /// Reads a boolean attribute value ("true"/"false", "yes"/"no", "1"/"0").
 std::optional<bool> parse_bool(const std::string& value);

@@ -166,6 +166,12 @@ Scenario parse(const YAML::Node& root) {
     if (n["reason"]) f.reason = n["reason"].as<std::string>();
     if (n["at"]) f.at = n["at"].as<double>();
     if (!(f.at >= 0 && f.at <= 1)) fail(where + ".at", "must be within 0..1");
+    if (n["displace"] || n["to"]) {
+      f.displace = required(n, "displace", where);
+      f.to = required(n, "to", where);
+      if (!locations.contains(f.to))
+        fail(where + ".to", fmt::format("unknown location '{}'", f.to));
+    }
     s.faults.push_back(std::move(f));
   }
   return s;
@@ -239,7 +245,9 @@ msg::ObjectState fault_to_object(const FaultSpec& fault, size_t index) {
                   {"execution", std::to_string(fault.execution)},
                   {"robot", fault.robot},
                   {"reason", fault.reason},
-                  {"at", fmt::format("{}", fault.at)}};
+                  {"at", fmt::format("{}", fault.at)},
+                  {"displace", fault.displace},
+                  {"to", fault.to}};
   return o;
 }
 
@@ -253,6 +261,8 @@ std::optional<FaultSpec> fault_from_object(const msg::ObjectState& object) {
       if (kv.key == "robot") f.robot = kv.value;
       if (kv.key == "reason") f.reason = kv.value;
       if (kv.key == "at") f.at = std::stod(kv.value);
+      if (kv.key == "displace") f.displace = kv.value;
+      if (kv.key == "to") f.to = kv.value;
     }
   } catch (const std::exception&) {
     return std::nullopt;

@@ -55,13 +55,17 @@ struct ActionSpec {
   bool senses() const { return !attribute.empty(); }
 };
 
-/// "Fail the n-th execution of an action" (optionally only on one robot).
+/// "Fail the n-th execution of an action" (optionally only on one robot). With `displace` set,
+/// the step does not fail: as it starts, someone else moves object `displace` to location `to`
+/// (a world change the planner did not cause).
 struct FaultSpec {
   std::string action;
   uint32_t execution = 1;  // 1-based; 0: every execution
   std::string robot;       // empty: any robot
   std::string reason = "injected fault";
-  double at = 0.5;  // fraction of the motion done when it fails
+  double at = 0.5;       // fraction of the motion done when it fails
+  std::string displace;  // an object id
+  std::string to;        // a location name
 
   bool operator==(const FaultSpec&) const = default;
 };

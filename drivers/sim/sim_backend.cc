@@ -60,6 +60,15 @@ StepOutcome SimBackend::execute(const StepRequest& step, const ProgressFn& progr
         break;
       }
     }
+    if (fault && !fault->displace.empty()) {
+      // Not this robot's failure: the world changes under it while its step runs normally.
+      if (auto change = displacement(*truth, fault->displace, fault->to)) {
+        spdlog::info("sim {}: {} moved to {} by someone else", config_.robot_id, fault->displace,
+                     fault->to);
+        (void)link_.report(*change, config_.report_timeout);
+      }
+      fault.reset();
+    }
     if (needs_truth) {
       effects = compute_effects(spec, step.arguments, *truth, config_.robot_id, step.motion.base);
       if (effects.outcome.status != StepOutcome::Status::kSucceeded) return effects.outcome;

@@ -68,6 +68,11 @@ bool PlanningCore::has_domain(const std::string& name) const {
   return impl_->domains.contains(name);
 }
 
+const DomainSpec* PlanningCore::domain(const std::string& name) const {
+  auto it = impl_->domains.find(name);
+  return it == impl_->domains.end() ? nullptr : &it->second.spec;
+}
+
 std::vector<std::string> PlanningCore::domain_names() const {
   std::vector<std::string> out;
   for (const auto& [name, d] : impl_->domains) out.push_back(name);

@@ -49,6 +49,7 @@ struct DomainSpec {
   /// rel(o) = l), through which Request::seen corrects the knowledge; empty: the world state is
   /// not used.
   std::string object_at;
+  double object_at_within = 0.05;  ///< m: an object this close to a named location is at it
 };
 
 struct CoreConfig {
@@ -70,6 +71,8 @@ class PlanningCore {
   /// not evaluated (taken as holding).
   std::optional<std::string> contradiction(const Request& request) const;
   bool has_domain(const std::string& name) const;
+  /// The configuration of a domain, or null.
+  const DomainSpec* domain(const std::string& name) const;
   std::vector<std::string> domain_names() const;
 
   PlanningCore(PlanningCore&&) noexcept;

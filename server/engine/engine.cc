@@ -77,6 +77,9 @@ struct Engine::Record {
   int done_steps = 0;
   std::vector<std::string> sent_arguments;     // of the current step, run-time values filled
   std::map<std::string, msg::Outcome> sensed;  // sensed formula -> outcome, on this path
+  // The world contradiction the current plan revision was made for (its plan assumes the world
+  // as seen, while the history alone still disagrees): not a reason to replan again.
+  std::string world_accepted;
 
   bool executes() const { return request.options.mode == msg::Mode::kPlanAndExecute; }
 };
@@ -297,6 +300,16 @@ void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
     r.node.reset();
     finish(r, msg::RequestState::kSucceeded, "");
     return;
+  }
+  // Before each step after the first: has the world moved away from what the plan assumes?
+  if (!r.history.empty()) {
+    auto why = out_.world_contradiction(r.request, r.history, r.history.back().arguments);
+    if (why && *why != r.world_accepted) {
+      r.world_accepted = *why;
+      r.node.reset();  // still the step that just succeeded: not to be marked failed
+      step_failed(r, "the world changed: " + *why, true, now);
+      return;
+    }
   }
   r.node = node;
   r.command_id = next_command_id_++;

@@ -11,7 +11,8 @@
 //   so an agent never runs a step twice; a new command id is used only for a new step;
 // - no fixed guess of a step's duration: a running step is supervised through its agent's
 //   liveliness and heartbeat; only the acknowledgement and a stop have bounded waits;
-// - a failed step or a lost agent triggers replanning from the executed history (bounded
+// - a failed step, a lost agent, or a world state that contradicts the knowledge before the
+//   next step (Outbox::world_contradiction) triggers replanning from the executed history (bounded
 //   attempts, each a new plan revision), or FAILED when no attempt is left.
 
 #include <chrono>

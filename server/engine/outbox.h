@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,16 @@ class Outbox {
   virtual void publish_plan(const msg::Plan& plan) = 0;
   virtual void publish_status(const msg::ExecutionStatus& status) = 0;
   virtual void start_planning(PlanJob job) = 0;
+  /// Whether the latest world state contradicts the knowledge `history` leads to (an object
+  /// seen elsewhere than known), ignoring the objects in `exclude` (the last step just moved
+  /// them: the world may not show that yet). A description of the contradiction, or nullopt.
+  /// Synchronous and cheap (no search). Default: no world to compare with.
+  virtual std::optional<std::string> world_contradiction(const msg::PlanRequest& request,
+                                                         const std::vector<ExecutedStep>& history,
+                                                         const std::vector<std::string>& exclude) {
+    (void)request, (void)history, (void)exclude;
+    return std::nullopt;
+  }
 };
 
 }  // namespace kvp::server

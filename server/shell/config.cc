@@ -68,6 +68,15 @@ std::expected<FullConfig, std::string> load_config(const std::string& path) {
           return core::make_stacking_oracle(robot, task, problem);
         };
       }
+      if (const auto w = d["world_facts"]) {
+        spec.object_at = w["object_at"].as<std::string>("");
+        spec.object_at_within = w["within"].as<double>(0.05);
+        if (spec.object_at.empty() || !(spec.object_at_within > 0)) {
+          return std::unexpected(fmt::format(
+              "{}: domain {}: world_facts needs 'object_at' (a relation) and 'within' > 0 (m)",
+              path, spec.name));
+        }
+      }
       if (const auto standing = d["standing_problem"]) {
         const auto f = standing.as<std::string>();
         spec.standing_problem_file =

@@ -13,6 +13,9 @@
 //     - name: mobile_manipulation
 //       file: domains/mobile_manipulation.kvp    # relative to the configuration file
 //       roles: {moveCloseTo: base, pickUp: arm, putDown: arm, perceive: base}
+//       geometry: {robot: models/katana_robotino.urdf}   # externs by the geometric oracle
+//       standing_problem: domains/problems/stacking-03.kvp  # what goal-only requests plan from
+//       world_facts: {object_at: on, within: 0.15}  # world state -> knowledge (core/world_facts.h)
 
 #include <expected>
 #include <string>

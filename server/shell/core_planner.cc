@@ -1,5 +1,8 @@
 #include "server/shell/core_planner.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "server/core/motion_payload.h"
@@ -88,10 +91,34 @@ msg::Plan to_wire(const core::Plan& plan) {
   return out;
 }
 
-PlanJobResult CorePlanner::plan(const PlanJob& job, const WorldView&) {
-  PlanJobResult result;
-  result.request_id = job.request_id;
-  result.revision = job.revision;
+std::vector<core::SeenObject> seen_objects(const WorldView& world, double within,
+                                           const std::vector<std::string>& exclude) {
+  std::vector<core::SeenObject> out;
+  for (const auto& [source, w] : world) {
+    for (const auto& o : w.objects) {
+      if (std::find(exclude.begin(), exclude.end(), o.id) != exclude.end()) continue;
+      const bool held = std::any_of(o.attributes.begin(), o.attributes.end(), [](const auto& kv) {
+        return kv.key == "held_by" && !kv.value.empty();
+      });
+      if (held) continue;
+      core::SeenObject seen{o.id, {}};
+      for (const auto& [other, w2] : world) {
+        for (const auto& l : w2.locations) {
+          const double dx = o.pose.position.x - l.pose.position.x;
+          const double dy = o.pose.position.y - l.pose.position.y;
+          const double dz = o.pose.position.z - l.pose.position.z;
+          if (std::sqrt(dx * dx + dy * dy + dz * dz) <= within) seen.locations.push_back(l.name);
+        }
+      }
+      if (!seen.locations.empty()) out.push_back(std::move(seen));
+    }
+  }
+  return out;
+}
+
+namespace {
+
+core::Request core_request(const PlanJob& job) {
   core::Request request;
   request.request_id = job.request_id;
   request.domain = job.request.domain;
@@ -101,6 +128,36 @@ PlanJobResult CorePlanner::plan(const PlanJob& job, const WorldView&) {
   request.cancel = job.cancel.get();
   for (const auto& step : job.history) {
     request.history.push_back({step.action, step.arguments, to_core(step.outcome)});
+  }
+  return request;
+}
+
+}  // namespace
+
+std::optional<std::string> CorePlanner::world_contradiction(
+    const msg::PlanRequest& request, const std::vector<ExecutedStep>& history,
+    const std::vector<std::string>& exclude, const WorldView& world) {
+  const auto* spec = core_->domain(request.domain);
+  if (spec == nullptr || spec->object_at.empty()) return std::nullopt;
+  PlanJob job;
+  job.request_id = request.request_id;
+  job.request = request;
+  job.history = history;
+  auto r = core_request(job);
+  r.seen = seen_objects(world, spec->object_at_within, exclude);
+  return core_->contradiction(r);
+}
+
+PlanJobResult CorePlanner::plan(const PlanJob& job, const WorldView& world) {
+  PlanJobResult result;
+  result.request_id = job.request_id;
+  result.revision = job.revision;
+  core::Request request = core_request(job);
+  if (const auto* spec = core_->domain(job.request.domain); spec && !spec->object_at.empty()) {
+    // Plans start from the world as it is, except for what the last step just moved.
+    request.seen = seen_objects(
+        world, spec->object_at_within,
+        job.history.empty() ? std::vector<std::string>{} : job.history.back().arguments);
   }
   result.plan = to_wire(core_->plan(request));
   return result;

@@ -16,6 +16,10 @@ class CorePlanner final : public Planner {
  public:
   explicit CorePlanner(std::shared_ptr<const core::PlanningCore> core) : core_(std::move(core)) {}
   PlanJobResult plan(const PlanJob& job, const WorldView& world) override;
+  std::optional<std::string> world_contradiction(const msg::PlanRequest& request,
+                                                 const std::vector<ExecutedStep>& history,
+                                                 const std::vector<std::string>& exclude,
+                                                 const WorldView& world) override;
 
  private:
   std::shared_ptr<const core::PlanningCore> core_;
@@ -26,6 +30,11 @@ class CorePlanner final : public Planner {
 /// makes the plan INVALID with the reason.
 msg::Plan to_wire(const core::Plan& plan);
 std::expected<msg::Motion, std::string> motion_from_payload(const std::string& payload);
+
+/// Where the world shows each object: the named locations (of any source) within `within` m of
+/// its position. Objects held (attribute held_by) or named in `exclude` are left out.
+std::vector<core::SeenObject> seen_objects(const WorldView& world, double within,
+                                           const std::vector<std::string>& exclude);
 core::Outcome to_core(const msg::Outcome& o);
 
 }  // namespace kvp::server

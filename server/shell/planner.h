@@ -4,7 +4,9 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "idl/msg/types.h"
 #include "server/engine/outbox.h"
@@ -20,6 +22,14 @@ class Planner {
   /// Plans a job; never throws; polls `job.cancel`. The result's plan status says what came of
   /// it (PLAN_INVALID with a reason for a bad request).
   virtual PlanJobResult plan(const PlanJob& job, const WorldView& world) = 0;
+  /// Outbox::world_contradiction against `world`. Default: the world is not compared.
+  virtual std::optional<std::string> world_contradiction(const msg::PlanRequest& request,
+                                                         const std::vector<ExecutedStep>& history,
+                                                         const std::vector<std::string>& exclude,
+                                                         const WorldView& world) {
+    (void)request, (void)history, (void)exclude, (void)world;
+    return std::nullopt;
+  }
 };
 
 }  // namespace kvp::server

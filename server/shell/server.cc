@@ -72,6 +72,16 @@ struct Server::Impl final : Outbox {
     live.erase(s.request_id);
     if (++finished_in_generation >= config.instances_kept) rotate_writers();
   }
+  std::optional<std::string> world_contradiction(const msg::PlanRequest& request,
+                                                 const std::vector<ExecutedStep>& history,
+                                                 const std::vector<std::string>& exclude) override {
+    try {
+      return planner->world_contradiction(request, history, exclude, world);
+    } catch (const std::exception& e) {
+      spdlog::error("world check of {}: {}", request.request_id, e.what());
+      return std::nullopt;
+    }
+  }
   void start_planning(PlanJob job) override {
     auto snapshot = std::make_shared<WorldView>(world);
     pool.post([this, job = std::move(job), snapshot] {

@@ -164,6 +164,33 @@ TEST(EndToEnd, InjectedStepFailureIsReplannedIntoASuccessfulRevision) {
   EXPECT_EQ(outcome->plan->revision, outcome->status.revision);
 }
 
+TEST(EndToEnd, AWorldChangeThatContradictsThePlanIsReplanned) {
+  // deploy/scenarios/force_sensing_displaced.yaml: during the first grasp, c2 is moved to the
+  // target by someone else.
+  Deployment d(106, "force_sensing_displaced", "lwr1", {"arm", "force"}, 200);
+  ASSERT_TRUE(d.ready());
+  std::vector<msg::Plan> plans;
+  client::Callbacks cb;
+  cb.on_plan = [&](const msg::Plan& p) { plans.push_back(p); };
+  auto outcome = d.run(d.request("moved", "force_sensing", "force-03.kvp", "lwr1"), cb);
+  ASSERT_TRUE(outcome && outcome->succeeded()) << describe(outcome);
+  ASSERT_TRUE(outcome->plan);
+  EXPECT_EQ(outcome->plan->revision, 2u);
+  // The first plan moves c2; the replanned one leaves it where the world shows it.
+  auto touches_c2 = [](const msg::Plan& p) {
+    for (const auto& n : p.nodes) {
+      for (const auto& a : n.arguments) {
+        if (a == "c2") return true;
+      }
+    }
+    return false;
+  };
+  ASSERT_FALSE(plans.empty());
+  // (Revision 1 may be superseded before the client takes it: the plan topic keeps the latest.)
+  if (plans.front().revision == 1) EXPECT_TRUE(touches_c2(plans.front()));
+  EXPECT_FALSE(touches_c2(*outcome->plan));
+}
+
 TEST(EndToEnd, CancelMidExecutionEndsCanceledWithTheAgentsStopped) {
   Deployment d(103, "mobile_manipulation", "robotino1", {"base", "arm"}, 1);
   ASSERT_TRUE(d.ready());

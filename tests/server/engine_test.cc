@@ -21,6 +21,15 @@ struct Recorder : Outbox {
   void publish_plan(const msg::Plan& p) override { plans.push_back(p); }
   void publish_status(const msg::ExecutionStatus& s) override { statuses.push_back(s); }
   void start_planning(PlanJob job) override { jobs.push_back(std::move(job)); }
+  // What world_contradiction answers, and what it was asked.
+  std::optional<std::string> contradiction;
+  std::vector<std::vector<std::string>> excluded;
+  std::optional<std::string> world_contradiction(const msg::PlanRequest&,
+                                                 const std::vector<ExecutedStep>&,
+                                                 const std::vector<std::string>& exclude) override {
+    excluded.push_back(exclude);
+    return contradiction;
+  }
 
   int terminal_count(const std::string& id) const {
     int n = 0;
@@ -375,4 +384,32 @@ TEST_F(EngineTest, BranchOnAValueNeverSensedFailsWithTheReason) {
   complete({msg::OutcomeKind::kBool, true, ""});
   EXPECT_EQ(out.last_state(), msg::RequestState::kFailed);
   EXPECT_NE(out.statuses.back().reason.find("never sensed"), std::string::npos);
+}
+
+TEST_F(EngineTest, AWorldContradictionBeforeTheNextStepReplansOnce) {
+  beat();
+  engine->on_request(request("w", true), now);
+  engine->on_plan(line_plan(out.jobs[0], 3), now);
+  ASSERT_EQ(out.commands.size(), 1u);
+  EXPECT_TRUE(out.excluded.empty());  // the first step comes straight from the plan
+  out.contradiction = "c2 is at target, not at source";
+  complete();
+  // Not dispatched: replanned from the history, the step that just ran kept.
+  ASSERT_EQ(out.commands.size(), 1u);
+  ASSERT_EQ(out.jobs.size(), 2u);
+  ASSERT_EQ(out.jobs[1].history.size(), 1u);
+  // What the step just moved is not judged on a world state that may not show it yet.
+  EXPECT_EQ(out.excluded.back(), out.jobs[1].history[0].arguments);
+  EXPECT_NE(out.statuses.back().reason.find("the world changed: c2 is at target"),
+            std::string::npos)
+      << out.statuses.back().reason;
+  // The new plan was made for that world: the same contradiction does not replan again.
+  engine->on_plan(line_plan(out.jobs[1], 2), now);
+  ASSERT_EQ(out.commands.size(), 2u);
+  complete();
+  EXPECT_EQ(out.jobs.size(), 2u);
+  ASSERT_EQ(out.commands.size(), 3u);
+  complete();
+  EXPECT_EQ(out.last_state(), msg::RequestState::kSucceeded);
+  EXPECT_EQ(out.terminal_count("w"), 1);
 }
