@@ -187,7 +187,9 @@ TEST(EndToEnd, AWorldChangeThatContradictsThePlanIsReplanned) {
   };
   ASSERT_FALSE(plans.empty());
   // (Revision 1 may be superseded before the client takes it: the plan topic keeps the latest.)
-  if (plans.front().revision == 1) EXPECT_TRUE(touches_c2(plans.front()));
+  if (plans.front().revision == 1) {
+    EXPECT_TRUE(touches_c2(plans.front()));
+  }
   EXPECT_FALSE(touches_c2(*outcome->plan));
 }
 
