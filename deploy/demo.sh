@@ -17,7 +17,7 @@ speed=${KVP_DEMO_SPEED:-10}
 
 "$root/deploy/install-deps.sh"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build "$build" -j "$(nproc)" --target kvp-server kvp-agent kvp-sim kvp kvp-scene
+cmake --build "$build" -j "$(nproc)" --target kvp-server kvp-agent kvp-sim kvp kvp-scene kvp-plan
 mkdir -p "$out"
 bin_server=$build/server/kvp-server
 bin_scene=$build/server/kvp-scene
@@ -80,6 +80,13 @@ run_scenario mobile_manipulation "$root/deploy/scenarios/mobile_manipulation.yam
   "$root/deploy/domains/problems/stacking-03.kvp" base arm
 run_scenario force_sensing "$root/deploy/scenarios/force_sensing.yaml" lwr1 \
   "$root/deploy/domains/problems/force-03.kvp" arm force
+
+echo
+echo "== the MOBILE MANIPULATION plan's swept volumes (kvp-plan with geometry, no DDS)"
+"$build/server/kvp-plan" "$root/deploy/domains/mobile_manipulation.kvp" \
+  "$root/deploy/domains/problems/stacking-03.kvp" --world "$root/deploy/scenarios/mobile_manipulation.yaml" \
+  --validate --gltf "$out/mobile_manipulation-swept.glb" | sed -n '/^motions/,$p'
+echo "   swept volumes of every arm motion in $out/mobile_manipulation-swept.glb"
 
 echo
 echo "== demo done: outputs in $out"
