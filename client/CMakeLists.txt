@@ -7,7 +7,6 @@ add_library(kvp_client STATIC
   client.cc
   error.cc
   monitor_view.cc
-  names.cc
   render_dot.cc
   render_json.cc
   render_svg.cc

@@ -1,7 +1,7 @@
 #include <fmt/format.h>
 
-#include "client/names.h"
 #include "client/render.h"
+#include "idl/msg/names.h"
 
 namespace kvp::client {
 
@@ -68,7 +68,7 @@ E get_enum(const json& j, const char* name, const std::string& where,
 
 msg::Outcome outcome_from_json(const json& j, const std::string& where) {
   msg::Outcome o;
-  o.kind = get_enum<msg::OutcomeKind>(j, "kind", where, outcome_kind_from_string);
+  o.kind = get_enum<msg::OutcomeKind>(j, "kind", where, msg::outcome_kind_from_string);
   if (o.kind == msg::OutcomeKind::kBool) o.flag = get<bool>(j, "flag", where);
   if (o.kind == msg::OutcomeKind::kValue) o.value = get<std::string>(j, "value", where);
   return o;
@@ -136,7 +136,7 @@ Result<msg::Plan> plan_from_json(const json& j) {
     msg::Plan plan;
     plan.request_id = get<std::string>(j, "request_id", "plan");
     plan.revision = get<uint32_t>(j, "revision", "plan");
-    plan.status = get_enum<msg::PlanStatus>(j, "status", "plan", plan_status_from_string);
+    plan.status = get_enum<msg::PlanStatus>(j, "status", "plan", msg::plan_status_from_string);
     plan.reason = get_or<std::string>(j, "reason", "plan", "");
     plan.planning_time = get_or<double>(j, "planning_time", "plan", 0.0);
     if (j.contains("stamp")) {
@@ -150,12 +150,12 @@ Result<msg::Plan> plan_from_json(const json& j) {
       const std::string where = fmt::format("plan.nodes[{}]", i);
       msg::PlanNode node;
       node.step_id = get<uint32_t>(n, "step_id", where);
-      node.kind = get_enum<msg::NodeKind>(n, "kind", where, node_kind_from_string);
+      node.kind = get_enum<msg::NodeKind>(n, "kind", where, msg::node_kind_from_string);
       node.action = get_or<std::string>(n, "action", where, "");
       node.arguments = get_or<std::vector<std::string>>(n, "arguments", where, {});
       node.robot_id = get_or<std::string>(n, "robot_id", where, "");
       node.sensed = get_or<std::string>(n, "sensed", where, "");
-      node.role = n.contains("role") ? get_enum<msg::Role>(n, "role", where, role_from_string)
+      node.role = n.contains("role") ? get_enum<msg::Role>(n, "role", where, msg::role_from_string)
                                      : msg::Role::kNone;
       if (n.contains("motion")) node.motion = motion_from_json(n.at("motion"), where + ".motion");
       if (n.contains("edges")) {

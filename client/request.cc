@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "client/names.h"
+#include "idl/msg/names.h"
 
 namespace kvp::client {
 namespace detail {

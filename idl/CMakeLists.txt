@@ -22,6 +22,7 @@ add_library(kvp_idl STATIC
   dds/qos.cc
   dds/waitset.cc
   msg/convert.cc
+  msg/names.cc
   msg/validate.cc
   msg/time.cc)
 # The generated C sources compile into kvp_idl (PRIVATE), their headers are public.

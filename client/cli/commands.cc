@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "client/monitor_view.h"
-#include "client/names.h"
+#include "idl/msg/names.h"
 #include "client/render.h"
 
 namespace kvp::client::cli {

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "idl/msg/names.h"
 #include "idl/msg/time.h"
 
 namespace kvp::server {
@@ -549,7 +550,7 @@ void Engine::finish(Record& r, msg::RequestState state, const std::string& reaso
     }
   }
   const std::string id = r.request.request_id;
-  spdlog::info("request {}: {} {}", id, static_cast<int>(state), reason);
+  spdlog::info("request {}: {} {}", id, msg::to_string(state), reason);
   finished_[id] = r.status;
   finished_order_.push_back(id);
   while (finished_order_.size() > config_.finished_kept) {

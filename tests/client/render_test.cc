@@ -5,8 +5,8 @@
 
 #include <unistd.h>
 
-#include "client/names.h"
 #include "client/render.h"
+#include "idl/msg/names.h"
 #include "plans.h"
 
 using namespace kvp;
@@ -169,12 +169,12 @@ TEST(RenderSvg, FailingGraphvizIsAnError) {
 TEST(Names, RoundTrip) {
   for (uint8_t i = 0; i <= msg::kPlanStatusMax; ++i) {
     const auto s = static_cast<msg::PlanStatus>(i);
-    EXPECT_EQ(plan_status_from_string(to_string(s)), s);
+    EXPECT_EQ(msg::plan_status_from_string(to_string(s)), s);
   }
   for (uint8_t i = 0; i <= msg::kRoleMax; ++i) {
     const auto r = static_cast<msg::Role>(i);
-    EXPECT_EQ(role_from_string(to_string(r)), r);
+    EXPECT_EQ(msg::role_from_string(to_string(r)), r);
   }
   EXPECT_EQ(to_string(msg::RequestState::kCanceled), "canceled");
-  EXPECT_FALSE(plan_status_from_string("nope"));
+  EXPECT_FALSE(msg::plan_status_from_string("nope"));
 }

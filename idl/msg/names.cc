@@ -1,8 +1,8 @@
-#include "client/names.h"
+#include "idl/msg/names.h"
 
 #include <array>
 
-namespace kvp::client {
+namespace kvp::msg {
 namespace {
 
 template <class E, size_t N>
@@ -31,36 +31,34 @@ constexpr std::array<std::string_view, 3> kOutcomeKinds = {"none", "bool", "valu
 
 }  // namespace
 
-std::string_view to_string(msg::RequestState s) { return name_of(s, kRequestStates); }
-std::string_view to_string(msg::PlanStatus s) { return name_of(s, kPlanStatuses); }
-std::string_view to_string(msg::NodeState s) { return name_of(s, kNodeStates); }
-std::string_view to_string(msg::NodeKind k) { return name_of(k, kNodeKinds); }
-std::string_view to_string(msg::Role r) { return name_of(r, kRoles); }
-std::string_view to_string(msg::OutcomeKind k) { return name_of(k, kOutcomeKinds); }
+std::string_view to_string(RequestState s) { return name_of(s, kRequestStates); }
+std::string_view to_string(PlanStatus s) { return name_of(s, kPlanStatuses); }
+std::string_view to_string(NodeState s) { return name_of(s, kNodeStates); }
+std::string_view to_string(NodeKind k) { return name_of(k, kNodeKinds); }
+std::string_view to_string(Role r) { return name_of(r, kRoles); }
+std::string_view to_string(OutcomeKind k) { return name_of(k, kOutcomeKinds); }
 
-std::optional<msg::PlanStatus> plan_status_from_string(std::string_view s) {
-  return value_of<msg::PlanStatus>(s, kPlanStatuses);
+std::optional<PlanStatus> plan_status_from_string(std::string_view s) {
+  return value_of<PlanStatus>(s, kPlanStatuses);
 }
-std::optional<msg::NodeKind> node_kind_from_string(std::string_view s) {
-  return value_of<msg::NodeKind>(s, kNodeKinds);
+std::optional<NodeKind> node_kind_from_string(std::string_view s) {
+  return value_of<NodeKind>(s, kNodeKinds);
 }
-std::optional<msg::Role> role_from_string(std::string_view s) {
-  return value_of<msg::Role>(s, kRoles);
-}
-std::optional<msg::OutcomeKind> outcome_kind_from_string(std::string_view s) {
-  return value_of<msg::OutcomeKind>(s, kOutcomeKinds);
+std::optional<Role> role_from_string(std::string_view s) { return value_of<Role>(s, kRoles); }
+std::optional<OutcomeKind> outcome_kind_from_string(std::string_view s) {
+  return value_of<OutcomeKind>(s, kOutcomeKinds);
 }
 
-std::string outcome_label(const msg::Outcome& o) {
+std::string outcome_label(const Outcome& o) {
   switch (o.kind) {
-    case msg::OutcomeKind::kNone:
+    case OutcomeKind::kNone:
       return "";
-    case msg::OutcomeKind::kBool:
+    case OutcomeKind::kBool:
       return o.flag ? "true" : "false";
-    case msg::OutcomeKind::kValue:
+    case OutcomeKind::kValue:
       return o.value;
   }
   return "";
 }
 
-}  // namespace kvp::client
+}  // namespace kvp::msg
