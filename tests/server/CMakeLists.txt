@@ -29,7 +29,8 @@ kvp_discover_tests(kvp_server_wire_tests LABELS integration server)
 
 find_package(nlohmann_json REQUIRED)
 add_executable(kvp_plan_cli_tests kvp_plan_cli_test.cc)
-target_link_libraries(kvp_plan_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(kvp_plan_cli_tests PRIVATE kvp_test_support GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
 target_compile_definitions(kvp_plan_cli_tests PRIVATE
   KVP_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
   KVP_PDDL_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/pddl/data"

@@ -2,8 +2,8 @@
 // motions and the glTF of swept volumes, and bad input with file:line:column.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <array>
+#include "command.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,22 +12,10 @@
 
 namespace {
 
-struct CliRun {
-  int status;
-  std::string out;
-};
+using CliRun = kvp::test::CommandRun;
 
 CliRun run(const std::string& args) {
-  const std::string cmd = std::string(KVP_PLAN_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  CliRun r{-1, ""};
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return kvp::test::run_command(std::string(KVP_PLAN_BIN) + " " + args);
 }
 
 const std::string kDeploy = KVP_DEPLOY_DIR;
