@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "idl/msg/names.h"
 #include "client/render.h"
+#include "idl/msg/names.h"
 
 namespace kvp::client {
 namespace {

@@ -1,7 +1,7 @@
 #include <fmt/format.h>
 
-#include "idl/msg/names.h"
 #include "client/render.h"
+#include "idl/msg/names.h"
 
 namespace kvp::client {
 namespace {

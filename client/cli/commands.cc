@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 
 #include "client/monitor_view.h"
-#include "idl/msg/names.h"
 #include "client/render.h"
+#include "idl/msg/names.h"
 
 namespace kvp::client::cli {
 namespace {
