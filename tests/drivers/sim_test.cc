@@ -101,6 +101,14 @@ TEST(Scenario, MobileManipulationHasThreeBlocksAndTheDomainsActions) {
   ASSERT_EQ(faulty.faults.size(), 1u);
   EXPECT_EQ(faulty.faults[0].action, "pickUp");
   EXPECT_EQ(faulty.faults[0].execution, 1u);
+  auto displaced = load_scenario(scenario_dir() + "/force_sensing_displaced.yaml").value();
+  ASSERT_EQ(displaced.faults.size(), 1u);
+  EXPECT_EQ(displaced.faults[0].displace, "c2");
+  EXPECT_EQ(displaced.faults[0].to, "target");
+  // A displacement travels through the truth like any fault.
+  const auto back = fault_from_object(fault_to_object(displaced.faults[0], 0));
+  ASSERT_TRUE(back);
+  EXPECT_EQ(*back, displaced.faults[0]);
 }
 
 TEST(Scenario, ErrorsNameTheField) {
@@ -118,6 +126,9 @@ TEST(Scenario, ErrorsNameTheField) {
   EXPECT_EQ(error("actions: {a: {role: arm, effect: sense_bool, object_arg: 0}}"),
             "t.yaml: actions.a: a sensing effect needs 'attribute'");
   EXPECT_EQ(error("faults: [{action: b}]"), "t.yaml: faults[0].action: 'b' is not in actions");
+  EXPECT_EQ(error("actions: {a: {role: arm, effect: none}}\n"
+                  "faults: [{action: a, displace: o, to: nowhere}]"),
+            "t.yaml: faults[0].to: unknown location 'nowhere'");
   EXPECT_EQ(error("objects: [{id: o, at: nowhere}]"),
             "t.yaml: objects[0].at: unknown location 'nowhere'");
   EXPECT_EQ(error("objects: [{id: o, pose: [1, 2]}]"),
