@@ -49,6 +49,19 @@ struct Path {
 
 using Conds = std::vector<Condition>;
 
+// When a solved sub-plan may be reused from another state: `w` holds there, and the state
+// agrees with the one the node was built in on every Kx component in `comps` (the active bit
+// of each set, the Kf of each atom; `sig` holds those bytes, `hash` one hash per component).
+// A Kx component is a maximal group of Kx sets linked by shared atoms: Kx inference reads and
+// writes nothing outside one component, so a sub-plan whose conditions, regressed, mention no
+// atom of a component does not depend on it.
+struct ReuseCond {
+  Conds w;
+  std::vector<int> comps;  // sorted
+  std::vector<uint64_t> hash;
+  std::vector<uint8_t> sig;
+};
+
 class Planner {
  public:
   // `start`: when plan() was called, so times and the time limit include building the
@@ -169,7 +182,62 @@ class Planner {
       if (any)
         for (auto [a, pos] : set.literals) relevant_[a] = 1;
     }
-    reuse_ok_ = opt_.reuse_subplans && task_.kx_sets().empty();
+    reuse_ok_ = opt_.reuse_subplans && (opt_.reuse_with_kx || task_.kx_sets().empty());
+    kx_components();
+    // The reuse argument takes every state to be closed under Kx inference (true of every
+    // state apply() and branch() produce); a start state given from outside may not be.
+    if (!task_.kx_sets().empty()) {
+      KnowledgeState closed = init;
+      if (!apply_kx_inference(task_, closed) || !(closed == init)) reuse_ok_ = false;
+    }
+  }
+
+  // Union-find over the Kx sets, joined by shared atoms.
+  void kx_components() {
+    const auto& sets = task_.kx_sets();
+    std::vector<int> parent(sets.size());
+    for (size_t i = 0; i < sets.size(); ++i) parent[i] = static_cast<int>(i);
+    auto find = [&](int x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (AtomId a = 0; a < task_.num_atoms(); ++a) {
+      const auto& of = task_.kx_of_atom()[a];
+      for (size_t k = 1; k < of.size(); ++k) parent[find(of[k])] = find(of[0]);
+    }
+    std::vector<int> comp_of_root(sets.size(), -1);
+    comp_of_atom_.assign(task_.num_atoms(), -1);
+    for (size_t i = 0; i < sets.size(); ++i) {
+      int r = find(static_cast<int>(i));
+      if (comp_of_root[r] < 0) {
+        comp_of_root[r] = static_cast<int>(comp_sets_.size());
+        comp_sets_.emplace_back();
+        comp_atoms_.emplace_back();
+      }
+      int c = comp_of_root[r];
+      comp_sets_[c].push_back(static_cast<int>(i));
+      for (auto [a, pos] : sets[i].literals)
+        if (comp_of_atom_[a] < 0) {
+          comp_of_atom_[a] = c;
+          comp_atoms_[c].push_back(a);
+        }
+    }
+  }
+
+  // The bytes of component c in s: Kf of its atoms, then the active bit of its sets.
+  void comp_sig(const KnowledgeState& s, int c, std::vector<uint8_t>& out) const {
+    for (AtomId a : comp_atoms_[c]) out.push_back(static_cast<uint8_t>(s.kf(a)));
+    for (int k : comp_sets_[c]) out.push_back(s.kx_active(k) ? 3 : 4);
+  }
+  uint64_t comp_hash(const KnowledgeState& s, int c) const {
+    uint64_t h = 1469598103934665603ull;
+    auto mix = [&](uint64_t w) {
+      h ^= w;
+      h *= 1099511628211ull;
+    };
+    for (AtomId a : comp_atoms_[c]) mix(static_cast<uint64_t>(s.kf(a)));
+    for (int k : comp_sets_[c]) mix(s.kx_active(k) ? 3 : 4);
+    return h;
   }
 
   int last_tier() const { return static_cast<int>(tiers_.size()) - 1; }
@@ -201,24 +269,80 @@ class Planner {
 
   // ---- plan nodes and their weakest conditions (for reuse) -------------------------------
 
-  int add_node(PlanNode n, std::optional<Conds> w) {
+  int add_node(PlanNode n, std::optional<ReuseCond> w) {
     int id = tree_.add(std::move(n));
     if (w) {
-      std::sort(w->begin(), w->end(), [](const Condition& a, const Condition& b) {
+      auto& c = w->w;
+      std::sort(c.begin(), c.end(), [](const Condition& a, const Condition& b) {
         return std::tie(a.kind, a.id, a.value) < std::tie(b.kind, b.id, b.value);
       });
-      w->erase(std::unique(w->begin(), w->end()), w->end());
+      c.erase(std::unique(c.begin(), c.end()), c.end());
     }
     w_.push_back(std::move(w));
     if (w_.back()) candidates_.push_back(id);
     return id;
   }
 
-  std::optional<Conds> goal_w() {
+  std::optional<ReuseCond> goal_w() {
     if (!reuse_ok_ || !task_.goal_foralls().empty()) return std::nullopt;
     for (const auto& c : task_.goal())
       if (c.is_extern()) return std::nullopt;
-    return task_.goal();
+    return ReuseCond{task_.goal(), {}, {}, {}};
+  }
+
+  // The reuse condition `w` plus the state of the components `comps` in s.
+  ReuseCond make_cond(Conds w, std::vector<int> comps, const KnowledgeState& s) {
+    std::sort(comps.begin(), comps.end());
+    comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
+    ReuseCond r{std::move(w), std::move(comps), {}, {}};
+    for (int c : r.comps) {
+      r.hash.push_back(comp_hash(s, c));
+      comp_sig(s, c, r.sig);
+    }
+    return r;
+  }
+
+  // `hashes`: comp_hash of every component in s, or null (computed here).
+  bool comps_match(const ReuseCond& r, const KnowledgeState& s,
+                   const std::vector<uint64_t>* hashes) const {
+    for (size_t k = 0; k < r.comps.size(); ++k)
+      if ((hashes ? (*hashes)[r.comps[k]] : comp_hash(s, r.comps[k])) != r.hash[k]) return false;
+    size_t off = 0;
+    for (int c : r.comps) {
+      for (AtomId a : comp_atoms_[c])
+        if (static_cast<uint8_t>(s.kf(a)) != r.sig[off++]) return false;
+      for (int k : comp_sets_[c])
+        if ((s.kx_active(k) ? 3 : 4) != r.sig[off++]) return false;
+    }
+    return true;
+  }
+
+  bool reusable(int node, const KnowledgeState& s) {
+    const auto& r = w_[node];
+    return r && comps_match(*r, s, nullptr) && holds_all(task_, r->w, s, &cache_);
+  }
+
+  // Prepares the regression of `next` (the successor's condition; `post` is the state the
+  // step or branch leads to, from which the successor must be reusable). A query on an atom of
+  // a Kx component is decided by the component's state (Kf and Kw once the atom is known), and
+  // that state after the step is a function of its state before (effects and Kx inference
+  // stay inside components; conditional effects are pinned by the caller): such a query is
+  // dropped and its component pinned instead. The other queries go to `rest` to be regressed.
+  bool absorb(int next, const KnowledgeState& post, Conds& rest, std::vector<int>& comps) {
+    if (!reusable(next, post)) return false;
+    const ReuseCond& r = *w_[next];
+    comps.insert(comps.end(), r.comps.begin(), r.comps.end());
+    for (const auto& c : r.w) {
+      if (c.is_atom_query() && comp_of_atom_[c.id] >= 0) {
+        comps.push_back(comp_of_atom_[c.id]);
+        bool kw = c.kind == CondKind::kKw || c.kind == CondKind::kNotKw;
+        // An unknown atom stays unknown through the step, and its Kw bit is not touched by Kx
+        // inference: Kw queries on it are regressed like any other.
+        if (!kw || post.kf(c.id) != Truth::kUnknown) continue;
+      }
+      rest.push_back(c);
+    }
+    return true;
   }
 
   // Conditions that pin atom a to its value in s (Kf and Kw).
@@ -240,12 +364,16 @@ class Planner {
 
   // Weakest condition (sufficient, not necessary) under which the step's sub-plan works:
   // regression of the successor's condition through the action, made exact wherever the
-  // outcome of an effect depends on the state.
-  std::optional<Conds> step_w(ActionId id, const KnowledgeState& s,
-                              const std::optional<Conds>& next) {
-    if (!next) return std::nullopt;
+  // outcome of an effect depends on the state. `s` is the state before the step, `post` the
+  // state after it.
+  std::optional<ReuseCond> step_w(ActionId id, const KnowledgeState& s, const KnowledgeState& post,
+                                  int next) {
+    if (!w_[next]) return std::nullopt;
     const GroundAction& a = task_.actions()[id];
     if (!a.foralls.empty()) return std::nullopt;
+    Conds rest;
+    std::vector<int> comps;
+    if (!absorb(next, post, rest, comps)) return std::nullopt;
     Conds w;
     std::vector<const std::vector<Effect>*> fired{&a.effects};
     for (const auto& ce : a.conditional) {
@@ -270,7 +398,7 @@ class Planner {
         else
           terms[e.id] = terms[e.id] || e.kind == EffectKind::kSetValue;
       }
-    for (const auto& c : *next) {
+    for (const auto& c : rest) {
       if (c.is_atom_query() && atoms.count(c.id)) {
         exact_atom(c.id, s, false, w);
       } else if (c.is_term_query() && terms.count(c.id)) {
@@ -298,23 +426,38 @@ class Planner {
           w.push_back(Condition::not_kv(t));
       }
     }
-    return w;
+    return make_cond(std::move(w), std::move(comps), s);
   }
 
-  std::optional<Conds> branch_w(AtomId p, int t, int f) {
+  // `s`: the state of the branch; `st_t` / `st_f`: its outcomes (null when impossible).
+  std::optional<ReuseCond> branch_w(AtomId p, int t, int f, const KnowledgeState& s,
+                                    const KnowledgeState* st_t, const KnowledgeState* st_f) {
     Conds w{Condition::kw(p)};
-    for (int c : {t, f}) {
-      if (c < 0) continue;
-      if (!w_[c]) return std::nullopt;
-      for (const auto& x : *w_[c])
+    std::vector<int> comps;
+    // Which outcomes are possible depends only on p's component (pinned here).
+    const int cp = comp_of_atom_[p];
+    if (cp >= 0) comps.push_back(cp);
+    for (auto [c, st] : {std::pair{t, st_t}, std::pair{f, st_f}}) {
+      if (c < 0 || st == nullptr) {
+        if (cp < 0) return std::nullopt;
+        continue;
+      }
+      Conds rest;
+      if (!absorb(c, *st, rest, comps)) return std::nullopt;
+      for (const auto& x : rest)
         if (!(x.is_atom_query() && x.id == p)) w.push_back(x);
     }
-    return w;
+    return make_cond(std::move(w), std::move(comps), s);
   }
 
   int find_reuse(const KnowledgeState& s) {
-    for (auto it = candidates_.rbegin(); it != candidates_.rend(); ++it)
-      if (holds_all(task_, *w_[*it], s, &cache_)) return *it;
+    std::vector<uint64_t> hashes;
+    for (size_t c = 0; c < comp_atoms_.size(); ++c)
+      hashes.push_back(comp_hash(s, static_cast<int>(c)));
+    for (auto it = candidates_.rbegin(); it != candidates_.rend(); ++it) {
+      const ReuseCond& r = *w_[*it];
+      if (comps_match(r, s, &hashes) && holds_all(task_, r.w, s, &cache_)) return *it;
+    }
     return -1;
   }
 
@@ -528,6 +671,14 @@ class Planner {
   std::optional<int> solve(const KnowledgeState& s, int tier, int depth) {
     if (limit_hit_ || dead_.count(s)) return std::nullopt;
     if (goal_holds(task_, s, &cache_)) return goal_node_;
+    // Outcomes can lead back to a state being solved further up (e.g. sensing, then losing the
+    // knowledge again): the recursion has no cycle check, so it is bounded instead of
+    // overflowing the stack.
+    if (depth > kMaxBranchNesting) {
+      limit_hit_ = true;
+      limit_reason_ = "branch nesting limit reached";
+      return std::nullopt;
+    }
     bool reuse = reuse_ok_ && depth > 0;
     if (reuse) {
       int r = find_reuse(s);
@@ -583,7 +734,7 @@ class Planner {
   }
 
   bool path_end_ok(const KnowledgeState& e, int reuse) {
-    if (reuse >= 0) return holds_all(task_, *w_[reuse], e, &cache_);
+    if (reuse >= 0) return reusable(reuse, e);
     return goal_holds(task_, e, &cache_);
   }
 
@@ -640,12 +791,12 @@ class Planner {
         for (const auto& c : task_.actions()[m.action].pre)
           if (c.kind == CondKind::kExternStar)
             n.payloads.push_back(cache_.evaluate(c.id, st[i]).payload);
-        auto w = reuse_ok_ ? step_w(m.action, st[i], w_[node]) : std::nullopt;
+        auto w = reuse_ok_ ? step_w(m.action, st[i], st[i + 1], node) : std::nullopt;
         node = add_node(std::move(n), std::move(w));
         continue;
       }
       // A branch whose chosen continuation works without the observation is not needed.
-      if (w_[node] && holds_all(task_, *w_[node], st[i], &cache_)) continue;
+      if (reusable(node, st[i])) continue;
       auto other = branch(task_, st[i], m.atom, !m.outcome);
       int other_node = -1;
       if (other) {
@@ -658,7 +809,11 @@ class Planner {
       n.atom = m.atom;
       n.if_true = m.outcome ? node : other_node;
       n.if_false = m.outcome ? other_node : node;
-      auto w = reuse_ok_ ? branch_w(m.atom, n.if_true, n.if_false) : std::nullopt;
+      const KnowledgeState* other_state = other ? &*other : nullptr;
+      auto w = reuse_ok_ ? branch_w(m.atom, n.if_true, n.if_false, st[i],
+                                    m.outcome ? &st[i + 1] : other_state,
+                                    m.outcome ? other_state : &st[i + 1])
+                         : std::nullopt;
       node = add_node(std::move(n), std::move(w));
     }
     return node;
@@ -696,6 +851,8 @@ class Planner {
     tree_ = std::move(out);
   }
 
+  static constexpr int kMaxBranchNesting = 1000;
+
   const Task& task_;
   const PlannerOptions& opt_;
   ExternCache cache_;
@@ -708,7 +865,10 @@ class Planner {
   std::vector<char> relevant_;
   bool reuse_ok_ = false;
   PlanTree tree_;
-  std::vector<std::optional<Conds>> w_;
+  std::vector<std::optional<ReuseCond>> w_;
+  std::vector<int> comp_of_atom_;                // Kx component of each atom, -1: none
+  std::vector<std::vector<AtomId>> comp_atoms_;  // per component
+  std::vector<std::vector<int>> comp_sets_;      // per component
   std::vector<int> candidates_;
   int goal_node_ = -1;
   std::unordered_set<KnowledgeState, StateHash> dead_;

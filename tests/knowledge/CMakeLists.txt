@@ -5,6 +5,7 @@ add_executable(kvp_knowledge_tests
   plan_tree_test.cc
   task_api_test.cc
   cli_test.cc
+  kx_reuse_test.cc
 )
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(kvp_knowledge_tests PRIVATE kvp_knowledge GTest::gtest_main
