@@ -170,11 +170,11 @@ Task random_keys_task(uint32_t seed) {
 TEST(KxReuse, RandomTasksValidateAndAgreeWithoutReuse) {
   int solved = 0, reused_plans = 0;
   long reused = 0;
-  for (uint32_t seed = 1; seed <= 200; ++seed) {
-    Task task = seed % 3 == 0 ? random_task(seed) : random_keys_task(seed);
+  for (uint32_t seed = 1; seed <= 240; ++seed) {
+    Task task = seed % 4 == 0 ? random_task(seed) : random_keys_task(seed);
     PlannerOptions on, off;
     on.time_limit_s = off.time_limit_s = 1;
-    on.node_limit = off.node_limit = 20'000;
+    on.node_limit = off.node_limit = 5'000;
     off.reuse_with_kx = false;
     SymbolicOracle o1(SymbolicRules{}), o2(SymbolicRules{});
     PlanResult r0 = plan(task, o2, off);
