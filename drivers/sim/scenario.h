@@ -101,6 +101,6 @@ msg::ObjectState fault_to_object(const FaultSpec& fault, size_t index);
 std::optional<FaultSpec> fault_from_object(const msg::ObjectState& object);
 
 /// The attribute a picked object carries: the id of the robot holding it.
-inline constexpr const char* kHeldBy = "held_by";
+inline constexpr const char* kHeldBy = msg::kHeldByAttribute;
 
 }  // namespace kvp::drivers::sim

@@ -75,6 +75,9 @@ struct Motion {
 };
 
 // --- rt/kvp/world_state
+/// The ObjectState attribute naming the robot that holds the object ("" or absent: nobody). A
+/// held object's pose moves with the robot; the server reads no location fact from it.
+inline constexpr const char* kHeldByAttribute = "held_by";
 struct ObjectState {
   std::string id, type;
   Pose pose;

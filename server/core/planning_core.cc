@@ -27,6 +27,7 @@ struct PlanningCore::Impl {
   struct LoadedDomain {
     DomainSpec spec;
     k::ast::Domain ast;
+    std::optional<k::ast::Problem> standing;  ///< spec.standing_problem, parsed at create()
   };
   CoreConfig config;
   std::map<std::string, LoadedDomain> domains;
@@ -52,14 +53,16 @@ std::expected<PlanningCore, std::string> PlanningCore::create(const CoreConfig& 
                                            spec.name, spec.file, action.name));
       }
     }
+    std::optional<k::ast::Problem> standing;
     if (!spec.standing_problem.empty()) {
-      auto standing = k::parse_problem(spec.standing_problem, spec.standing_problem_file);
-      if (!standing) return std::unexpected(standing.error().to_string());
-      if (auto ok = k::compile(*ast, *standing); !ok) {
+      auto parsed = k::parse_problem(spec.standing_problem, spec.standing_problem_file);
+      if (!parsed) return std::unexpected(parsed.error().to_string());
+      if (auto ok = k::compile(*ast, *parsed); !ok) {
         return std::unexpected(ok.error().to_string());
       }
+      standing = std::move(*parsed);
     }
-    impl->domains[spec.name] = {spec, std::move(*ast)};
+    impl->domains[spec.name] = {spec, std::move(*ast), std::move(standing)};
   }
   return PlanningCore(std::move(impl));
 }
@@ -139,10 +142,10 @@ std::expected<k::KnowledgeState, std::string> replay(const k::Task& task,
 // A goal-only request: the standing problem with the request's goal. The goal is parsed as the
 // goal section of a one-line problem header, so its errors point into the request's goal text
 // (line 2 is the goal's first line).
-std::expected<k::ast::Problem, k::Error> standing_problem(const DomainSpec& spec,
-                                                          const Request& request) {
+std::expected<k::ast::Problem, k::Error> standing_problem(
+    const DomainSpec& spec, const std::optional<k::ast::Problem>& parsed, const Request& request) {
   const std::string goal_file = fmt::format("request:{}:goal", request.request_id);
-  if (spec.standing_problem.empty()) {
+  if (!parsed) {
     return std::unexpected(
         k::Error{goal_file, 0, 0,
                  fmt::format("domain '{}' has no standing problem: send a problem, not only a goal",
@@ -151,12 +154,11 @@ std::expected<k::ast::Problem, k::Error> standing_problem(const DomainSpec& spec
   if (request.goal.empty()) {
     return std::unexpected(k::Error{goal_file, 0, 0, "the request has neither problem nor goal"});
   }
-  auto standing = k::parse_problem(spec.standing_problem, spec.standing_problem_file);
-  if (!standing) return standing;
   auto goal = k::parse_problem(
-      fmt::format("problem goal for {} goal:\n{}", standing->domain_name, request.goal), goal_file);
+      fmt::format("problem goal for {} goal:\n{}", parsed->domain_name, request.goal), goal_file);
   if (!goal) return std::unexpected(goal.error());
-  standing->goal = std::move(goal->goal);
+  k::ast::Problem standing = *parsed;
+  standing.goal = std::move(goal->goal);
   return standing;
 }
 
@@ -166,11 +168,11 @@ struct LoadedProblem {
 };
 
 // The request's problem (its text, or the standing problem with its goal), compiled.
-std::expected<LoadedProblem, std::string> load_problem(const DomainSpec& spec,
-                                                       const k::ast::Domain& domain,
-                                                       const Request& request) {
+std::expected<LoadedProblem, std::string> load_problem(
+    const DomainSpec& spec, const k::ast::Domain& domain,
+    const std::optional<k::ast::Problem>& standing, const Request& request) {
   const std::string file = fmt::format("request:{}", request.request_id);
-  auto problem = request.problem.empty() ? standing_problem(spec, request)
+  auto problem = request.problem.empty() ? standing_problem(spec, standing, request)
                                          : k::parse_problem(request.problem, file);
   if (!problem) return std::unexpected(problem.error().to_string());
   auto compiled = k::compile(domain, *problem);
@@ -186,7 +188,8 @@ std::optional<std::string> PlanningCore::contradiction(const Request& request) c
   if (it == impl_->domains.end() || it->second.spec.object_at.empty() || request.seen.empty()) {
     return std::nullopt;
   }
-  auto loaded = load_problem(it->second.spec, it->second.ast, request);
+  const auto& d = it->second;
+  auto loaded = load_problem(d.spec, d.ast, d.standing, request);
   if (!loaded) return std::nullopt;  // plan() reports bad requests; nothing to compare here
   const k::Task& task = loaded->compiled->task;
   k::SymbolicOracle oracle(loaded->compiled->oracle);
@@ -210,7 +213,7 @@ Plan PlanningCore::plan(const Request& request) const {
     return invalid(fmt::format("unknown domain '{}'", request.domain));
   }
   const auto& domain = it->second;
-  auto loaded = load_problem(domain.spec, domain.ast, request);
+  auto loaded = load_problem(domain.spec, domain.ast, domain.standing, request);
   if (!loaded) return invalid(loaded.error());
   auto& [problem, compiled] = *loaded;
   const k::Task& task = compiled->task;

@@ -98,16 +98,17 @@ std::vector<core::SeenObject> seen_objects(const WorldView& world, double within
     for (const auto& o : w.objects) {
       if (std::find(exclude.begin(), exclude.end(), o.id) != exclude.end()) continue;
       const bool held = std::any_of(o.attributes.begin(), o.attributes.end(), [](const auto& kv) {
-        return kv.key == "held_by" && !kv.value.empty();
+        return kv.key == msg::kHeldByAttribute && !kv.value.empty();
       });
       if (held) continue;
       core::SeenObject seen{o.id, {}};
       for (const auto& [other, w2] : world) {
         for (const auto& l : w2.locations) {
-          const double dx = o.pose.position.x - l.pose.position.x;
-          const double dy = o.pose.position.y - l.pose.position.y;
-          const double dz = o.pose.position.z - l.pose.position.z;
-          if (std::sqrt(dx * dx + dy * dy + dz * dz) <= within) seen.locations.push_back(l.name);
+          const auto& a = o.pose.position;
+          const auto& b = l.pose.position;
+          if (std::hypot(a.x - b.x, a.y - b.y, a.z - b.z) <= within) {
+            seen.locations.push_back(l.name);
+          }
         }
       }
       if (!seen.locations.empty()) out.push_back(std::move(seen));
@@ -118,15 +119,14 @@ std::vector<core::SeenObject> seen_objects(const WorldView& world, double within
 
 namespace {
 
-core::Request core_request(const PlanJob& job) {
+core::Request core_request(const msg::PlanRequest& wire, const std::vector<ExecutedStep>& history) {
   core::Request request;
-  request.request_id = job.request_id;
-  request.domain = job.request.domain;
-  request.problem = job.request.problem;
-  request.goal = job.request.goal;
-  request.time_limit = job.request.options.time_limit;
-  request.cancel = job.cancel.get();
-  for (const auto& step : job.history) {
+  request.request_id = wire.request_id;
+  request.domain = wire.domain;
+  request.problem = wire.problem;
+  request.goal = wire.goal;
+  request.time_limit = wire.options.time_limit;
+  for (const auto& step : history) {
     request.history.push_back({step.action, step.arguments, to_core(step.outcome)});
   }
   return request;
@@ -139,11 +139,7 @@ std::optional<std::string> CorePlanner::world_contradiction(
     const std::vector<std::string>& exclude, const WorldView& world) {
   const auto* spec = core_->domain(request.domain);
   if (spec == nullptr || spec->object_at.empty()) return std::nullopt;
-  PlanJob job;
-  job.request_id = request.request_id;
-  job.request = request;
-  job.history = history;
-  auto r = core_request(job);
+  auto r = core_request(request, history);
   r.seen = seen_objects(world, spec->object_at_within, exclude);
   return core_->contradiction(r);
 }
@@ -152,7 +148,9 @@ PlanJobResult CorePlanner::plan(const PlanJob& job, const WorldView& world) {
   PlanJobResult result;
   result.request_id = job.request_id;
   result.revision = job.revision;
-  core::Request request = core_request(job);
+  core::Request request = core_request(job.request, job.history);
+  request.request_id = job.request_id;
+  request.cancel = job.cancel.get();
   if (const auto* spec = core_->domain(job.request.domain); spec && !spec->object_at.empty()) {
     // Plans start from the world as it is, except for what the last step just moved.
     request.seen = seen_objects(

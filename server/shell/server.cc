@@ -1,7 +1,6 @@
 #include "server/shell/server.h"
 
 #include <deque>
-#include <map>
 #include <mutex>
 
 #include <fmt/format.h>
@@ -38,9 +37,7 @@ struct Server::Impl final : Outbox {
   };
   std::optional<Generation> current, previous;
   size_t finished_in_generation = 0;
-  // The last plan and status of every request not yet terminal, republished by a new generation.
-  std::map<std::string, std::pair<std::optional<msg::Plan>, std::optional<msg::ExecutionStatus>>>
-      live;
+  bool rotation_due = false;  // set while the engine publishes; done after it returns
   std::optional<dds::Writer<msg::StepCommand>> commands;
   std::optional<dds::WaitSet> waitset;
   ServerCounters* counters = nullptr;
@@ -59,18 +56,14 @@ struct Server::Impl final : Outbox {
   void publish_plan(const msg::Plan& p) override {
     counters->plans.fetch_add(1);
     if (auto ok = current->plans.write(p); !ok) spdlog::error("plan: {}", ok.error().message);
-    live[p.request_id].first = p;
   }
   void publish_status(const msg::ExecutionStatus& s) override {
     if (auto ok = current->statuses.write(s); !ok) {
       spdlog::error("status: {}", ok.error().message);
     }
-    if (!msg::is_terminal(s.state)) {
-      live[s.request_id].second = s;
-      return;
+    if (msg::is_terminal(s.state) && ++finished_in_generation >= config.instances_kept) {
+      rotation_due = true;  // not now: the engine is in the middle of finishing a request
     }
-    live.erase(s.request_id);
-    if (++finished_in_generation >= config.instances_kept) rotate_writers();
   }
   std::optional<std::string> world_contradiction(const msg::PlanRequest& request,
                                                  const std::vector<ExecutedStep>& history,
@@ -123,16 +116,19 @@ struct Server::Impl final : Outbox {
     if (!s) return std::unexpected(s.error());
     return Generation{std::move(*p), std::move(*s)};
   }
+  // Called on the I/O thread outside the engine's calls, so the engine's active requests are
+  // settled; their last plan and status are what the new generation rewrites.
   void rotate_writers() {
+    rotation_due = false;
     auto next = make_generation();
     if (!next) {
       spdlog::error("new plan/status writers: {} (keeping the old ones)", next.error().message);
       return;
     }
-    for (const auto& [id, last] : live) {
-      if (last.first) (void)next->plans.write(*last.first);
-      if (last.second) (void)next->statuses.write(*last.second);
-    }
+    engine.for_each_active([&](const msg::Plan* plan, const msg::ExecutionStatus& status) {
+      if (plan) (void)next->plans.write(*plan);
+      (void)next->statuses.write(status);
+    });
     previous = std::move(current);  // the one before is deleted here
     current.emplace(std::move(*next));
     finished_in_generation = 0;
@@ -269,6 +265,7 @@ void Server::start() {
           s.engine.on_tick(now);
           next_tick = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(tick);
         }
+        if (s.rotation_due) s.rotate_writers();
       } catch (const std::exception& e) {
         spdlog::error("server loop: {}", e.what());  // keep serving the others
       }
