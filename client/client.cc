@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <unordered_map>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -71,6 +72,9 @@ struct Client::Impl {
   std::map<std::string, msg::ExecutionStatus> last_status;
   std::map<std::string, msg::Plan> last_plan;
   std::set<std::string> writers_lost;  // requests whose status instance has no writer left
+  // The request each status slot (the instance key) last carried: an instance-state change
+  // (the server gone) has only the key, so this names the request it is about.
+  std::unordered_map<uint32_t, std::string> slot_request;
 
   void trim_caches_locked();
 };
@@ -351,10 +355,15 @@ void Client::run() {
       if (!samples || samples->empty()) break;
       for (auto& s : *samples) {
         std::vector<std::shared_ptr<RequestState>> to;
-        const auto& id = s.data.request_id;
         const bool writers_gone = s.info.instance_state != DDS_IST_ALIVE;
         {
           std::lock_guard lock(im.mutex);
+          if (s.info.valid_data) {
+            im.slot_request[s.data.slot] = s.data.request_id;
+          } else if (auto it = im.slot_request.find(s.data.slot); it != im.slot_request.end()) {
+            s.data.request_id = it->second;
+          }
+          const auto& id = s.data.request_id;
           if (writers_gone) {
             im.writers_lost.insert(id);
           } else {

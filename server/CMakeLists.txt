@@ -19,6 +19,7 @@ add_library(kvp_server STATIC
   shell/config.cc
   shell/core_planner.cc
   shell/server.cc
+  shell/slot_ring.cc
   shell/worker_pool.cc
   shell/world_file.cc
   shell/world_scene.cc)

@@ -244,6 +244,7 @@ PlanRequest from_c(const kvp_msgs_msg_dds__PlanRequest_& in) {
 }
 
 void to_c(const Plan& in, kvp_msgs_msg_dds__Plan_& out) {
+  out.slot = in.slot;
   out.request_id = to_c_str(in.request_id);
   out.revision = in.revision;
   out.status = static_cast<uint8_t>(in.status);
@@ -254,6 +255,7 @@ void to_c(const Plan& in, kvp_msgs_msg_dds__Plan_& out) {
 }
 Plan from_c(const kvp_msgs_msg_dds__Plan_& in) {
   Plan p;
+  p.slot = in.slot;
   p.request_id = from_c_str(in.request_id);
   p.revision = in.revision;
   p.status = static_cast<PlanStatus>(in.status);
@@ -321,6 +323,7 @@ StepResult from_c(const kvp_msgs_msg_dds__StepResult_& in) {
 }
 
 void to_c(const ExecutionStatus& in, kvp_msgs_msg_dds__ExecutionStatus_& out) {
+  out.slot = in.slot;
   out.request_id = to_c_str(in.request_id);
   out.client_id = to_c_str(in.client_id);
   out.revision = in.revision;
@@ -334,6 +337,7 @@ void to_c(const ExecutionStatus& in, kvp_msgs_msg_dds__ExecutionStatus_& out) {
 }
 ExecutionStatus from_c(const kvp_msgs_msg_dds__ExecutionStatus_& in) {
   ExecutionStatus s;
+  s.slot = in.slot;
   s.request_id = from_c_str(in.request_id);
   s.client_id = from_c_str(in.client_id);
   s.revision = in.revision;

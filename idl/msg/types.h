@@ -156,7 +156,8 @@ struct PlanNode {
   bool operator==(const PlanNode&) const = default;
 };
 struct Plan {
-  std::string request_id;  // key
+  uint32_t slot = 0;  // key: the server's slot for the request (idl/README.md, "Keys")
+  std::string request_id;
   uint32_t revision = 0;
   PlanStatus status = PlanStatus::kPending;
   std::string reason;
@@ -232,7 +233,8 @@ struct BranchTaken {
   bool operator==(const BranchTaken&) const = default;
 };
 struct ExecutionStatus {
-  std::string request_id;  // key
+  uint32_t slot = 0;  // key: the server's slot for the request, the same as its Plan's
+  std::string request_id;
   std::string client_id;
   uint32_t revision = 0;
   RequestState state = RequestState::kAccepted;

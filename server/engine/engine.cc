@@ -98,11 +98,6 @@ Engine::Record* Engine::find_active(const std::string& request_id) {
   return it == active_.end() ? nullptr : it->second.get();
 }
 
-void Engine::for_each_active(
-    const std::function<void(const msg::Plan*, const msg::ExecutionStatus&)>& fn) const {
-  for (const auto& [id, r] : active_) fn(r->plan ? &*r->plan : nullptr, r->status);
-}
-
 std::optional<msg::ExecutionStatus> Engine::status(const std::string& request_id) const {
   if (auto it = active_.find(request_id); it != active_.end()) return it->second->status;
   if (auto it = finished_.find(request_id); it != finished_.end()) return it->second;

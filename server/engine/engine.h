@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
-#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -64,10 +63,6 @@ class Engine {
 
   size_t active_requests() const { return active_.size(); }
   size_t finished_requests() const { return finished_order_.size(); }
-  /// Calls `fn` with the plan (null before the first solved one) and the status of every
-  /// request not yet finished, as they were last published.
-  void for_each_active(
-      const std::function<void(const msg::Plan*, const msg::ExecutionStatus&)>& fn) const;
   /// The latest status of a request, active or finished.
   std::optional<msg::ExecutionStatus> status(const std::string& request_id) const;
   const AgentRegistry& agents() const { return agents_; }

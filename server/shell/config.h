@@ -5,7 +5,7 @@
 //   workers: 2                           # planning threads
 //   default_time_limit: 10               # s per planning attempt
 //   max_replans: 3
-//   instances_kept: 200                  # finished requests kept on the wire for late joiners
+//   instances_kept: 200                  # finished requests late joiners still find (slot_ring.h)
 //   finished_kept: 1000                  # finished requests remembered to drop duplicates
 //   world_sources: [simulator]
 //   robots: [robotino1]

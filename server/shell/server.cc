@@ -9,6 +9,7 @@
 #include "idl/dds/typed.h"
 #include "idl/dds/waitset.h"
 #include "idl/msg/time.h"
+#include "server/shell/slot_ring.h"
 #include "server/shell/worker_pool.h"
 
 namespace kvp::server {
@@ -30,14 +31,9 @@ struct Server::Impl final : Outbox {
   std::optional<dds::Reader<msg::WorldState>> worlds;
   std::optional<dds::Reader<msg::StepResult>> results;
   std::optional<dds::Reader<msg::AgentStatus>> agents;
-  // Plans and statuses are written by a generation of writers; see rotate_writers().
-  struct Generation {
-    dds::Writer<msg::Plan> plans;
-    dds::Writer<msg::ExecutionStatus> statuses;
-  };
-  std::optional<Generation> current, previous;
-  size_t finished_in_generation = 0;
-  bool rotation_due = false;  // set while the engine publishes; done after it returns
+  std::optional<dds::Writer<msg::Plan>> plans;
+  std::optional<dds::Writer<msg::ExecutionStatus>> statuses;
+  SlotRing slots{config.instances_kept};  // the instance key of each request's plan and status
   std::optional<dds::Writer<msg::StepCommand>> commands;
   std::optional<dds::WaitSet> waitset;
   ServerCounters* counters = nullptr;
@@ -55,15 +51,16 @@ struct Server::Impl final : Outbox {
   }
   void publish_plan(const msg::Plan& p) override {
     counters->plans.fetch_add(1);
-    if (auto ok = current->plans.write(p); !ok) spdlog::error("plan: {}", ok.error().message);
+    msg::Plan keyed = p;
+    keyed.slot = slots.slot(p.request_id);
+    if (auto ok = plans->write(keyed); !ok) spdlog::error("plan: {}", ok.error().message);
   }
   void publish_status(const msg::ExecutionStatus& s) override {
-    if (auto ok = current->statuses.write(s); !ok) {
-      spdlog::error("status: {}", ok.error().message);
-    }
-    if (msg::is_terminal(s.state) && ++finished_in_generation >= config.instances_kept) {
-      rotation_due = true;  // not now: the engine is in the middle of finishing a request
-    }
+    msg::ExecutionStatus keyed = s;
+    keyed.slot = slots.slot(s.request_id);
+    if (auto ok = statuses->write(keyed); !ok) spdlog::error("status: {}", ok.error().message);
+    if (msg::is_terminal(s.state)) slots.finished(s.request_id);
+    counters->slots.store(slots.slots());
   }
   std::optional<std::string> world_contradiction(const msg::PlanRequest& request,
                                                  const std::vector<ExecutedStep>& history,
@@ -93,46 +90,6 @@ struct Server::Impl final : Outbox {
       }
       waitset->wake();
     });
-  }
-
-  // Bounds what the transient-local plan and status writers hold. Cyclone 0.10 keeps the last
-  // sample of an unregistered instance in the writer's history (and its key in the instance
-  // map), so unregistering finished requests does not free them; deleting the writer does.
-  // Each generation of writers carries `instances_kept` finished requests: at the end of one,
-  // a new generation starts, the live requests' last plan and status are written again by it
-  // (so late joiners still get them), and the generation before the last is deleted. Late
-  // joiners therefore see the last instances_kept..2*instances_kept finished requests. The
-  // writers do not autodispose: deleting an old generation must not dispose an instance the
-  // new one carries on.
-  static dds::QosProfile handover(dds::QosProfile profile) {
-    profile.autodispose = false;
-    return profile;
-  }
-  dds::Result<Generation> make_generation() {
-    auto p = dds::Writer<msg::Plan>::create(participant, handover(msg::Topic<msg::Plan>::qos()));
-    if (!p) return std::unexpected(p.error());
-    auto s = dds::Writer<msg::ExecutionStatus>::create(
-        participant, handover(msg::Topic<msg::ExecutionStatus>::qos()));
-    if (!s) return std::unexpected(s.error());
-    return Generation{std::move(*p), std::move(*s)};
-  }
-  // Called on the I/O thread outside the engine's calls, so the engine's active requests are
-  // settled; their last plan and status are what the new generation rewrites.
-  void rotate_writers() {
-    rotation_due = false;
-    auto next = make_generation();
-    if (!next) {
-      spdlog::error("new plan/status writers: {} (keeping the old ones)", next.error().message);
-      return;
-    }
-    engine.for_each_active([&](const msg::Plan* plan, const msg::ExecutionStatus& status) {
-      if (plan) (void)next->plans.write(*plan);
-      (void)next->statuses.write(status);
-    });
-    previous = std::move(current);  // the one before is deleted here
-    current.emplace(std::move(*next));
-    finished_in_generation = 0;
-    counters->writer_generations.fetch_add(1);
   }
 
   void answer_invalid(const msg::PlanRequest& r, const std::string& reason) {
@@ -231,10 +188,9 @@ dds::Result<std::unique_ptr<Server>> Server::create(ServerConfig config,
   KVP_OPEN(results, Reader, StepResult)
   KVP_OPEN(agents, Reader, AgentStatus)
   KVP_OPEN(commands, Writer, StepCommand)
+  KVP_OPEN(plans, Writer, Plan)
+  KVP_OPEN(statuses, Writer, ExecutionStatus)
 #undef KVP_OPEN
-  auto generation = impl->make_generation();
-  if (!generation) return std::unexpected(generation.error());
-  impl->current.emplace(std::move(*generation));
   auto ws = dds::WaitSet::create(p);
   if (!ws) return std::unexpected(ws.error());
   impl->waitset.emplace(std::move(*ws));
@@ -265,7 +221,6 @@ void Server::start() {
           s.engine.on_tick(now);
           next_tick = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(tick);
         }
-        if (s.rotation_due) s.rotate_writers();
       } catch (const std::exception& e) {
         spdlog::error("server loop: {}", e.what());  // keep serving the others
       }

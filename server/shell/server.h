@@ -31,8 +31,8 @@ struct ServerConfig {
   std::vector<std::string> world_sources = {"simulator"};  ///< WorldState sources planned from
   std::vector<std::string> robots;  ///< robots expected (others when they appear)
   double tick_period = 0.05;        ///< s between engine clock ticks
-  /// Finished requests' plans and statuses kept on the wire for late joiners: at least this
-  /// many, at most twice (writer generations, server.cc).
+  /// Finished requests whose plan and status late joiners still find on the wire: at least
+  /// this many; the slots they hold are then reused (slot_ring.h).
   size_t instances_kept = 200;
 };
 
@@ -42,7 +42,7 @@ struct ServerCounters {
   std::atomic<uint64_t> plans{0};
   std::atomic<uint64_t> commands{0};
   std::atomic<uint64_t> rejected_world_states{0};
-  std::atomic<uint64_t> writer_generations{0};  ///< plan/status writer rotations
+  std::atomic<uint64_t> slots{0};  ///< plan/status instance keys handed out (slot_ring.h)
 };
 
 class Server {

@@ -144,7 +144,10 @@ class FakeServer {
   }
 
  private:
-  void write_plan(const msg::Plan& plan) {
+  // Every request gets its own slot (the instance key), as kvp-server's slot ring would.
+  void write_plan(const Run& run) {
+    msg::Plan plan = run.plan;
+    plan.slot = run.status.slot;
     if (auto ok = plans_.write(plan); !ok) {
       fmt::print(stderr, "fake-server: {}\n", ok.error().message);
     }
@@ -164,6 +167,7 @@ class FakeServer {
     if (runs_.contains(req.request_id) || req.domain == "silent") return;
     Run run;
     run.request = req;
+    run.status.slot = next_slot_++;
     run.status.request_id = req.request_id;
     run.status.client_id = req.client_id;
     run.branch_true = req.goal.find("spill=false") == std::string::npos &&
@@ -201,7 +205,7 @@ class FakeServer {
           run.plan.status = msg::PlanStatus::kInvalid;
           run.plan.reason = "unknown domain 'bad'";
           run.plan.stamp = msg::now();
-          write_plan(run.plan);
+          write_plan(run);
           s.revision = 1;
           publish(run, msg::RequestState::kFailed, run.plan.reason);
           return;
@@ -210,7 +214,7 @@ class FakeServer {
         return;
       case 1:
         run.plan = scripted_plan(run.request.request_id);
-        write_plan(run.plan);
+        write_plan(run);
         s.revision = 1;
         if (!execute) {
           publish(run, msg::RequestState::kSucceeded);
@@ -251,7 +255,7 @@ class FakeServer {
           // The step failed: a new revision continues from it, then succeeds.
           run.plan.revision = 2;
           run.plan.stamp = msg::now();
-          write_plan(run.plan);
+          write_plan(run);
           s.revision = 2;
           s.active_steps = {last};
           set_node(s, last, msg::NodeState::kActive);
@@ -282,6 +286,7 @@ class FakeServer {
   dds::WaitSet waitset_;
   std::chrono::milliseconds step_;
   std::map<std::string, Run> runs_;
+  uint32_t next_slot_ = 0;
 };
 
 }  // namespace

@@ -55,6 +55,7 @@ void echo_one(dds::Reader<M>& r, dds::Writer<M>& w, KeyOf key_of) {
     std::string& key = key_of(s.data);
     if (!key.starts_with("to-peer/")) continue;
     key = rekey(key);
+    if constexpr (requires { s.data.slot; }) s.data.slot = test::sample_slot(key);
     // A volatile sample reaches only readers this writer knows: the sender's reader (besides
     // our own) may be discovered a little after its writer was, so wait for it.
     w.wait_for_readers(2, 10s);

@@ -43,8 +43,15 @@ inline msg::PlanRequest sample_request(const std::string& key) {
   return r;
 }
 
+// The instance key of a sample request's plan and status: distinct request ids get distinct
+// slots, as the server's slot ring gives them.
+inline uint32_t sample_slot(const std::string& request_id) {
+  return static_cast<uint32_t>(std::hash<std::string>{}(request_id) % 1000003);
+}
+
 inline msg::Plan sample_plan(const std::string& key, uint32_t revision = 1) {
   msg::Plan p;
+  p.slot = sample_slot(key);
   p.request_id = key;
   p.revision = revision;
   p.status = msg::PlanStatus::kSolved;
@@ -97,7 +104,8 @@ inline msg::StepResult sample_result(const std::string& robot) {
 }
 
 inline msg::ExecutionStatus sample_status(const std::string& key) {
-  return {key,
+  return {sample_slot(key),
+          key,
           "client-a",
           2,
           msg::RequestState::kExecuting,

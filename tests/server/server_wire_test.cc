@@ -1,5 +1,5 @@
 // kvp-server as an in-process library object on real Cyclone DDS (loopback): what late joiners
-// find on the wire while the server's plan/status writer generations turn over (server.cc).
+// find on the wire while the server reuses the slots of finished requests (slot_ring.h).
 // DDS domains 130-139.
 
 #include <gtest/gtest.h>
@@ -67,10 +67,10 @@ std::map<std::string, msg::ExecutionStatus> collect(dds::Reader<msg::ExecutionSt
 
 }  // namespace
 
-TEST(ServerWire, LateJoinersGetLiveRequestsAndTheLastFinishedAcrossWriterGenerations) {
+TEST(ServerWire, LateJoinersGetLiveRequestsAndTheLastFinishedWhileSlotsAreReused) {
   server::ServerConfig config;
   config.dds.domain_id = 130;
-  config.instances_kept = 1;  // a new writer generation after every finished request
+  config.instances_kept = 1;  // keep one finished request beyond the one finishing
   config.robots = {"r1"};     // no agents: a request to execute on r1 stays live, waiting
   config.engine.robot_wait = 30.0;
   auto srv = server::Server::create(config, std::make_shared<server::CorePlanner>(force_core()));
@@ -83,25 +83,30 @@ TEST(ServerWire, LateJoinersGetLiveRequestsAndTheLastFinishedAcrossWriterGenerat
   auto statuses = dds::Reader<msg::ExecutionStatus>::create(*participant);
   ASSERT_TRUE(requests && statuses);
 
-  ASSERT_TRUE(requests->write(request("live", msg::Mode::kPlanAndExecute)));
+  std::map<std::string, uint32_t> slot_of;
   auto wait_for = [&](const std::string& id, bool terminal) {
     const auto until = std::chrono::steady_clock::now() + 10s;
     while (std::chrono::steady_clock::now() < until) {
       for (const auto& [rid, s] : collect(*statuses, 50ms)) {
+        slot_of[rid] = s.slot;
         if (rid == id && msg::is_terminal(s.state) == terminal) return true;
       }
     }
     return false;
   };
+  ASSERT_TRUE(requests->write(request("live", msg::Mode::kPlanAndExecute)));
   ASSERT_TRUE(wait_for("live", false));
-  for (const char* id : {"done1", "done2", "done3"}) {
+  const std::vector<std::string> done = {"done1", "done2", "done3", "done4", "done5", "done6"};
+  for (const auto& id : done) {
     ASSERT_TRUE(requests->write(request(id, msg::Mode::kPlanOnly)));
     ASSERT_TRUE(wait_for(id, true)) << id;
   }
-  EXPECT_GE((*srv)->counters().writer_generations.load(), 3u);
+  // One live request + instances_kept + 1 finished: three keys for seven requests.
+  EXPECT_EQ((*srv)->counters().slots.load(), 3u);
+  for (const auto& id : done) EXPECT_NE(slot_of[id], slot_of["live"]) << id;
 
-  // A late joiner: the live request (rewritten by each new generation) and the last finished
-  // one are there; the first finished one went with its generation.
+  // A late joiner finds the live request and the last finished ones; older finished requests
+  // were replaced on their slots.
   auto late = dds::Participant::create({.domain_id = 130});
   ASSERT_TRUE(late);
   auto late_statuses = dds::Reader<msg::ExecutionStatus>::create(*late);
@@ -109,9 +114,12 @@ TEST(ServerWire, LateJoinersGetLiveRequestsAndTheLastFinishedAcrossWriterGenerat
   auto seen = collect(*late_statuses, 1500ms);
   ASSERT_TRUE(seen.contains("live"));
   EXPECT_FALSE(msg::is_terminal(seen["live"].state)) << static_cast<int>(seen["live"].state);
-  ASSERT_TRUE(seen.contains("done3"));
-  EXPECT_EQ(seen["done3"].state, msg::RequestState::kSucceeded);
-  EXPECT_FALSE(seen.contains("done1"));
+  for (const char* id : {"done5", "done6"}) {
+    ASSERT_TRUE(seen.contains(id)) << id;
+    EXPECT_EQ(seen[id].state, msg::RequestState::kSucceeded);
+  }
+  for (const char* id : {"done1", "done2", "done3", "done4"}) EXPECT_FALSE(seen.contains(id)) << id;
+  EXPECT_EQ(seen.size(), 3u);
 
   (*srv)->stop();
 }
