@@ -13,6 +13,11 @@ add_library(kvp_pddl
   plan_tree.cc
   solve.cc
   translate.cc
+  translate_actions.cc
+  translate_constraints.cc
+  translate_formulas.cc
+  translate_init_clauses.cc
+  translate_links.cc
   types.cc
   validator.cc
 )
