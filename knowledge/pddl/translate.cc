@@ -8,7 +8,7 @@
 #include "knowledge/pddl/translate_internal.h"
 
 namespace kvp::pddl {
-namespace detail {
+namespace translate_detail {
 
 std::expected<std::vector<kn::Condition>, Error> Translator::conjunction(const GroundFormula& f,
                                                                          const std::string& what,
@@ -99,11 +99,11 @@ std::expected<Translation, Error> Translator::run() {
   return std::move(out_);
 }
 
-}  // namespace detail
+}  // namespace translate_detail
 
 std::expected<Translation, Error> to_knowledge_task(const GroundTask& task,
                                                     const TranslateOptions& options) {
-  return detail::Translator(task, options).run();
+  return translate_detail::Translator(task, options).run();
 }
 
 }  // namespace kvp::pddl

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <set>
 
-namespace kvp::pddl::detail {
+namespace kvp::pddl::translate_detail {
 
 std::set<int> Translator::precondition_codes(const GroundAction& g) {
   std::set<int> out;
@@ -146,4 +146,4 @@ std::expected<void, Error> Translator::action(std::size_t index) {
   return {};
 }
 
-}  // namespace kvp::pddl::detail
+}  // namespace kvp::pddl::translate_detail

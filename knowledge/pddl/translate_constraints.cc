@@ -5,7 +5,7 @@
 
 #include <set>
 
-namespace kvp::pddl::detail {
+namespace kvp::pddl::translate_detail {
 
 // Exactly-one sets become Kx sets, except over static atoms when clause propagation or another
 // such set infers one of their atoms: a Kf effect on an atom retires the Kx sets it is in
@@ -213,4 +213,4 @@ void Translator::propagation_actions() {
   }
 }
 
-}  // namespace kvp::pddl::detail
+}  // namespace kvp::pddl::translate_detail

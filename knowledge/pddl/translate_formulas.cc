@@ -1,7 +1,7 @@
 // Formula and literal helpers of the translation: DNF, K/maybe conditions, literal codes.
 #include "knowledge/pddl/translate_internal.h"
 
-namespace kvp::pddl::detail {
+namespace kvp::pddl::translate_detail {
 
 // DNF of a ground formula, or nullopt when it would exceed `limit` terms.
 std::optional<Dnf> to_dnf(const GroundFormula& f, std::size_t limit) {
@@ -61,4 +61,4 @@ GroundLiteral negate(GroundLiteral l) {
   return l;
 }
 
-}  // namespace kvp::pddl::detail
+}  // namespace kvp::pddl::translate_detail

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <set>
 
-namespace kvp::pddl::detail {
+namespace kvp::pddl::translate_detail {
 
 std::expected<void, Error> Translator::clauses() {
   std::set<std::pair<int, int>> binary;
@@ -197,4 +197,4 @@ std::expected<void, Error> Translator::clauses() {
   return {};
 }
 
-}  // namespace kvp::pddl::detail
+}  // namespace kvp::pddl::translate_detail

@@ -22,7 +22,7 @@
 
 #include "knowledge/pddl/translate.h"
 
-namespace kvp::pddl::detail {
+namespace kvp::pddl::translate_detail {
 
 namespace kn = kvp::knowledge;
 
@@ -108,4 +108,4 @@ class Translator {
   std::string first_approximated_;
 };
 
-}  // namespace kvp::pddl::detail
+}  // namespace kvp::pddl::translate_detail

@@ -8,7 +8,7 @@
 #include <optional>
 #include <set>
 
-namespace kvp::pddl::detail {
+namespace kvp::pddl::translate_detail {
 
 void Translator::find_links() {
   std::set<int> sensed;
@@ -118,4 +118,4 @@ void Translator::link_effects(std::size_t index, kn::GroundAction& a) const {
   }
 }
 
-}  // namespace kvp::pddl::detail
+}  // namespace kvp::pddl::translate_detail
