@@ -6,6 +6,9 @@ add_library(kvp_pddl
   error.cc
   ground_task.cc
   grounder.cc
+  grounder_construction.cc
+  grounder_reachability.cc
+  grounder_schemas.cc
   initial_states.cc
   lexer.cc
   load.cc
