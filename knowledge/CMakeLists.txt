@@ -5,6 +5,11 @@ add_library(kvp_knowledge
   lexer.cc
   parser.cc
   compile.cc
+  compile_check.cc
+  compile_init.cc
+  compile_ground.cc
+  compile_actions.cc
+  compile_prune.cc
   task.cc
   state.cc
   semantics.cc
@@ -12,6 +17,9 @@ add_library(kvp_knowledge
   relaxation.cc
   goal_agenda.cc
   planner.cc
+  planner_reuse.cc
+  planner_search.cc
+  planner_and_or.cc
   plan_tree.cc
   validator.cc
 )
@@ -26,7 +34,8 @@ kvp_expose_headers(kvp_knowledge knowledge)
 # "Fuzzing"). With clang: -fsanitize=fuzzer. With GCC (clang 14 cannot compile libstdc++ 12's
 # <expected>): trace-pc instrumentation fed to libFuzzer's runtime through extra counters.
 if(KVP_FUZZ)
-  set(kvp_fuzz_sources error.cc lexer.cc parser.cc compile.cc task.cc state.cc semantics.cc
+  set(kvp_fuzz_sources error.cc lexer.cc parser.cc compile.cc compile_check.cc compile_init.cc
+      compile_ground.cc compile_actions.cc compile_prune.cc task.cc state.cc semantics.cc
       extern_oracle.cc fuzz/parser_fuzz.cc)
   if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     add_executable(kvp_knowledge_parser_fuzz fuzz/parser_fuzz.cc)

@@ -1,0 +1,150 @@
+#pragma once
+/// @file
+/// Internal to plan(): the Planner class and its search types, shared by the planner*.cc files
+/// (planner.cc: entry point, setup and limits; planner_reuse.cc: plan nodes and their reuse
+/// conditions; planner_search.cc: successors and the linear searches; planner_and_or.cc: the
+/// AND-OR solve over branches, action elimination and tree compaction). Not a public header.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "knowledge/planner.h"
+#include "knowledge/relaxation.h"
+#include "knowledge/semantics.h"
+
+namespace kvp::knowledge::planner_internal {
+
+using Clock = std::chrono::steady_clock;
+
+// One edge of a determinized search: an action, or one outcome of a branch.
+struct Move {
+  ActionId action = -1;
+  AtomId atom = -1;
+  bool outcome = false;
+  int tier = 0;
+};
+
+struct Path {
+  std::vector<Move> moves;
+  KnowledgeState end;
+  int reuse = -1;  // plan node the path continues into, -1: it reaches its goal
+};
+
+using Conds = std::vector<Condition>;
+
+// When a solved sub-plan may be reused from another state: `w` holds there, and the state
+// agrees with the one the node was built in on every Kx component in `comps` (the active bit
+// of each set, the Kf of each atom; `sig` holds those bytes, `hash` one hash per component).
+// A Kx component is a maximal group of Kx sets linked by shared atoms: Kx inference reads and
+// writes nothing outside one component, so a sub-plan whose conditions, regressed, mention no
+// atom of a component does not depend on it.
+struct ReuseCond {
+  Conds w;
+  std::vector<int> comps;  // sorted
+  std::vector<uint64_t> hash;
+  std::vector<uint8_t> sig;
+};
+
+class Planner {
+ public:
+  // `start`: when plan() was called, so times and the time limit include building the
+  // relaxation.
+  Planner(const Task& task, ExternOracle& oracle, const PlannerOptions& opt,
+          Clock::time_point start)
+      : task_(task),
+        opt_(opt),
+        cache_(task, oracle),
+        relaxed_(task),
+        ff_(relaxed_),
+        start_time_(start) {}
+
+  // planner.cc
+  PlanResult run();
+
+ private:
+  // planner.cc
+  std::optional<KnowledgeState> consistent_initial_state();
+  void setup(const KnowledgeState& init);
+  void kx_components();
+  void comp_sig(const KnowledgeState& s, int c, std::vector<uint8_t>& out) const;
+  uint64_t comp_hash(const KnowledgeState& s, int c) const;
+
+  int last_tier() const { return static_cast<int>(tiers_.size()) - 1; }
+
+  bool tier_goal(const KnowledgeState& s, int tier);
+  bool out_of_limits();
+
+  // ---- plan nodes and their weakest conditions, for reuse (planner_reuse.cc) ----------
+  int add_node(PlanNode n, std::optional<ReuseCond> w);
+  std::optional<ReuseCond> goal_w();
+  ReuseCond make_cond(Conds w, std::vector<int> comps, const KnowledgeState& s);
+  bool comps_match(const ReuseCond& r, const KnowledgeState& s,
+                   const std::vector<uint64_t>* hashes) const;
+  bool reusable(int node, const KnowledgeState& s);
+  bool absorb(int next, const KnowledgeState& post, Conds& rest, std::vector<int>& comps);
+  void exact_atom(AtomId a, const KnowledgeState& s, bool with_kw, Conds& out);
+  std::optional<ReuseCond> step_w(ActionId id, const KnowledgeState& s, const KnowledgeState& post,
+                                  int next);
+  std::optional<ReuseCond> branch_w(AtomId p, int t, int f, const KnowledgeState& s,
+                                    const KnowledgeState* st_t, const KnowledgeState* st_f);
+  int find_reuse(const KnowledgeState& s);
+
+  // ---- successors and linear search (planner_search.cc) ------------------------------
+  bool branch_allowed(const KnowledgeState& s, AtomId p, bool v);
+  template <typename F>
+  void successors(const KnowledgeState& s, const FFHeuristic::Helpful* only, F&& f);
+
+  struct Node {
+    KnowledgeState state;
+    int parent;
+    Move move;
+  };
+
+  Path reconstruct(const std::vector<Node>& nodes, int i, int reuse);
+  void note_memory(size_t states, size_t bytes_each);
+  std::optional<Path> hill_climb(const KnowledgeState& start, int tier, bool reuse);
+  std::optional<Path> best_first(const KnowledgeState& start, int tier, bool reuse,
+                                 bool& exhausted);
+  std::optional<Path> find_path(const KnowledgeState& start, int tier, bool reuse, bool& exhausted);
+
+  // ---- AND-OR over branch outcomes (planner_and_or.cc) ------------------------------
+  std::optional<int> solve(const KnowledgeState& s, int tier, int depth);
+  bool path_end_ok(const KnowledgeState& e, int reuse);
+  bool move_ok(const KnowledgeState& s, const Move& m);
+  KnowledgeState do_move(const KnowledgeState& s, const Move& m);
+  void eliminate(const KnowledgeState& s, Path& path);
+  std::optional<int> build(const KnowledgeState& s, const Path& path, int depth);
+  void compact();
+
+  static constexpr int kMaxBranchNesting = 1000;
+
+  const Task& task_;
+  const PlannerOptions& opt_;
+  ExternCache cache_;
+  RelaxedTask relaxed_;
+  FFHeuristic ff_;
+  Clock::time_point start_time_;
+  std::vector<std::vector<int>> tiers_;
+  std::vector<Conds> tier_conds_;
+  std::vector<std::vector<int>> tier_facts_;
+  std::vector<char> relevant_;
+  bool reuse_ok_ = false;
+  PlanTree tree_;
+  std::vector<std::optional<ReuseCond>> w_;
+  std::vector<int> comp_of_atom_;                // Kx component of each atom, -1: none
+  std::vector<std::vector<AtomId>> comp_atoms_;  // per component
+  std::vector<std::vector<int>> comp_sets_;      // per component
+  std::vector<int> candidates_;
+  int goal_node_ = -1;
+  std::unordered_set<KnowledgeState, StateHash> dead_;
+  bool limit_hit_ = false;
+  std::string limit_reason_;
+  long limit_checks_ = 0;
+  PlannerStats stats_;
+};
+
+}  // namespace kvp::knowledge::planner_internal

@@ -1,0 +1,204 @@
+// Planner: plan nodes and their weakest conditions (ReuseCond) for reusing solved sub-plans.
+#include "knowledge/planner_internal.h"
+
+#include <algorithm>
+#include <tuple>
+#include <unordered_map>
+
+namespace kvp::knowledge::planner_internal {
+
+// ---- plan nodes and their weakest conditions (for reuse) -------------------------------
+
+int Planner::add_node(PlanNode n, std::optional<ReuseCond> w) {
+  int id = tree_.add(std::move(n));
+  if (w) {
+    auto& c = w->w;
+    std::sort(c.begin(), c.end(), [](const Condition& a, const Condition& b) {
+      return std::tie(a.kind, a.id, a.value) < std::tie(b.kind, b.id, b.value);
+    });
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+  }
+  w_.push_back(std::move(w));
+  if (w_.back()) candidates_.push_back(id);
+  return id;
+}
+
+std::optional<ReuseCond> Planner::goal_w() {
+  if (!reuse_ok_ || !task_.goal_foralls().empty()) return std::nullopt;
+  for (const auto& c : task_.goal())
+    if (c.is_extern()) return std::nullopt;
+  return ReuseCond{task_.goal(), {}, {}, {}};
+}
+
+// The reuse condition `w` plus the state of the components `comps` in s.
+ReuseCond Planner::make_cond(Conds w, std::vector<int> comps, const KnowledgeState& s) {
+  std::sort(comps.begin(), comps.end());
+  comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
+  ReuseCond r{std::move(w), std::move(comps), {}, {}};
+  for (int c : r.comps) {
+    r.hash.push_back(comp_hash(s, c));
+    comp_sig(s, c, r.sig);
+  }
+  return r;
+}
+
+// `hashes`: comp_hash of every component in s, or null (computed here).
+bool Planner::comps_match(const ReuseCond& r, const KnowledgeState& s,
+                          const std::vector<uint64_t>* hashes) const {
+  for (size_t k = 0; k < r.comps.size(); ++k)
+    if ((hashes ? (*hashes)[r.comps[k]] : comp_hash(s, r.comps[k])) != r.hash[k]) return false;
+  size_t off = 0;
+  for (int c : r.comps) {
+    for (AtomId a : comp_atoms_[c])
+      if (static_cast<uint8_t>(s.kf(a)) != r.sig[off++]) return false;
+    for (int k : comp_sets_[c])
+      if ((s.kx_active(k) ? 3 : 4) != r.sig[off++]) return false;
+  }
+  return true;
+}
+
+bool Planner::reusable(int node, const KnowledgeState& s) {
+  const auto& r = w_[node];
+  return r && comps_match(*r, s, nullptr) && holds_all(task_, r->w, s, &cache_);
+}
+
+// Prepares the regression of `next` (the successor's condition; `post` is the state the
+// step or branch leads to, from which the successor must be reusable). A query on an atom of
+// a Kx component is decided by the component's state (Kf and Kw once the atom is known), and
+// that state after the step is a function of its state before (effects and Kx inference
+// stay inside components; conditional effects are pinned by the caller): such a query is
+// dropped and its component pinned instead. The other queries go to `rest` to be regressed.
+bool Planner::absorb(int next, const KnowledgeState& post, Conds& rest, std::vector<int>& comps) {
+  if (!reusable(next, post)) return false;
+  const ReuseCond& r = *w_[next];
+  comps.insert(comps.end(), r.comps.begin(), r.comps.end());
+  for (const auto& c : r.w) {
+    if (c.is_atom_query() && comp_of_atom_[c.id] >= 0) {
+      comps.push_back(comp_of_atom_[c.id]);
+      bool kw = c.kind == CondKind::kKw || c.kind == CondKind::kNotKw;
+      // An unknown atom stays unknown through the step, and its Kw bit is not touched by Kx
+      // inference: Kw queries on it are regressed like any other.
+      if (!kw || post.kf(c.id) != Truth::kUnknown) continue;
+    }
+    rest.push_back(c);
+  }
+  return true;
+}
+
+// Conditions that pin atom a to its value in s (Kf and Kw).
+void Planner::exact_atom(AtomId a, const KnowledgeState& s, bool with_kw, Conds& out) {
+  switch (s.kf(a)) {
+    case Truth::kTrue:
+      out.push_back(Condition::k(a));
+      return;
+    case Truth::kFalse:
+      out.push_back(Condition::k_not(a));
+      return;
+    case Truth::kUnknown:
+      out.push_back(Condition::not_k(a));
+      out.push_back(Condition::not_k_not(a));
+      if (with_kw) out.push_back(s.kw(a) ? Condition::kw(a) : Condition::not_kw(a));
+      return;
+  }
+}
+
+// Weakest condition (sufficient, not necessary) under which the step's sub-plan works:
+// regression of the successor's condition through the action, made exact wherever the
+// outcome of an effect depends on the state. `s` is the state before the step, `post` the
+// state after it.
+std::optional<ReuseCond> Planner::step_w(ActionId id, const KnowledgeState& s,
+                                         const KnowledgeState& post, int next) {
+  if (!w_[next]) return std::nullopt;
+  const GroundAction& a = task_.actions()[id];
+  if (!a.foralls.empty()) return std::nullopt;
+  Conds rest;
+  std::vector<int> comps;
+  if (!absorb(next, post, rest, comps)) return std::nullopt;
+  Conds w;
+  std::vector<const std::vector<Effect>*> fired{&a.effects};
+  for (const auto& ce : a.conditional) {
+    bool on = true;
+    for (const auto& q : ce.condition) {
+      if (q.is_extern()) return std::nullopt;
+      if (holds(task_, q, s, &cache_)) {
+        w.push_back(q);
+      } else {
+        w.push_back(*q.negation());
+        on = false;
+      }
+    }
+    if (on) fired.push_back(&ce.effects);
+  }
+  std::unordered_set<AtomId> atoms;
+  std::unordered_map<TermId, bool> terms;  // term -> set by kSetValue
+  for (const auto* l : fired)
+    for (const auto& e : *l) {
+      if (e.on_atom())
+        atoms.insert(e.id);
+      else
+        terms[e.id] = terms[e.id] || e.kind == EffectKind::kSetValue;
+    }
+  for (const auto& c : rest) {
+    if (c.is_atom_query() && atoms.count(c.id)) {
+      exact_atom(c.id, s, false, w);
+    } else if (c.is_term_query() && terms.count(c.id)) {
+      if (terms[c.id]) continue;  // the value is set: the condition follows from the step
+      if (s.value(c.id) == kNoObject) return std::nullopt;
+      w.push_back(Condition::k_eq(c.id, s.value(c.id)));
+    } else {
+      w.push_back(c);
+    }
+  }
+  for (const auto& c : a.pre) {
+    if (!c.is_extern()) {
+      w.push_back(c);
+      continue;
+    }
+    const auto& fp = cache_.footprint(c.id);
+    if (!fp) return std::nullopt;
+    for (AtomId x : fp->atoms) exact_atom(x, s, true, w);
+    for (TermId t : fp->terms) {
+      if (s.value(t) != kNoObject)
+        w.push_back(Condition::k_eq(t, s.value(t)));
+      else if (s.kv(t))
+        return std::nullopt;
+      else
+        w.push_back(Condition::not_kv(t));
+    }
+  }
+  return make_cond(std::move(w), std::move(comps), s);
+}
+
+// `s`: the state of the branch; `st_t` / `st_f`: its outcomes (null when impossible).
+std::optional<ReuseCond> Planner::branch_w(AtomId p, int t, int f, const KnowledgeState& s,
+                                           const KnowledgeState* st_t, const KnowledgeState* st_f) {
+  Conds w{Condition::kw(p)};
+  std::vector<int> comps;
+  // Which outcomes are possible depends only on p's component (pinned here).
+  const int cp = comp_of_atom_[p];
+  if (cp >= 0) comps.push_back(cp);
+  for (auto [c, st] : {std::pair{t, st_t}, std::pair{f, st_f}}) {
+    if (c < 0 || st == nullptr) {
+      if (cp < 0) return std::nullopt;
+      continue;
+    }
+    Conds rest;
+    if (!absorb(c, *st, rest, comps)) return std::nullopt;
+    for (const auto& x : rest)
+      if (!(x.is_atom_query() && x.id == p)) w.push_back(x);
+  }
+  return make_cond(std::move(w), std::move(comps), s);
+}
+
+int Planner::find_reuse(const KnowledgeState& s) {
+  std::vector<uint64_t> hashes;
+  for (size_t c = 0; c < comp_atoms_.size(); ++c)
+    hashes.push_back(comp_hash(s, static_cast<int>(c)));
+  for (auto it = candidates_.rbegin(); it != candidates_.rend(); ++it) {
+    const ReuseCond& r = *w_[*it];
+    if (comps_match(r, s, &hashes) && holds_all(task_, r.w, s, &cache_)) return *it;
+  }
+  return -1;
+}
+
+}  // namespace kvp::knowledge::planner_internal

@@ -1,0 +1,209 @@
+// Planner: successor generation and the linear searches (enforced hill-climbing, best-first).
+#include "knowledge/planner_internal.h"
+
+#include <algorithm>
+#include <queue>
+#include <tuple>
+#include <unordered_map>
+
+namespace kvp::knowledge::planner_internal {
+
+// ---- successors ---------------------------------------------------------------------
+
+bool Planner::branch_allowed(const KnowledgeState& s, AtomId p, bool v) {
+  if (!relevant_[p] || !can_branch(s, p)) return false;
+  if (dead_.empty()) return true;
+  auto other = branch(task_, s, p, !v);
+  return !other || !dead_.count(*other);
+}
+
+template <typename F>
+void Planner::successors(const KnowledgeState& s, const FFHeuristic::Helpful* only, F&& f) {
+  auto try_action = [&](ActionId a) {
+    if (!applicable(task_, a, s, &cache_)) return;
+    KnowledgeState n = apply(task_, a, s, &cache_);
+    f(Move{a, -1, false, 0}, std::move(n));
+  };
+  auto try_branch = [&](AtomId p) {
+    for (bool v : {true, false}) {
+      if (!branch_allowed(s, p, v)) continue;
+      auto n = branch(task_, s, p, v);
+      if (n) f(Move{-1, p, v, 0}, std::move(*n));
+    }
+  };
+  if (only) {
+    for (ActionId a : only->actions) try_action(a);
+    for (AtomId p : only->branches) try_branch(p);
+    return;
+  }
+  for (ActionId a = 0; a < static_cast<ActionId>(task_.actions().size()); ++a) try_action(a);
+  for (AtomId p = 0; p < task_.num_atoms(); ++p)
+    if (relevant_[p] && can_branch(s, p)) try_branch(p);
+}
+
+// ---- linear search ------------------------------------------------------------------
+
+Path Planner::reconstruct(const std::vector<Node>& nodes, int i, int reuse) {
+  Path p;
+  p.end = nodes[i].state;
+  p.reuse = reuse;
+  for (; nodes[i].parent >= 0; i = nodes[i].parent) p.moves.push_back(nodes[i].move);
+  std::reverse(p.moves.begin(), p.moves.end());
+  return p;
+}
+
+void Planner::note_memory(size_t states, size_t bytes_each) {
+  size_t bytes = states * (bytes_each + 48) + tree_.nodes().size() * sizeof(PlanNode);
+  stats_.peak_memory_bytes = std::max(stats_.peak_memory_bytes, bytes);
+}
+
+// Enforced hill-climbing with helpful actions (FF): breadth-first from the current state
+// through helpful successors until a strictly better heuristic value.
+std::optional<Path> Planner::hill_climb(const KnowledgeState& start, int tier, bool reuse) {
+  const auto& goal = tier_facts_[tier];
+  FFHeuristic::Helpful helpful;
+  int h = ff_.evaluate(start, goal, &helpful);
+  if (h == FFHeuristic::kInfinity) return std::nullopt;
+  Path total;
+  total.end = start;
+  size_t state_bytes = start.memory_bytes();
+  while (true) {
+    std::vector<Node> nodes{{total.end, -1, {}}};
+    std::vector<FFHeuristic::Helpful> help{helpful};
+    std::unordered_set<KnowledgeState, StateHash> seen{total.end};
+    std::optional<int> improved;
+    int improved_reuse = -1;
+    int improved_h = h;
+    for (size_t qi = 0; qi < nodes.size() && !improved; ++qi) {
+      if (out_of_limits()) return std::nullopt;
+      ++stats_.expanded;
+      KnowledgeState cur = nodes[qi].state;
+      FFHeuristic::Helpful cur_help = help[qi];
+      successors(cur, &cur_help, [&](const Move& m, KnowledgeState&& n) {
+        if (improved || seen.count(n) || dead_.count(n)) return;
+        ++stats_.generated;
+        seen.insert(n);
+        nodes.push_back({std::move(n), static_cast<int>(qi), m});
+        const KnowledgeState& ns = nodes.back().state;
+        int idx = static_cast<int>(nodes.size()) - 1;
+        if (tier_goal(ns, tier)) {
+          improved = idx;
+          improved_h = 0;
+          help.emplace_back();
+          return;
+        }
+        if (reuse) {
+          int r = find_reuse(ns);
+          if (r >= 0) {
+            improved = idx;
+            improved_reuse = r;
+            help.emplace_back();
+            return;
+          }
+        }
+        FFHeuristic::Helpful nh;
+        int hv = ff_.evaluate(ns, goal, &nh);
+        help.push_back(std::move(nh));
+        if (hv < h) {
+          improved = idx;
+          improved_h = hv;
+        }
+      });
+      note_memory(nodes.size() + seen.size(), state_bytes);
+      // A state whose helpful successors are all dead is skipped silently: BFS continues.
+    }
+    if (!improved) return std::nullopt;
+    Path seg = reconstruct(nodes, *improved, improved_reuse);
+    for (auto& m : seg.moves) total.moves.push_back(m);
+    total.end = std::move(seg.end);
+    if (improved_reuse >= 0) {
+      total.reuse = improved_reuse;
+      return total;
+    }
+    if (improved_h == 0 && tier_goal(total.end, tier)) return total;
+    h = improved_h;
+    helpful = std::move(help[*improved]);
+    if (h == 0) {
+      // h = 0 but the goal does not hold (a negative query): no guidance left.
+      return std::nullopt;
+    }
+  }
+}
+
+// Greedy best-first search, eager evaluation, helpful successors first on ties. Complete on
+// the finite determinized state space; `exhausted` reports a full search without a plan.
+std::optional<Path> Planner::best_first(const KnowledgeState& start, int tier, bool reuse,
+                                        bool& exhausted) {
+  exhausted = false;
+  const auto& goal = tier_facts_[tier];
+  std::vector<Node> nodes{{start, -1, {}}};
+  std::unordered_map<KnowledgeState, int, StateHash> closed{{start, 0}};
+  // (h, not helpful, id): smallest first.
+  using Key = std::tuple<int, int, int>;
+  std::priority_queue<Key, std::vector<Key>, std::greater<>> open;
+  std::vector<FFHeuristic::Helpful> help(1);
+  int h0 = ff_.evaluate(start, goal, &help[0]);
+  open.push({h0 == FFHeuristic::kInfinity ? FFHeuristic::kInfinity - 1 : h0, 0, 0});
+  size_t state_bytes = start.memory_bytes();
+  while (!open.empty()) {
+    if (out_of_limits()) return std::nullopt;
+    auto [h, nh, id] = open.top();
+    open.pop();
+    ++stats_.expanded;
+    KnowledgeState cur = nodes[id].state;
+    FFHeuristic::Helpful cur_help = std::move(help[id]);
+    std::optional<Path> found;
+    successors(cur, nullptr, [&](const Move& m, KnowledgeState&& n) {
+      if (found || closed.count(n) || dead_.count(n)) return;
+      ++stats_.generated;
+      int idx = static_cast<int>(nodes.size());
+      closed.emplace(n, idx);
+      nodes.push_back({std::move(n), id, m});
+      help.emplace_back();
+      const KnowledgeState& ns = nodes.back().state;
+      if (tier_goal(ns, tier)) {
+        found = reconstruct(nodes, idx, -1);
+        return;
+      }
+      if (reuse) {
+        int r = find_reuse(ns);
+        if (r >= 0) {
+          found = reconstruct(nodes, idx, r);
+          return;
+        }
+      }
+      int hv = ff_.evaluate(ns, goal, &help[idx]);
+      bool preferred = (m.action >= 0 && std::binary_search(cur_help.actions.begin(),
+                                                            cur_help.actions.end(), m.action)) ||
+                       (m.atom >= 0 && std::find(cur_help.branches.begin(), cur_help.branches.end(),
+                                                 m.atom) != cur_help.branches.end());
+      // Relaxed dead ends are explored last, not pruned: the relaxation of forallK is not
+      // admissible for reachability.
+      open.push(
+          {hv == FFHeuristic::kInfinity ? FFHeuristic::kInfinity - 1 : hv, preferred ? 0 : 1, idx});
+    });
+    note_memory(nodes.size() * 2, state_bytes);
+    if (found) return found;
+  }
+  exhausted = true;
+  return std::nullopt;
+}
+
+std::optional<Path> Planner::find_path(const KnowledgeState& start, int tier, bool reuse,
+                                       bool& exhausted) {
+  ++stats_.searches;
+  exhausted = false;
+  if (tier_goal(start, tier)) return Path{{}, start, -1};
+  if (reuse) {
+    int r = find_reuse(start);
+    if (r >= 0) return Path{{}, start, r};
+  }
+  if (opt_.hill_climbing) {
+    auto p = hill_climb(start, tier, reuse);
+    if (p || limit_hit_) return p;
+    ++stats_.gbfs_fallbacks;
+  }
+  return best_first(start, tier, reuse, exhausted);
+}
+
+}  // namespace kvp::knowledge::planner_internal
