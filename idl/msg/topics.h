@@ -31,7 +31,7 @@ KVP_TOPIC(WorldState,      "rt/kvp/world_state",      true, Durability::kTransie
 KVP_TOPIC(PlanRequest,     "rt/kvp/plan_request",     true, Durability::kTransientLocal, 1,    0.0,         0.0)
 KVP_TOPIC(Plan,            "rt/kvp/plan",             true, Durability::kTransientLocal, 1,    0.0,         0.0)
 KVP_TOPIC(StepCommand,     "rt/kvp/step_command",     true, Durability::kVolatile,       16,   0.0,         0.0)
-KVP_TOPIC(StepResult,      "rt/kvp/step_result",      true, Durability::kVolatile,       16,   0.0,         0.0)
+KVP_TOPIC(StepResult,      "rt/kvp/step_result",      true, Durability::kVolatile,       0,    0.0,         0.0)
 KVP_TOPIC(ExecutionStatus, "rt/kvp/execution_status", true, Durability::kTransientLocal, 1,    0.0,         0.0)
 KVP_TOPIC(AgentStatus,     "rt/kvp/agent_status",     true, Durability::kVolatile,       1,    kAgentLease, 0.0)
 KVP_TOPIC(Cancel,          "rt/kvp/cancel",           true, Durability::kTransientLocal, 1,    0.0,         0.0)

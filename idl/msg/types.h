@@ -196,7 +196,7 @@ inline constexpr uint8_t kStepStateMax = 5;
 struct StepResult {
   std::string robot_id;     // key
   Role role = Role::kNone;  // key
-  uint64_t command_id = 0;  // key
+  uint64_t command_id = 0;  // the command this answers (not a key: see Step.idl)
   std::string request_id;
   uint32_t step_id = 0;
   StepState state = StepState::kAccepted;
