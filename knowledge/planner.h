@@ -45,8 +45,8 @@ struct PlannerOptions {
   bool eliminate_redundant = true;  ///< greedy action elimination on linear segments
   bool reuse_subplans = true;       ///< reuse solved sub-plans across branches
   /// Also when the task has Kx sets: a reused sub-plan then also needs the state of every Kx
-  /// component its conditions touch to be the same (planner.cc, ReuseCond). Off: no reuse in
-  /// tasks with Kx sets (the behaviour before).
+  /// component its conditions touch to be the same (planner_internal.h, ReuseCond). Off: no reuse
+  /// in tasks with Kx sets (the behaviour before).
   bool reuse_with_kx = true;
 };
 

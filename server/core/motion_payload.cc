@@ -117,8 +117,8 @@ std::expected<MotionPayload, std::string> decode_motion(std::string_view text) {
   auto fail = [](const std::string& why) {
     return std::unexpected(fmt::format("motion payload: {}", why));
   };
-  if (text.find_first_of(";\n\r\t") != std::string_view::npos) {
-    return fail("contains ';', a tab or a line break");
+  if (text.find_first_of("\n\r\t") != std::string_view::npos) {
+    return fail("contains a tab or a line break");
   }
   Reader r(text);
   auto magic = r.word("the 'motion' tag");

@@ -3,8 +3,7 @@
 /// The motion a plan step carries: the codec of the payload string GeometricOracle attaches to
 /// isReachableLocation (and so, through the planning core, to the moveCloseTo step).
 ///
-/// Text form (one line, space-separated tokens, never ';' nor a newline, because the planning
-/// core joins the payloads of several externs of one step with ';'):
+/// Text form (one line, space-separated tokens, no newline):
 ///
 ///   motion 1 base <x> <y> <yaw>
 ///          [basetraj <k> (<t> <x> <y> <yaw>){k}]
@@ -48,8 +47,8 @@ struct MotionPayload {
   bool operator==(const MotionPayload&) const = default;
 };
 
-/// The payload string. Joint names must be non-empty and free of whitespace and ';' (URDF
-/// names are); the encoder does not check the trajectory, decode_motion does.
+/// The payload string. Joint names must be non-empty and free of whitespace (URDF names
+/// are); the encoder does not check the trajectory, decode_motion does.
 std::string encode_motion(const MotionPayload& motion);
 
 /// Parses encode_motion's form. Errors name what is wrong: another format or version, a missing
@@ -58,7 +57,7 @@ std::string encode_motion(const MotionPayload& motion);
 std::expected<MotionPayload, std::string> decode_motion(std::string_view text);
 
 /// True when `text` looks like an encoded motion (starts with "motion "), e.g. to pick it out
-/// of a step's ';'-joined payloads.
+/// of a step's payloads.
 bool is_motion_payload(std::string_view text);
 
 }  // namespace kvp::server::core

@@ -79,9 +79,7 @@ std::vector<Node> export_plan(const k::Task& task, const k::PlanTree& plan,
         auto role = roles.find(a.name);
         o.role = role == roles.end() ? Role::kNone : role->second;
         o.sensed = sensed_by(task, a);
-        for (size_t p = 0; p < n.payloads.size(); ++p) {
-          o.payload += (p ? ";" : "") + n.payloads[p];
-        }
+        o.payloads = n.payloads;
         o.edges.push_back({{}, index[n.next]});
         break;
       }

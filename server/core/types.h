@@ -55,8 +55,8 @@ struct Node {
   std::string action;
   std::vector<std::string> arguments;  ///< "[f(a)]": the run-time value sensed for f(a)
   Role role = Role::kNone;
-  std::string sensed;   ///< sensing action: what it senses; branch: what it decides on
-  std::string payload;  ///< the payloads of the step's extern* preconditions
+  std::string sensed;  ///< sensing action: what it senses; branch: what it decides on
+  std::vector<std::string> payloads;  ///< of the step's extern* preconditions, one each
   std::vector<Edge> edges;
 };
 

@@ -35,13 +35,10 @@ msg::PlanStatus to_wire(core::Status s) {
 }
 }  // namespace
 
-std::expected<msg::Motion, std::string> motion_from_payload(const std::string& payload) {
+std::expected<msg::Motion, std::string> motion_from_payloads(
+    const std::vector<std::string>& payloads) {
   msg::Motion motion;
-  size_t begin = 0;
-  while (begin <= payload.size()) {
-    const size_t end = std::min(payload.find(';', begin), payload.size());
-    const std::string_view part(payload.data() + begin, end - begin);
-    begin = end + 1;
+  for (const auto& part : payloads) {
     if (!core::is_motion_payload(part)) continue;
     auto m = core::decode_motion(part);
     if (!m) return std::unexpected(m.error());
@@ -74,7 +71,7 @@ msg::Plan to_wire(const core::Plan& plan) {
     w.arguments = n.arguments;
     w.role = static_cast<msg::Role>(n.role);
     w.sensed = n.sensed;
-    auto motion = motion_from_payload(n.payload);
+    auto motion = motion_from_payloads(n.payloads);
     if (!motion) {
       // An oracle bug must not reach a robot: the whole plan is refused.
       msg::Plan refused;

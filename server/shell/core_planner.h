@@ -26,10 +26,11 @@ class CorePlanner final : public Planner {
 };
 
 /// Conversions, exposed for tests. A step's motion comes from the motion payload among its
-/// ';'-joined extern* payloads (server/core/motion_payload.h); a payload that does not decode
-/// makes the plan INVALID with the reason.
+/// extern* payloads (server/core/motion_payload.h); a payload that does not decode makes the
+/// plan INVALID with the reason. No motion payload: an empty motion.
 msg::Plan to_wire(const core::Plan& plan);
-std::expected<msg::Motion, std::string> motion_from_payload(const std::string& payload);
+std::expected<msg::Motion, std::string> motion_from_payloads(
+    const std::vector<std::string>& payloads);
 
 /// Where the world shows each object: the named locations (of any source) within `within` m of
 /// its position. Objects held (attribute held_by) or named in `exclude` are left out.

@@ -19,9 +19,9 @@ server::core::MotionPayload arm_motion() {
 }  // namespace
 
 TEST(CorePlanner, AStepsMotionComesFromItsMotionPayload) {
-  // Joined with another extern*'s payload, as the planning core does.
+  // Beside another extern*'s payload, as the planning core gives them.
   auto motion =
-      server::motion_from_payload("grasp-top;" + server::core::encode_motion(arm_motion()));
+      server::motion_from_payloads({"grasp-top", server::core::encode_motion(arm_motion())});
   ASSERT_TRUE(motion) << motion.error();
   EXPECT_EQ(motion->joints.joint_names, (std::vector<std::string>{"j1", "j2"}));
   ASSERT_EQ(motion->joints.points.size(), 3u);
@@ -33,7 +33,7 @@ TEST(CorePlanner, AStepsMotionComesFromItsMotionPayload) {
   EXPECT_DOUBLE_EQ(motion->base[0].pose.x, 0.5);
   EXPECT_DOUBLE_EQ(motion->base[0].pose.theta, 0.25);
 
-  auto none = server::motion_from_payload("");
+  auto none = server::motion_from_payloads({"grasp-top"});
   ASSERT_TRUE(none);
   EXPECT_TRUE(none->joints.points.empty());
   EXPECT_TRUE(none->base.empty());
@@ -46,7 +46,7 @@ TEST(CorePlanner, AMotionPayloadThatDoesNotDecodeRefusesThePlan) {
   step.kind = server::core::Node::Kind::kAction;
   step.step_id = 1;
   step.action = "moveCloseTo";
-  step.payload = "motion 1 base 0.5 nan";
+  step.payloads = {"motion 1 base 0.5 nan"};
   step.edges = {{{}, 1}};
   server::core::Node goal;
   goal.step_id = 2;

@@ -226,7 +226,8 @@ TEST(PlanningCore, TheDomainsOracleFactoryAnswersTheExterns) {
   // The payload of the extern* precondition (isReachableLocation) reaches the moveCloseTo steps.
   for (const auto& n : solved.nodes) {
     if (n.action == "moveCloseTo") {
-      EXPECT_NE(n.payload.find("constant"), std::string::npos);
+      ASSERT_EQ(n.payloads.size(), 1u);
+      EXPECT_NE(n.payloads[0].find("constant"), std::string::npos);
     }
   }
 

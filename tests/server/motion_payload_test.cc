@@ -21,7 +21,6 @@ MotionPayload sample_motion() {
 TEST(MotionPayload, RoundTripIsExact) {
   const MotionPayload m = sample_motion();
   const std::string text = encode_motion(m);
-  EXPECT_EQ(text.find(';'), std::string::npos);
   EXPECT_EQ(text.find('\n'), std::string::npos);
   EXPECT_TRUE(is_motion_payload(text));
   auto back = decode_motion(text);
@@ -48,7 +47,7 @@ TEST(MotionPayload, GarbageIsAnErrorSayingWhy) {
   };
   const Case cases[] = {
       {"", "missing"},
-      {"base 0.1 0.2 0.3; q 0 1 2", "';'"},
+      {"motion 1 base 0.1\t0.2 0.3", "a tab"},
       {"trajectory 1 base 0 0 0", "not 'motion'"},
       {"motion 2 base 0 0 0", "version 2"},
       {"motion 1 base 0 zero 0", "'zero' is not a number"},
