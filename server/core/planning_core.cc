@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <list>
+#include <mutex>
 
 #include <fmt/format.h>
 
@@ -23,6 +25,13 @@ std::expected<Role, std::string> parse_role(const std::string& name) {
   return std::unexpected(fmt::format("unknown role '{}' (base, arm, force)", name));
 }
 
+namespace {
+struct LoadedProblem {
+  k::ast::Problem problem;
+  std::unique_ptr<k::CompiledProblem> compiled;  // heap: the task is referred to by address
+};
+}  // namespace
+
 struct PlanningCore::Impl {
   struct LoadedDomain {
     DomainSpec spec;
@@ -31,6 +40,13 @@ struct PlanningCore::Impl {
   };
   CoreConfig config;
   std::map<std::string, LoadedDomain> domains;
+
+  // The world check runs before every step of an executing request, with the same problem
+  // each time: compiling it dominated (28 ms of 29 for stacking-20, world_check_bench), so the
+  // last few requests' compiled problems are kept. Shared, immutable; guarded by the mutex.
+  static constexpr size_t kCompiledKept = 16;
+  std::mutex compiled_mutex;
+  std::list<std::pair<std::string, std::shared_ptr<const LoadedProblem>>> compiled;  // MRU first
 };
 
 PlanningCore::PlanningCore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -162,11 +178,6 @@ std::expected<k::ast::Problem, k::Error> standing_problem(
   return standing;
 }
 
-struct LoadedProblem {
-  k::ast::Problem problem;
-  std::unique_ptr<k::CompiledProblem> compiled;  // heap: the task is referred to by address
-};
-
 // The request's problem (its text, or the standing problem with its goal), compiled.
 std::expected<LoadedProblem, std::string> load_problem(
     const DomainSpec& spec, const k::ast::Domain& domain,
@@ -189,8 +200,29 @@ std::optional<std::string> PlanningCore::contradiction(const Request& request) c
     return std::nullopt;
   }
   const auto& d = it->second;
-  auto loaded = load_problem(d.spec, d.ast, d.standing, request);
-  if (!loaded) return std::nullopt;  // plan() reports bad requests; nothing to compare here
+  // The request id is part of the key because compiled problems name their source
+  // ("request:ID"); the texts because a request id may be reused for another problem.
+  const std::string key = fmt::format("{}\n{}\n{}\n{}", request.domain, request.request_id,
+                                      request.problem, request.goal);
+  std::shared_ptr<const LoadedProblem> loaded;
+  {
+    std::lock_guard lock(impl_->compiled_mutex);
+    auto& kept = impl_->compiled;
+    auto hit =
+        std::find_if(kept.begin(), kept.end(), [&](const auto& e) { return e.first == key; });
+    if (hit != kept.end()) {
+      kept.splice(kept.begin(), kept, hit);
+      loaded = hit->second;
+    }
+  }
+  if (!loaded) {
+    auto made = load_problem(d.spec, d.ast, d.standing, request);
+    if (!made) return std::nullopt;  // plan() reports bad requests; nothing to compare here
+    loaded = std::make_shared<const LoadedProblem>(std::move(*made));
+    std::lock_guard lock(impl_->compiled_mutex);
+    impl_->compiled.emplace_front(key, loaded);
+    if (impl_->compiled.size() > Impl::kCompiledKept) impl_->compiled.pop_back();
+  }
   const k::Task& task = loaded->compiled->task;
   k::SymbolicOracle oracle(loaded->compiled->oracle);
   k::ExternCache cache(task, oracle);

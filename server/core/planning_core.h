@@ -7,8 +7,9 @@
 //   core::Plan plan = core->plan({.request_id = "r1", .domain = "force_sensing",
 //                                 .problem = problem_text});
 //
-// Thread safety: plan() is const and may run concurrently from several threads (each call has
-// its own oracle and search state); the domains are parsed once at create().
+// Thread safety: plan() and contradiction() are const and may run concurrently from several
+// threads (each call has its own oracle and search state; contradiction()'s cache of compiled
+// problems is locked); the domains are parsed once at create().
 
 #include <expected>
 #include <functional>
@@ -67,8 +68,9 @@ class PlanningCore {
   Plan plan(const Request& request) const;
   /// Whether the world (request.seen) contradicts the knowledge after request.history: the
   /// corrections it would make, joined ("c2 is at target, not at source; ..."), or nullopt when
-  /// none (or the domain has no object_at). Cheap: compiles and replays, no search; externs are
-  /// not evaluated (taken as holding).
+  /// none (or the domain has no object_at). Cheap: replays, no search; externs are not
+  /// evaluated (taken as holding). The compiled problem is kept for the next call of the same
+  /// request (the last 16 requests'), since compiling costs more than replaying.
   std::optional<std::string> contradiction(const Request& request) const;
   bool has_domain(const std::string& name) const;
   /// The configuration of a domain, or null.

@@ -325,6 +325,23 @@ TEST(PlanningCore, TheWorldOverrulesKnowledgeItContradicts) {
   EXPECT_FALSE(made->contradiction(r));
 }
 
+TEST(PlanningCore, TheWorldCheckKeepsNoStaleProblemWhenARequestIdComesBackWithAnother) {
+  auto c = config();
+  c.domains[1].object_at = "on";
+  auto made = PlanningCore::create(c);
+  ASSERT_TRUE(made) << made.error();
+  Request r{.request_id = "again",
+            .domain = "force_sensing",
+            .problem = read(kDeploy + "/domains/problems/force-02.kvp")};
+  r.seen = {{"c3", {"target"}}};
+  EXPECT_FALSE(made->contradiction(r));  // force-02 has no c3
+  EXPECT_FALSE(made->contradiction(r));  // the kept compiled problem: still none
+  r.problem = read(kDeploy + "/domains/problems/force-03.kvp");
+  auto why = made->contradiction(r);  // same id, another problem: compiled afresh
+  ASSERT_TRUE(why);
+  EXPECT_EQ(*why, "c3 is at target, not at source");
+}
+
 TEST(PlanningCore, AFunctionRelationIsCorrectedToo) {
   auto c = config();
   c.domains[0].object_at = "getObjectLocation";
