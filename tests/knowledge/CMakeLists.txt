@@ -8,8 +8,8 @@ add_executable(kvp_knowledge_tests
   kx_reuse_test.cc
 )
 find_package(nlohmann_json REQUIRED)
-target_link_libraries(kvp_knowledge_tests PRIVATE kvp_knowledge GTest::gtest_main
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(kvp_knowledge_tests PRIVATE kvp_knowledge kvp_test_support
+                      GTest::gtest_main nlohmann_json::nlohmann_json)
 add_dependencies(kvp_knowledge_tests kvp-plan)
 target_compile_definitions(kvp_knowledge_tests PRIVATE
   KVP_DOMAINS_DIR="${PROJECT_SOURCE_DIR}/deploy/domains"

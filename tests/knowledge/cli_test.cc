@@ -1,30 +1,17 @@
 // kvp-plan: exit status, JSON output, diagnostics (runs the built binary).
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <array>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "command.h"
+
 namespace {
 
-struct CliRun {
-  int status;
-  std::string out;
-};
+using CliRun = kvp::test::CommandRun;
 
 CliRun run(const std::string& args) {
-  std::string cmd = std::string(KVP_PLAN_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  CliRun r{-1, ""};
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return kvp::test::run_command(std::string(KVP_PLAN_BIN) + " " + args);
 }
 
 const std::string kDir = KVP_DOMAINS_DIR;
