@@ -24,8 +24,9 @@ using detail::RequestState;
 
 // The background thread re-checks time-outs at least this often.
 constexpr auto kMaxWait = std::chrono::milliseconds(50);
-// Bound of the caches of requests heard of (statuses and plans of anyone's requests).
-constexpr size_t kCacheLimit = 4096;
+// Bound of the caches of requests heard of (statuses and plans of anyone's requests): several
+// times what the server keeps on the wire for late joiners (200 by default).
+constexpr size_t kCacheLimit = 1024;
 
 enum Token : intptr_t { kPlanToken = 1, kStatusToken = 2 };
 
@@ -64,7 +65,9 @@ struct Client::Impl {
   bool drained = false;      // pending requests were ended with kShutdown
   struct Tracked {
     std::shared_ptr<RequestState> state;
-    bool own = false;  // sent by this client: unregister its PlanRequest_ instance when done
+    bool own = false;           // sent by this client: dispose its PlanRequest_ instance when done
+    std::string key_client_id;  // own: the instance key (client_id, slot) it was sent under
+    uint32_t slot = 0;
   };
   std::multimap<std::string, Tracked> tracked;         // seeded, receive samples
   std::vector<std::shared_ptr<RequestState>> to_seed;  // follow(): seeded by the thread first
@@ -75,6 +78,10 @@ struct Client::Impl {
   // The request each status slot (the instance key) last carried: an instance-state change
   // (the server gone) has only the key, so this names the request it is about.
   std::unordered_map<uint32_t, std::string> slot_request;
+  // PlanRequest_ slots of ended requests, reused by the next ones: the writer's keys stay as
+  // many as the most requests this client had open at once (idl/README.md, "Keys").
+  std::vector<uint32_t> free_slots;
+  uint32_t next_slot = 0;
 
   void trim_caches_locked();
 };
@@ -189,9 +196,17 @@ Result<RequestHandle> Client::request(msg::PlanRequest request, Callbacks callba
     impl_->last_plan.erase(request.request_id);
     impl_->known.erase(request.request_id);
     impl_->writers_lost.erase(request.request_id);
-    impl_->tracked.emplace(request.request_id, Impl::Tracked{state, true});
+    if (impl_->free_slots.empty()) {
+      request.slot = impl_->next_slot++;
+    } else {
+      request.slot = impl_->free_slots.back();
+      impl_->free_slots.pop_back();
+    }
+    impl_->tracked.emplace(request.request_id,
+                           Impl::Tracked{state, true, request.client_id, request.slot});
   }
   if (auto ok = impl_->requests.write(request); !ok) {
+    // Ends the request: the I/O thread then releases its slot like any other's.
     run_all(state->fail(dds_error(ok.error())));
     return std::unexpected(dds_error(ok.error()));
   }
@@ -392,7 +407,7 @@ void Client::run() {
     }
 
     // 3. Time-outs, and forgetting finished requests.
-    std::vector<std::string> finished_own;
+    std::vector<std::pair<std::string, uint32_t>> finished_own;  // their keys (client_id, slot)
     {
       std::vector<std::shared_ptr<RequestState>> all;
       {
@@ -404,18 +419,25 @@ void Client::run() {
       std::lock_guard lock(im.mutex);
       for (auto it = im.tracked.begin(); it != im.tracked.end();) {
         if (it->second.state->done()) {
-          if (it->second.own) finished_own.push_back(it->first);
+          if (it->second.own) finished_own.push_back({it->second.key_client_id, it->second.slot});
           it = im.tracked.erase(it);
         } else {
           ++it;
         }
       }
     }
-    // The server has answered for good: free this writer's history of the request.
-    for (const auto& id : finished_own) {
-      msg::PlanRequest key;
-      key.request_id = id;
-      (void)im.requests.unregister(key);
+    // The request has ended: dispose its instance, so that a server starting later does not
+    // take it up from the writer's history, then let the next request reuse the slot. Under
+    // the lock, so that a request() that saw the dispose gets the slot.
+    if (!finished_own.empty()) {
+      std::lock_guard lock(im.mutex);
+      for (const auto& [client_id, slot] : finished_own) {
+        msg::PlanRequest key;
+        key.client_id = client_id;
+        key.slot = slot;
+        (void)im.requests.dispose(key);
+        im.free_slots.push_back(slot);
+      }
     }
     for (auto& f : work) f();
   }

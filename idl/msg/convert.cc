@@ -221,6 +221,7 @@ WorldState from_c(const kvp_msgs_msg_dds__WorldState_& in) {
 void to_c(const PlanRequest& in, kvp_msgs_msg_dds__PlanRequest_& out) {
   out.request_id = to_c_str(in.request_id);
   out.client_id = to_c_str(in.client_id);
+  out.slot = in.slot;
   str_seq_to_c(in.robot_ids, out.robot_ids);
   out.domain = to_c_str(in.domain);
   out.problem = to_c_str(in.problem);
@@ -234,6 +235,7 @@ PlanRequest from_c(const kvp_msgs_msg_dds__PlanRequest_& in) {
   PlanRequest r;
   r.request_id = from_c_str(in.request_id);
   r.client_id = from_c_str(in.client_id);
+  r.slot = in.slot;
   r.robot_ids = str_seq_from_c(in.robot_ids);
   r.domain = from_c_str(in.domain);
   r.problem = from_c_str(in.problem);

@@ -117,8 +117,9 @@ struct PlanOptions {
   bool operator==(const PlanOptions&) const = default;
 };
 struct PlanRequest {
-  std::string request_id;  // key
-  std::string client_id;
+  std::string request_id;
+  std::string client_id;  // key, with slot
+  uint32_t slot = 0;      // key: the client's slot for the request (PlanRequest.idl)
   std::vector<std::string> robot_ids;
   std::string domain, problem, goal;
   PlanOptions options;

@@ -182,7 +182,6 @@ dds::Result<std::unique_ptr<Server>> Server::create(ServerConfig config,
     if (!e) return std::unexpected(e.error()); \
     impl->member.emplace(std::move(*e));       \
   }
-  KVP_OPEN(requests, Reader, PlanRequest)
   KVP_OPEN(cancels, Reader, Cancel)
   KVP_OPEN(worlds, Reader, WorldState)
   KVP_OPEN(results, Reader, StepResult)
@@ -191,6 +190,15 @@ dds::Result<std::unique_ptr<Server>> Server::create(ServerConfig config,
   KVP_OPEN(plans, Writer, Plan)
   KVP_OPEN(statuses, Writer, ExecutionStatus)
 #undef KVP_OPEN
+  {
+    // Keep every request sample: a client may send several under one (client_id, slot) key,
+    // e.g. one that leaves the slot at 0 (idl/README.md, "Keys").
+    auto profile = msg::Topic<msg::PlanRequest>::qos();
+    profile.history_depth = 0;
+    auto e = dds::Reader<msg::PlanRequest>::create(p, profile);
+    if (!e) return std::unexpected(e.error());
+    impl->requests.emplace(std::move(*e));
+  }
   auto ws = dds::WaitSet::create(p);
   if (!ws) return std::unexpected(ws.error());
   impl->waitset.emplace(std::move(*ws));

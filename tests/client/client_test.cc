@@ -6,10 +6,15 @@
 
 #include <algorithm>
 #include <atomic>
+#include <map>
 #include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
 
 #include "fake.h"
 #include "idl/dds/participant.h"
+#include "idl/dds/typed.h"
 
 using namespace kvp;
 using namespace kvp::client;
@@ -29,6 +34,7 @@ enum Domain : uint32_t {
   kFollowAfterEnd = 68,
   kServerLost = 69,
   kNoDds = 70,  // tests that never hear a server
+  kSlots = 71,
 };
 
 constexpr auto kWait = 20s;  // generous bound of a future that must become ready
@@ -433,4 +439,65 @@ TEST(Client, RejectsAnOutOfRangeDomain) {
   auto c = Client::create(o);
   ASSERT_FALSE(c);
   EXPECT_EQ(c.error().code, ErrorCode::kInvalidArgument);
+}
+
+TEST(Client, ReusesTheSlotsOfEndedRequestsAndDisposesThem) {
+  auto server = start_fake_server(kSlots);
+  ASSERT_TRUE(server);
+  auto watcher = dds::Participant::create({.domain_id = kSlots});
+  ASSERT_TRUE(watcher);
+  auto keep_all = msg::Topic<msg::PlanRequest>::qos();
+  keep_all.history_depth = 0;
+  auto requests = dds::Reader<msg::PlanRequest>::create(*watcher, keep_all);
+  ASSERT_TRUE(requests);
+  auto client = make_client(kSlots);
+  ASSERT_TRUE(client);
+
+  std::set<uint32_t> slots;
+  std::map<uint32_t, bool> disposed;  // per slot: whether its instance is disposed now
+  auto drain = [&] {
+    if (auto got = requests->take()) {
+      for (auto& s : *got) {
+        // A sample taken after the dispose carries the state; once all were taken, an
+        // invalid sample (key only) does.
+        if (s.info.valid_data) {
+          EXPECT_EQ(s.data.client_id, client->client_id());
+          slots.insert(s.data.slot);
+        }
+        disposed[s.data.slot] = s.info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED;
+      }
+    }
+  };
+  auto all_disposed = [&] {
+    return !disposed.empty() &&
+           std::all_of(disposed.begin(), disposed.end(), [](const auto& d) { return d.second; });
+  };
+  // Two rounds of three requests open at once: the second round reuses the first's slots.
+  for (int round = 0; round < 2; ++round) {
+    std::vector<RequestHandle> open;
+    for (int i = 0; i < 3; ++i) {
+      auto h = client->request(plan_request("mobile-manipulation", false));
+      ASSERT_TRUE(h) << h.error().message;
+      open.push_back(*h);
+    }
+    for (auto& h : open) {
+      ASSERT_TRUE(ready(h.result()));
+      ASSERT_TRUE(h.result().get()) << h.result().get().error().message;
+    }
+    const auto until = std::chrono::steady_clock::now() + 5s;
+    do {
+      drain();
+      std::this_thread::sleep_for(20ms);
+    } while (!all_disposed() && std::chrono::steady_clock::now() < until);
+    EXPECT_TRUE(all_disposed()) << "round " << round;
+  }
+  EXPECT_EQ(slots, (std::set<uint32_t>{0, 1, 2}));
+
+  // A late joiner (a server starting now) finds no request to take up: all were disposed.
+  auto late = dds::Reader<msg::PlanRequest>::create(*watcher, keep_all);
+  ASSERT_TRUE(late);
+  std::this_thread::sleep_for(500ms);
+  auto got = late->take();
+  ASSERT_TRUE(got);
+  for (const auto& s : *got) EXPECT_FALSE(s.info.valid_data) << s.data.request_id;
 }

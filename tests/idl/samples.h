@@ -31,22 +31,23 @@ inline msg::WorldState sample_world(const std::string& key) {
   return w;
 }
 
+// The instance key of a sample request's plan and status: distinct request ids get distinct
+// slots, as the server's slot ring gives them.
+inline uint32_t sample_slot(const std::string& request_id) {
+  return static_cast<uint32_t>(std::hash<std::string>{}(request_id) % 1000003);
+}
+
 inline msg::PlanRequest sample_request(const std::string& key) {
   msg::PlanRequest r;
   r.request_id = key;
   r.client_id = "client-a";
+  r.slot = sample_slot(key);
   r.robot_ids = {"robotino1"};
   r.domain = "mobile_manipulation";
   r.problem = "problem p\n  goal: K(inHand(block1))\n";
   r.options = {2.5, msg::Mode::kPlanAndExecute, 3};
   r.stamp = {1, 2};
   return r;
-}
-
-// The instance key of a sample request's plan and status: distinct request ids get distinct
-// slots, as the server's slot ring gives them.
-inline uint32_t sample_slot(const std::string& request_id) {
-  return static_cast<uint32_t>(std::hash<std::string>{}(request_id) % 1000003);
 }
 
 inline msg::Plan sample_plan(const std::string& key, uint32_t revision = 1) {

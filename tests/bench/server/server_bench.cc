@@ -8,6 +8,8 @@
 // KVP_BENCH_SERVER_CONFIG selects another server configuration (default deploy/server.yaml);
 // KVP_BENCH_SERVER_PREFIX runs the server under a tool, e.g. "heaptrack -o /tmp/server".
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -18,6 +20,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
@@ -89,9 +92,10 @@ int main(int argc, char** argv) {
   const int total = clients * per_client;
   std::mutex mutex;
   std::vector<double> overhead_ms;
-  std::vector<std::pair<int, long>> memory;  // (requests done, RSS KiB)
+  // (requests done, server RSS KiB, this process's RSS KiB: the clients')
+  std::vector<std::tuple<int, long, long>> memory;
   std::atomic<int> answered{0}, succeeded{0}, errors{0};
-  memory.push_back({0, rss_kib(server->pid())});
+  memory.push_back({0, rss_kib(server->pid()), rss_kib(getpid())});
   const auto started = std::chrono::steady_clock::now();
   std::vector<std::thread> threads;
   for (int c = 0; c < clients; ++c) {
@@ -126,7 +130,9 @@ int main(int argc, char** argv) {
           overhead_ms.push_back(std::chrono::duration<double, std::milli>(planned - sent).count() -
                                 outcome->plan->planning_time * 1e3);
         }
-        if (done % std::max(1, total / 10) == 0) memory.push_back({done, rss_kib(server->pid())});
+        if (done % std::max(1, total / 10) == 0) {
+          memory.push_back({done, rss_kib(server->pid()), rss_kib(getpid())});
+        }
       }
     });
   }
@@ -147,8 +153,10 @@ int main(int argc, char** argv) {
              percentile(overhead_ms, 0.9), percentile(overhead_ms, 0.99),
              percentile(overhead_ms, 1.0));
   fmt::print(
-      "Server resident memory (KiB) as requests complete:\n\n| requests done | RSS KiB "
-      "|\n|---|---|\n");
-  for (auto [done, kib] : memory) fmt::print("| {} | {} |\n", done, kib);
+      "Resident memory (KiB) as requests complete:\n\n| requests done | server RSS KiB | "
+      "clients' process RSS KiB |\n|---|---|---|\n");
+  for (auto [done, server_kib, clients_kib] : memory) {
+    fmt::print("| {} | {} | {} |\n", done, server_kib, clients_kib);
+  }
   return answered.load() == total && errors.load() == 0 ? 0 : 1;
 }
