@@ -33,7 +33,8 @@ cleanup() {
 trap cleanup EXIT
 
 echo "== kvp-server on DDS domain $domain (loopback), logs in $out/"
-"$bin_server" --config "$root/deploy/server.yaml" --domain-id "$domain" >"$out/server.log" 2>&1 &
+"$bin_server" --config "$root/deploy/server.yaml" --domain-id "$domain" \
+  --journal "$out/server-journal.jsonl" >"$out/server.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do grep -q "up" "$out/server.log" 2>/dev/null && break; sleep 0.1; done
 grep -q "up" "$out/server.log" || { cat "$out/server.log"; echo "kvp-server did not start"; exit 1; }

@@ -18,13 +18,16 @@ add_library(kvp_server STATIC
   engine/engine.cc
   shell/config.cc
   shell/core_planner.cc
+  shell/journal.cc
   shell/server.cc
   shell/slot_ring.cc
   shell/worker_pool.cc
   shell/world_file.cc
   shell/world_scene.cc)
 find_package(yaml-cpp REQUIRED)
-target_link_libraries(kvp_server PUBLIC kvp_server_core kvp_idl PRIVATE yaml-cpp)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(kvp_server PUBLIC kvp_server_core kvp_idl
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 kvp_warnings(kvp_server)
 
 find_package(CLI11 REQUIRED)

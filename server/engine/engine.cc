@@ -104,6 +104,16 @@ std::optional<msg::ExecutionStatus> Engine::status(const std::string& request_id
   return std::nullopt;
 }
 
+void Engine::remember_finished(const msg::ExecutionStatus& status) {
+  if (active_.contains(status.request_id)) return;
+  if (!finished_.contains(status.request_id)) finished_order_.push_back(status.request_id);
+  finished_[status.request_id] = status;
+  while (finished_order_.size() > config_.finished_kept) {
+    finished_.erase(finished_order_.front());
+    finished_order_.pop_front();
+  }
+}
+
 void Engine::publish(Record& r) {
   auto& s = r.status;
   s.revision = r.revision;

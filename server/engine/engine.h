@@ -65,6 +65,10 @@ class Engine {
   size_t finished_requests() const { return finished_order_.size(); }
   /// The latest status of a request, active or finished.
   std::optional<msg::ExecutionStatus> status(const std::string& request_id) const;
+  /// Remembers a request finished before (by an earlier run of the server: the journal), so
+  /// that it is not started again when its request is delivered again. Ignored for a request
+  /// that is active.
+  void remember_finished(const msg::ExecutionStatus& status);
   const AgentRegistry& agents() const { return agents_; }
 
  private:

@@ -23,6 +23,10 @@ std::expected<FullConfig, std::string> load_config(const std::string& path) {
     out.server.workers = root["workers"].as<size_t>(2);
     out.server.instances_kept = std::max<size_t>(1, root["instances_kept"].as<size_t>(200));
     out.server.engine.finished_kept = root["finished_kept"].as<size_t>(1000);
+    if (const auto j = root["journal"]) {
+      // Relative to the working directory, not to the configuration (which may be read-only).
+      out.server.journal = j.as<std::string>("");
+    }
     out.core.default_time_limit = root["default_time_limit"].as<double>(10.0);
     out.server.engine.default_max_replans = root["max_replans"].as<uint32_t>(3);
     if (const auto s = root["world_sources"]) {

@@ -7,6 +7,7 @@
 //   max_replans: 3
 //   instances_kept: 200                  # finished requests late joiners still find (slot_ring.h)
 //   finished_kept: 1000                  # finished requests remembered to drop duplicates
+//   journal: ""                          # file kept across restarts (journal.h); "": none
 //   world_sources: [simulator]
 //   robots: [robotino1]
 //   domains:

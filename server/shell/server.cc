@@ -9,6 +9,7 @@
 #include "idl/dds/typed.h"
 #include "idl/dds/waitset.h"
 #include "idl/msg/time.h"
+#include "server/shell/journal.h"
 #include "server/shell/slot_ring.h"
 #include "server/shell/worker_pool.h"
 
@@ -34,6 +35,8 @@ struct Server::Impl final : Outbox {
   std::optional<dds::Writer<msg::Plan>> plans;
   std::optional<dds::Writer<msg::ExecutionStatus>> statuses;
   SlotRing slots{config.instances_kept};  // the instance key of each request's plan and status
+  std::optional<Journal> journal;
+  std::optional<Journal::Recovered> recovered;  // read at create(), acted on at start()
   std::optional<dds::Writer<msg::StepCommand>> commands;
   std::optional<dds::WaitSet> waitset;
   ServerCounters* counters = nullptr;
@@ -61,6 +64,37 @@ struct Server::Impl final : Outbox {
     if (auto ok = statuses->write(keyed); !ok) spdlog::error("status: {}", ok.error().message);
     if (msg::is_terminal(s.state)) slots.finished(s.request_id);
     counters->slots.store(slots.slots());
+    if (journal) {
+      if (s.state == msg::RequestState::kAccepted) journal->started(s);
+      if (msg::is_terminal(s.state)) journal->ended(s);
+    }
+  }
+
+  // What the journal says an earlier run left: its finished requests are remembered (and their
+  // last status is offered again to late joiners); the ones it was running end ABORTED now.
+  void recover(const Journal::Recovered& r) {
+    for (const auto& s : r.ended) {
+      engine.remember_finished(s);
+      msg::ExecutionStatus keyed = s;
+      keyed.slot = slots.slot(s.request_id);
+      keyed.stamp = msg::now();
+      (void)statuses->write(keyed);
+      slots.finished(s.request_id);
+    }
+    for (auto s : r.interrupted) {
+      s.state = msg::RequestState::kAborted;
+      s.reason = "kvp-server stopped while the request ran; restarted without resuming it";
+      s.stamp = msg::now();
+      engine.remember_finished(s);
+      publish_status(s);  // journals it as ended
+    }
+    counters->recovered.store(r.ended.size());
+    counters->interrupted.store(r.interrupted.size());
+    if (!r.ended.empty() || !r.interrupted.empty()) {
+      spdlog::info("journal {}: {} finished requests remembered, {} interrupted ones ABORTED{}",
+                   journal->path(), r.ended.size(), r.interrupted.size(),
+                   r.skipped_lines ? fmt::format(" ({} bad lines skipped)", r.skipped_lines) : "");
+    }
   }
   std::optional<std::string> world_contradiction(const msg::PlanRequest& request,
                                                  const std::vector<ExecutedStep>& history,
@@ -199,6 +233,13 @@ dds::Result<std::unique_ptr<Server>> Server::create(ServerConfig config,
     if (!e) return std::unexpected(e.error());
     impl->requests.emplace(std::move(*e));
   }
+  if (!impl->config.journal.empty()) {
+    Journal::Recovered recovered;
+    auto j = Journal::open(impl->config.journal, impl->config.engine.finished_kept, &recovered);
+    if (!j) return std::unexpected(dds::Error{DDS_RETCODE_ERROR, j.error()});
+    impl->journal.emplace(std::move(*j));
+    impl->recovered.emplace(std::move(recovered));
+  }
   auto ws = dds::WaitSet::create(p);
   if (!ws) return std::unexpected(ws.error());
   impl->waitset.emplace(std::move(*ws));
@@ -215,6 +256,10 @@ dds::Result<std::unique_ptr<Server>> Server::create(ServerConfig config,
 
 void Server::start() {
   if (running_.exchange(true)) return;
+  if (impl_->recovered) {
+    impl_->recover(*impl_->recovered);
+    impl_->recovered.reset();
+  }
   io_ = std::jthread([this](std::stop_token stop) {
     Impl& s = *impl_;
     const auto tick = std::chrono::duration<double>(s.config.tick_period);

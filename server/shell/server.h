@@ -34,6 +34,8 @@ struct ServerConfig {
   /// Finished requests whose plan and status late joiners still find on the wire: at least
   /// this many; the slots they hold are then reused (slot_ring.h).
   size_t instances_kept = 200;
+  /// The journal file (server/shell/journal.h); empty: none, a restart forgets everything.
+  std::string journal;
 };
 
 struct ServerCounters {
@@ -42,7 +44,9 @@ struct ServerCounters {
   std::atomic<uint64_t> plans{0};
   std::atomic<uint64_t> commands{0};
   std::atomic<uint64_t> rejected_world_states{0};
-  std::atomic<uint64_t> slots{0};  ///< plan/status instance keys handed out (slot_ring.h)
+  std::atomic<uint64_t> slots{0};        ///< plan/status instance keys handed out (slot_ring.h)
+  std::atomic<uint64_t> recovered{0};    ///< finished requests read back from the journal
+  std::atomic<uint64_t> interrupted{0};  ///< requests the journal shows running: ended ABORTED
 };
 
 class Server {

@@ -1,5 +1,5 @@
 // kvp-server: the planning server over DDS.
-//   kvp-server --config deploy/server.yaml [--domain-id N] [--dds-config FILE]
+//   kvp-server --config deploy/server.yaml [--domain-id N] [--dds-config FILE] [--journal FILE]
 // Runs until SIGINT/SIGTERM; active requests then end ABORTED.
 
 #include <csignal>
@@ -22,10 +22,14 @@ int main(int argc, char** argv) {
   std::string config_path = "deploy/server.yaml";
   int domain_id = -1;
   std::string dds_config;
+  std::string journal;
   bool verbose = false;
   app.add_option("--config", config_path, "YAML configuration")->check(CLI::ExistingFile);
   app.add_option("--domain-id", domain_id, "DDS domain id (overrides the configuration)");
   app.add_option("--dds-config", dds_config, "Cyclone DDS XML file (default: loopback)");
+  app.add_option("--journal", journal,
+                 "file that keeps finished and running requests across restarts (overrides the "
+                 "configuration)");
   app.add_flag("-v,--verbose", verbose, "debug logging");
   CLI11_PARSE(app, argc, argv);
   if (verbose) spdlog::set_level(spdlog::level::debug);
@@ -37,6 +41,7 @@ int main(int argc, char** argv) {
   }
   if (domain_id >= 0) config->server.dds.domain_id = static_cast<uint32_t>(domain_id);
   if (!dds_config.empty()) config->server.dds.config = "file://" + dds_config;
+  if (!journal.empty()) config->server.journal = journal;
   auto core = kvp::server::core::PlanningCore::create(config->core);
   if (!core) {
     spdlog::error("{}", core.error());

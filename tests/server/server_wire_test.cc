@@ -3,15 +3,19 @@
 // DDS domains 130-139.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <thread>
+#include <vector>
 
 #include "idl/dds/typed.h"
 #include "idl/msg/time.h"
 #include "server/core/planning_core.h"
 #include "server/shell/core_planner.h"
+#include "server/shell/journal.h"
 #include "server/shell/server.h"
 
 using namespace kvp;
@@ -122,4 +126,85 @@ TEST(ServerWire, LateJoinersGetLiveRequestsAndTheLastFinishedWhileSlotsAreReused
   EXPECT_EQ(seen.size(), 3u);
 
   (*srv)->stop();
+}
+
+TEST(ServerWire, ARestartedServerRemembersFromItsJournalAndNeverRunsARequestTwice) {
+  const auto journal_path =
+      (std::filesystem::temp_directory_path() / ("kvp-wire-journal-" + std::to_string(::getpid())))
+          .string();
+  std::filesystem::remove(journal_path);
+  {
+    // What a server killed mid-run left: one request finished, one running.
+    auto j = server::Journal::open(journal_path, 100);
+    ASSERT_TRUE(j) << j.error();
+    msg::ExecutionStatus done;
+    done.request_id = "done-before";
+    done.client_id = "wire-test";
+    done.revision = 1;
+    done.state = msg::RequestState::kAccepted;
+    j->started(done);
+    done.state = msg::RequestState::kSucceeded;
+    j->ended(done);
+    msg::ExecutionStatus running = done;
+    running.request_id = "was-running";
+    running.state = msg::RequestState::kAccepted;
+    j->started(running);
+  }
+  server::ServerConfig config;
+  config.dds.domain_id = 131;
+  config.journal = journal_path;
+  auto srv = server::Server::create(config, std::make_shared<server::CorePlanner>(force_core()));
+  ASSERT_TRUE(srv) << srv.error().message;
+  (*srv)->start();
+  EXPECT_EQ((*srv)->counters().recovered.load(), 1u);
+  EXPECT_EQ((*srv)->counters().interrupted.load(), 1u);
+
+  auto participant = dds::Participant::create({.domain_id = 131});
+  ASSERT_TRUE(participant);
+  auto statuses = dds::Reader<msg::ExecutionStatus>::create(*participant);
+  auto requests = dds::Writer<msg::PlanRequest>::create(*participant);
+  ASSERT_TRUE(statuses && requests);
+  auto seen = collect(*statuses, 1500ms);
+  ASSERT_TRUE(seen.contains("done-before"));
+  EXPECT_EQ(seen["done-before"].state, msg::RequestState::kSucceeded);
+  ASSERT_TRUE(seen.contains("was-running"));
+  EXPECT_EQ(seen["was-running"].state, msg::RequestState::kAborted);
+  EXPECT_NE(seen["was-running"].reason.find("restarted"), std::string::npos)
+      << seen["was-running"].reason;
+
+  // A client's writer still offers the finished request: the server hears it and ignores it.
+  ASSERT_TRUE(requests->write(request("done-before", msg::Mode::kPlanOnly)));
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while ((*srv)->counters().requests.load() < 1 && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_EQ((*srv)->counters().requests.load(), 1u);
+  ASSERT_TRUE(requests->write(request("new", msg::Mode::kPlanOnly)));
+  std::map<std::string, std::vector<msg::RequestState>> states;
+  const auto end = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < end &&
+         (states["new"].empty() || !msg::is_terminal(states["new"].back()))) {
+    if (auto got = statuses->take()) {
+      for (auto& s : *got) {
+        if (s.info.valid_data) states[s.data.request_id].push_back(s.data.state);
+      }
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_FALSE(states["new"].empty());
+  EXPECT_EQ(states["new"].back(), msg::RequestState::kSucceeded);
+  EXPECT_TRUE(states["done-before"].empty()) << "the finished request was run again";
+  (*srv)->stop();
+
+  // The journal now holds all three as ended.
+  server::Journal::Recovered r;
+  auto j = server::Journal::open(journal_path, 100, &r);
+  ASSERT_TRUE(j) << j.error();
+  EXPECT_TRUE(r.interrupted.empty());
+  std::map<std::string, msg::RequestState> ended;
+  for (const auto& s : r.ended) ended[s.request_id] = s.state;
+  EXPECT_EQ(ended["done-before"], msg::RequestState::kSucceeded);
+  EXPECT_EQ(ended["was-running"], msg::RequestState::kAborted);
+  EXPECT_EQ(ended["new"], msg::RequestState::kSucceeded);
+  std::filesystem::remove(journal_path);
 }

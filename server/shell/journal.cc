@@ -1,0 +1,135 @@
+#include "server/shell/journal.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
+
+namespace kvp::server {
+
+namespace {
+
+using nlohmann::json;
+
+std::string started_line(const msg::ExecutionStatus& s) {
+  return json{{"event", "started"}, {"request_id", s.request_id}, {"client_id", s.client_id}}
+      .dump();
+}
+
+std::string ended_line(const msg::ExecutionStatus& s) {
+  return json{{"event", "ended"},         {"request_id", s.request_id},
+              {"client_id", s.client_id}, {"state", static_cast<int>(s.state)},
+              {"revision", s.revision},   {"reason", s.reason}}
+      .dump();
+}
+
+msg::ExecutionStatus status_of(const json& j) {
+  msg::ExecutionStatus s;
+  s.request_id = j.at("request_id").get<std::string>();
+  s.client_id = j.value("client_id", "");
+  s.revision = j.value("revision", 0u);
+  s.reason = j.value("reason", "");
+  const int state = j.value("state", static_cast<int>(msg::RequestState::kAborted));
+  s.state = state >= 0 && state <= msg::kRequestStateMax ? static_cast<msg::RequestState>(state)
+                                                         : msg::RequestState::kAborted;
+  return s;
+}
+
+}  // namespace
+
+std::expected<Journal, std::string> Journal::open(const std::string& path, size_t kept,
+                                                  Recovered* recovered) {
+  Journal j(path, kept);
+  Recovered r;
+  std::map<std::string, msg::ExecutionStatus> live;
+  std::deque<msg::ExecutionStatus> ended;
+  if (std::ifstream in(path); in) {
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      try {
+        const json e = json::parse(line);
+        const auto event = e.at("event").get<std::string>();
+        auto s = status_of(e);
+        if (s.request_id.empty()) throw std::runtime_error("no request_id");
+        if (event == "started") {
+          live[s.request_id] = s;
+          j.live_[s.request_id] = started_line(s);
+        } else if (event == "ended") {
+          live.erase(s.request_id);
+          j.live_.erase(s.request_id);
+          if (!msg::is_terminal(s.state)) s.state = msg::RequestState::kAborted;
+          ended.push_back(s);
+          j.ended_.push_back({s.request_id, ended_line(s)});
+          if (ended.size() > kept) {
+            ended.pop_front();
+            j.ended_.pop_front();
+          }
+        } else {
+          throw std::runtime_error("unknown event '" + event + "'");
+        }
+      } catch (const std::exception& e) {
+        ++r.skipped_lines;
+        spdlog::warn("journal {}: skipped a line ({}): {}", path, e.what(), line.substr(0, 80));
+      }
+    }
+  }
+  if (!j.rewrite()) return std::unexpected(fmt::format("journal {}: cannot write it", path));
+  r.ended.assign(ended.begin(), ended.end());
+  for (auto& [id, s] : live) r.interrupted.push_back(std::move(s));
+  if (recovered) *recovered = std::move(r);
+  return j;
+}
+
+bool Journal::rewrite() {
+  out_.close();
+  const std::string tmp = path_ + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::trunc);
+    if (!o) return false;
+    for (const auto& [id, line] : ended_) o << line << '\n';
+    for (const auto& [id, line] : live_) o << line << '\n';
+    o.flush();
+    if (!o) return false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path_, ec);
+  if (ec) return false;
+  lines_ = ended_.size() + live_.size();
+  out_.open(path_, std::ios::app);
+  return static_cast<bool>(out_);
+}
+
+void Journal::append(const std::string& line) {
+  out_ << line << '\n';
+  out_.flush();
+  if (!out_) {
+    spdlog::error("journal {}: write failed; a restart may forget this request", path_);
+    out_.clear();
+    return;
+  }
+  ++lines_;
+  // Every request adds two lines; rewriting keeps the file to a few times what is remembered.
+  if (lines_ > 4 * (kept_ + live_.size()) + 64 && !rewrite()) {
+    spdlog::error("journal {}: rewrite failed", path_);
+  }
+}
+
+void Journal::started(const msg::ExecutionStatus& s) {
+  if (live_.contains(s.request_id)) return;
+  auto line = started_line(s);
+  live_[s.request_id] = line;
+  append(line);
+}
+
+void Journal::ended(const msg::ExecutionStatus& s) {
+  live_.erase(s.request_id);
+  auto line = ended_line(s);
+  ended_.push_back({s.request_id, line});
+  if (ended_.size() > kept_) ended_.pop_front();
+  append(line);
+}
+
+}  // namespace kvp::server

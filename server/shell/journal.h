@@ -1,0 +1,67 @@
+#pragma once
+// The server's journal: what must survive a restart. Transient-local DDS history dies with its
+// writer, so without it a restarted server forgets which requests it finished, and would run
+// again a request that a client's writer still offers (double execution), and never tell the
+// clients of the requests it was running that they ended.
+//
+// One JSON object per line, appended and flushed as requests start and end:
+//
+//   {"event":"started","request_id":"c/1","client_id":"c"}
+//   {"event":"ended","request_id":"c/1","client_id":"c","state":4,"revision":1,"reason":""}
+//
+// (state: the wire's REQUEST_* value). open() reads the file back: the ended requests (the
+// last `kept`) and the ones started but never ended, which were running when the server
+// stopped. It then rewrites the file with just those, and rewrites it again whenever it has
+// grown to several times that, so the file stays bounded. A line that does not parse (a torn
+// last line after a crash) is skipped and counted.
+//
+// Not thread-safe: the server's I/O thread owns it.
+
+#include <cstddef>
+#include <deque>
+#include <expected>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "idl/msg/types.h"
+
+namespace kvp::server {
+
+class Journal {
+ public:
+  struct Recovered {
+    std::vector<msg::ExecutionStatus> ended;  ///< oldest first, at most `kept`
+    std::vector<msg::ExecutionStatus>
+        interrupted;           ///< started, never ended (request_id, client_id)
+    size_t skipped_lines = 0;  ///< lines that did not parse
+  };
+
+  /// Opens (creating it if missing) the journal at `path`, remembering the last `kept` ended
+  /// requests. Errors name the file and what failed.
+  static std::expected<Journal, std::string> open(const std::string& path, size_t kept,
+                                                  Recovered* recovered = nullptr);
+
+  void started(const msg::ExecutionStatus& s);
+  void ended(const msg::ExecutionStatus& s);
+
+  const std::string& path() const { return path_; }
+  /// Lines in the file now (after open: what it was rewritten with).
+  size_t lines() const { return lines_; }
+
+ private:
+  Journal(std::string path, size_t kept) : path_(std::move(path)), kept_(kept) {}
+  bool rewrite();  // the file := live requests + the last kept ended ones
+  void append(const std::string& line);
+
+  std::string path_;
+  size_t kept_;
+  std::ofstream out_;
+  size_t lines_ = 0;
+  std::map<std::string, std::string> live_;  // request_id -> its "started" line
+  std::deque<std::pair<std::string, std::string>>
+      ended_;  // (request_id, "ended" line), oldest first
+};
+
+}  // namespace kvp::server
