@@ -3,9 +3,11 @@
 // Each test runs its own deployment on its own DDS domain id (100..119).
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -36,15 +38,14 @@ struct Deployment {
   std::map<std::string, test::ChildProcess> agents;
   std::unique_ptr<client::Client> client;
 
+  std::string journal;  // the server's journal file, if any
+
   Deployment(uint32_t domain_id, const std::string& scenario, const std::string& robot,
-             const std::vector<std::string>& roles, double speed)
-      : domain(domain_id) {
+             const std::vector<std::string>& roles, double speed, std::string journal_file = "")
+      : domain(domain_id), journal(std::move(journal_file)) {
     const std::string d = std::to_string(domain);
     const std::string path = kDeploy + "/scenarios/" + scenario + ".yaml";
-    if (auto p = test::ChildProcess::spawn(
-            {KVP_SERVER_BIN, "--config", kDeploy + "/server.yaml", "--domain-id", d})) {
-      server.emplace(std::move(*p));
-    }
+    start_server();
     if (auto p =
             test::ChildProcess::spawn({KVP_SIM_BIN, "--domain-id", d, "--scenario", path, "--speed",
                                        std::to_string(speed), "--log-level", "warn"})) {
@@ -58,6 +59,14 @@ struct Deployment {
     }
     auto c = client::Client::create({.domain_id = domain});
     if (c) client = std::move(*c);
+  }
+
+  void start_server() {
+    std::vector<std::string> argv = {KVP_SERVER_BIN, "--config", kDeploy + "/server.yaml",
+                                     "--domain-id", std::to_string(domain)};
+    if (!journal.empty()) argv.insert(argv.end(), {"--journal", journal});
+    server.reset();
+    if (auto p = test::ChildProcess::spawn(argv)) server.emplace(std::move(*p));
   }
 
   bool ready() {
@@ -336,4 +345,62 @@ TEST(EndToEnd, BadRequestsAreAnsweredAndTheServerKeepsServing) {
   auto outcome = d.run(good);
   ASSERT_TRUE(outcome && outcome->succeeded()) << describe(outcome);
   EXPECT_TRUE(d.server->wait(0ms) == std::nullopt) << "the server exited";
+}
+
+TEST(EndToEnd, AServerKilledMidPlanComesBackFromItsJournalWithoutRunningTheRequestAgain) {
+  const std::string journal = (std::filesystem::temp_directory_path() /
+                               ("kvp-e2e-journal-" + std::to_string(::getpid()) + ".jsonl"))
+                                  .string();
+  std::filesystem::remove(journal);
+  Deployment d(107, "force_sensing", "lwr1", {"arm", "force"}, 20, journal);
+  ASSERT_TRUE(d.ready());
+  std::atomic<bool> running{false};
+  client::Callbacks cb;
+  cb.on_status = [&](const msg::ExecutionStatus& s) {
+    if (s.state == msg::RequestState::kExecuting && !s.active_steps.empty()) running = true;
+  };
+  client::Timeouts t;
+  t.answer = 20s;
+  t.total = 60s;
+  auto handle =
+      d.client->request(d.request("cut-short", "force_sensing", "force-03.kvp", "lwr1"), cb, t);
+  ASSERT_TRUE(handle);
+  for (int i = 0; i < 400 && !running; ++i) std::this_thread::sleep_for(25ms);
+  ASSERT_TRUE(running);
+  d.server->kill(SIGKILL);  // no shutdown: the journal shows the request as running
+
+  // The restarted server ends it ABORTED, and does not take it up again although the client's
+  // writer still offers it.
+  d.start_server();
+  ASSERT_TRUE(d.server && d.server->wait_for_line("up", 20s));
+  auto outcome = handle->result().get();
+  ASSERT_TRUE(outcome) << outcome.error().message;
+  EXPECT_EQ(outcome->state, msg::RequestState::kAborted);
+  EXPECT_NE(outcome->reason.find("restarted"), std::string::npos) << outcome->reason;
+  // Had the server taken the request up again, its latest status would not stay ABORTED.
+  auto participant = dds::Participant::create({.domain_id = d.domain});
+  ASSERT_TRUE(participant);
+  auto statuses = dds::Reader<msg::ExecutionStatus>::create(*participant);
+  ASSERT_TRUE(statuses);
+  std::optional<msg::ExecutionStatus> last;
+  for (const auto until = std::chrono::steady_clock::now() + 2s;
+       std::chrono::steady_clock::now() < until;) {
+    if (auto got = statuses->take()) {
+      for (auto& s : *got) {
+        if (s.info.valid_data && s.data.request_id == "cut-short") last = s.data;
+      }
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->state, msg::RequestState::kAborted) << "the request was started again";
+
+  // The restarted server serves requests again. (Not an execution from force-02's initial
+  // state: the aborted run may have left a container in the hand, which world_facts do not
+  // turn into knowledge.)
+  auto r = d.request("after-restart", "force_sensing", "force-02.kvp", "lwr1");
+  r.options.mode = msg::Mode::kPlanOnly;
+  auto again = d.run(r);
+  ASSERT_TRUE(again && again->succeeded()) << describe(again);
+  std::filesystem::remove(journal);
 }
