@@ -12,7 +12,7 @@ set_tests_properties(bench.server_smoke PROPERTIES LABELS "bench;server" TIMEOUT
 
 # The engine's per-step world check (PlanningCore::contradiction) by problem size.
 add_executable(kvp_world_check_bench world_check_bench.cc)
-target_link_libraries(kvp_world_check_bench PRIVATE kvp_server_core benchmark::benchmark fmt::fmt)
+target_link_libraries(kvp_world_check_bench PRIVATE kvp_server benchmark::benchmark fmt::fmt)
 target_compile_definitions(kvp_world_check_bench PRIVATE KVP_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 kvp_warnings(kvp_world_check_bench)
 add_test(NAME bench.world_check_smoke

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "server/core/planning_core.h"
+#include "server/shell/config.h"
 
 using namespace kvp::server::core;
 
@@ -27,27 +28,18 @@ std::string read(const std::string& path) {
   return s.str();
 }
 
+// The deployment's configuration (deploy/server.yaml: its domains, roles and world_facts),
+// with world facts for mobile manipulation too, and the symbolic oracle: the check does not
+// evaluate externs, and stacking-20 has no plan in the geometric world the server generates.
 const PlanningCore& core() {
   static PlanningCore c = [] {
-    CoreConfig config;
-    config.domains.push_back({"mobile_manipulation",
-                              kDeploy + "/domains/mobile_manipulation.kvp",
-                              {{"moveCloseTo", Role::kBase},
-                               {"perceive", Role::kBase},
-                               {"pickUp", Role::kArm},
-                               {"putDown", Role::kArm},
-                               {"checkFreeSpaceOnTable", Role::kArm},
-                               {"checkFreeSpaceOnObject", Role::kArm}}});
-    config.domains.back().object_at = "getObjectLocation";
-    config.domains.push_back({"force_sensing",
-                              kDeploy + "/domains/force_sensing.kvp",
-                              {{"grasp", Role::kArm},
-                               {"lift", Role::kForceSensor},
-                               {"transferFast", Role::kArm},
-                               {"transferUpright", Role::kArm},
-                               {"putDown", Role::kArm}}});
-    config.domains.back().object_at = "on";
-    auto made = PlanningCore::create(config);
+    auto full = kvp::server::load_config(kDeploy + "/server.yaml");
+    if (!full) throw std::runtime_error(full.error());
+    for (auto& d : full->core.domains) {
+      if (d.name == "mobile_manipulation") d.object_at = "getObjectLocation";
+      d.oracle = nullptr;
+    }
+    auto made = PlanningCore::create(full->core);
     if (!made) throw std::runtime_error(made.error());
     return std::move(*made);
   }();
