@@ -24,9 +24,6 @@ struct QosProfile {
   double liveliness_lease = 0.0;   // seconds of AUTOMATIC liveliness lease; 0: infinite
   double deadline = 0.0;           // seconds between samples per instance; 0: infinite
   double max_blocking_time = 1.0;  // seconds a reliable write may block on full history
-  // Writers only: whether unregistering an instance (or deleting the writer) disposes it.
-  // Off where several writers hand an instance over (the server's writer generations).
-  bool autodispose = true;
 };
 
 /// Makes a dds_qos_t from the profile.

@@ -66,8 +66,6 @@ class Writer {
     auto topic = create_topic<M>(participant, qos);
     if (!topic) return std::unexpected(topic.error());
     w.topic_ = std::move(*topic);
-    // Writer-only policy, set after the topic so the topic's QoS stays the shared profile's.
-    if (!profile.autodispose) dds_qset_writer_data_lifecycle(qos.get(), false);
     auto writer =
         check_entity(dds_create_writer(participant.handle(), w.topic_.get(), qos.get(), nullptr),
                      std::string("dds_create_writer ") + msg::Topic<M>::kName);
