@@ -58,6 +58,17 @@ const msg::ObjectState* object(const msg::WorldState& w, const std::string& id) 
   return nullptr;
 }
 
+// Makes sure the arm agent has the simulator's truth before a test relies on a fault in it: an
+// action without effects (like `faulty`) does not wait for the truth, so right after start-up
+// it could run before the truth, and its faults, arrived. A pick of an object the world does
+// not have needs the truth and fails without changing anything.
+void wait_for_truth_at_arm(StepBench& bench, uint64_t id) {
+  ASSERT_TRUE(bench.send(bench.command("r1", kArm, id, "pick", {"no_such_object"})));
+  const auto rs = bench.results_until_final(id, 20s);
+  ASSERT_FALSE(rs.empty());
+  ASSERT_NE(rs.back().reason.find("no_such_object"), std::string::npos) << rs.back().reason;
+}
+
 bool has_attribute(const msg::ObjectState& o, const std::string& key) {
   return std::any_of(o.attributes.begin(), o.attributes.end(),
                      [&](const auto& kv) { return kv.key == key; });
@@ -106,6 +117,7 @@ TEST(Agents, ARepeatedCommandIdIsNotExecutedTwice) {
   auto agent = test::start_agent(kRepeated, "r1", "arm", test::test_scenario(), 4.0);
   ASSERT_TRUE(agent);
   ASSERT_TRUE(bench.wait_for_agent("r1", kArm, 20s));
+  wait_for_truth_at_arm(bench, 4);
   // `faulty` fails on its first execution only: if command 5 ran again it would succeed.
   const auto c = bench.command("r1", kArm, 5, "faulty");
   ASSERT_TRUE(bench.send(c));
@@ -230,6 +242,7 @@ TEST(Agents, AnInjectedFaultMakesTheStepFailWithItsReason) {
   auto agent = test::start_agent(kFault, "r1", "arm", test::test_scenario(), 4.0);
   ASSERT_TRUE(agent);
   ASSERT_TRUE(bench.wait_for_agent("r1", kArm, 20s));
+  wait_for_truth_at_arm(bench, 20);
   ASSERT_TRUE(bench.send(bench.command("r1", kArm, 21, "faulty")));
   const auto rs = bench.results_until_final(21, 20s);
   ASSERT_FALSE(rs.empty());
