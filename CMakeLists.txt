@@ -37,6 +37,11 @@ function(kvp_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror
     # Designated initializers that rely on default member initializers are intended.
     -Wno-missing-field-initializers)
+  if(KVP_SANITIZE)
+    # GCC 12 with -fsanitize and -O2 reports maybe-uninitialized inside libstdc++'s std::regex
+    # and std::function (false positives; the same code is clean without the sanitizers).
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()
 
 # Each layer's headers are reachable only through its own target: the folder is exposed to

@@ -45,7 +45,10 @@ TriangleMesh weld(const TriangleMesh& mesh, double tolerance) {
   };
   struct KeyHash {
     std::size_t operator()(const Key& k) const {
-      return std::hash<long long>()(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+      // Unsigned: the products wrap around (signed overflow would be undefined behaviour).
+      const auto u = [](long long v) { return static_cast<std::uint64_t>(v); };
+      return std::hash<std::uint64_t>()(u(k.x) * 73856093ULL ^ u(k.y) * 19349663ULL ^
+                                        u(k.z) * 83492791ULL);
     }
   };
   std::unordered_map<Key, std::uint32_t, KeyHash> cells;
