@@ -407,7 +407,6 @@ void Client::run() {
     }
 
     // 3. Time-outs, and forgetting finished requests.
-    std::vector<std::pair<std::string, uint32_t>> finished_own;  // their keys (client_id, slot)
     {
       std::vector<std::shared_ptr<RequestState>> all;
       {
@@ -419,24 +418,20 @@ void Client::run() {
       std::lock_guard lock(im.mutex);
       for (auto it = im.tracked.begin(); it != im.tracked.end();) {
         if (it->second.state->done()) {
-          if (it->second.own) finished_own.push_back({it->second.key_client_id, it->second.slot});
+          // An own request has ended: dispose its instance, so that a server starting later
+          // does not take it up from the writer's history, then let the next request reuse the
+          // slot. Under the lock, so that a request() that saw the dispose gets the slot.
+          if (it->second.own) {
+            msg::PlanRequest key;
+            key.client_id = it->second.key_client_id;
+            key.slot = it->second.slot;
+            (void)im.requests.dispose(key);
+            im.free_slots.push_back(key.slot);
+          }
           it = im.tracked.erase(it);
         } else {
           ++it;
         }
-      }
-    }
-    // The request has ended: dispose its instance, so that a server starting later does not
-    // take it up from the writer's history, then let the next request reuse the slot. Under
-    // the lock, so that a request() that saw the dispose gets the slot.
-    if (!finished_own.empty()) {
-      std::lock_guard lock(im.mutex);
-      for (const auto& [client_id, slot] : finished_own) {
-        msg::PlanRequest key;
-        key.client_id = client_id;
-        key.slot = slot;
-        (void)im.requests.dispose(key);
-        im.free_slots.push_back(slot);
       }
     }
     for (auto& f : work) f();

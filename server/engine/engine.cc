@@ -105,7 +105,10 @@ std::optional<msg::ExecutionStatus> Engine::status(const std::string& request_id
 }
 
 void Engine::remember_finished(const msg::ExecutionStatus& status) {
-  if (active_.contains(status.request_id)) return;
+  if (!active_.contains(status.request_id)) keep_finished(status);
+}
+
+void Engine::keep_finished(const msg::ExecutionStatus& status) {
   if (!finished_.contains(status.request_id)) finished_order_.push_back(status.request_id);
   finished_[status.request_id] = status;
   while (finished_order_.size() > config_.finished_kept) {
@@ -561,12 +564,7 @@ void Engine::finish(Record& r, msg::RequestState state, const std::string& reaso
   }
   const std::string id = r.request.request_id;
   spdlog::info("request {}: {} {}", id, msg::to_string(state), reason);
-  finished_[id] = r.status;
-  finished_order_.push_back(id);
-  while (finished_order_.size() > config_.finished_kept) {
-    finished_.erase(finished_order_.front());
-    finished_order_.pop_front();
-  }
+  keep_finished(r.status);
   active_.erase(id);  // r is gone after this line
 }
 

@@ -75,6 +75,8 @@ class Engine {
   struct Record;
 
   Record* find_active(const std::string& request_id);
+  /// Remembers a finished request's status, the last `finished_kept` of them.
+  void keep_finished(const msg::ExecutionStatus& status);
   void start_planning(Record& r, TimePoint now);
   void start_execution(Record& r, TimePoint now);
   void dispatch(Record& r, uint32_t node, TimePoint now);

@@ -59,27 +59,30 @@ struct Server::Impl final : Outbox {
     if (auto ok = plans->write(keyed); !ok) spdlog::error("plan: {}", ok.error().message);
   }
   void publish_status(const msg::ExecutionStatus& s) override {
-    msg::ExecutionStatus keyed = s;
-    keyed.slot = slots.slot(s.request_id);
-    if (auto ok = statuses->write(keyed); !ok) spdlog::error("status: {}", ok.error().message);
-    if (msg::is_terminal(s.state)) slots.finished(s.request_id);
-    counters->slots.store(slots.slots());
+    write_status(s);
     if (journal) {
       if (s.state == msg::RequestState::kAccepted) journal->started(s);
       if (msg::is_terminal(s.state)) journal->ended(s);
     }
   }
 
+  // Writes a status under its request's slot (slot_ring.h).
+  void write_status(const msg::ExecutionStatus& s) {
+    msg::ExecutionStatus keyed = s;
+    keyed.slot = slots.slot(s.request_id);
+    if (auto ok = statuses->write(keyed); !ok) spdlog::error("status: {}", ok.error().message);
+    if (msg::is_terminal(s.state)) slots.finished(s.request_id);
+    counters->slots.store(slots.slots());
+  }
+
   // What the journal says an earlier run left: its finished requests are remembered (and their
-  // last status is offered again to late joiners); the ones it was running end ABORTED now.
+  // last status is offered again to late joiners, not journaled again); the ones it was running
+  // end ABORTED now.
   void recover(const Journal::Recovered& r) {
-    for (const auto& s : r.ended) {
+    for (auto s : r.ended) {
       engine.remember_finished(s);
-      msg::ExecutionStatus keyed = s;
-      keyed.slot = slots.slot(s.request_id);
-      keyed.stamp = msg::now();
-      (void)statuses->write(keyed);
-      slots.finished(s.request_id);
+      s.stamp = msg::now();
+      write_status(s);
     }
     for (auto s : r.interrupted) {
       s.state = msg::RequestState::kAborted;
