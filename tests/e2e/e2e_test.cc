@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -84,6 +87,24 @@ struct Deployment {
     if (!robot.empty()) r.robot_ids = {robot};
     r.options.mode = msg::Mode::kPlanAndExecute;
     return r;
+  }
+
+  // Sends `r` (60 s in all) and returns its handle once one of its steps runs; nullopt if that
+  // does not happen within 10 s.
+  std::optional<client::RequestHandle> start_until_a_step_runs(msg::PlanRequest r) {
+    auto running = std::make_shared<std::atomic<bool>>(false);
+    client::Callbacks cb;
+    cb.on_status = [running](const msg::ExecutionStatus& s) {
+      if (s.state == msg::RequestState::kExecuting && !s.active_steps.empty()) *running = true;
+    };
+    client::Timeouts t;
+    t.answer = 20s;
+    t.total = 60s;
+    auto handle = client->request(std::move(r), cb, t);
+    if (!handle) return std::nullopt;
+    for (int i = 0; i < 400 && !*running; ++i) std::this_thread::sleep_for(25ms);
+    if (!*running) return std::nullopt;
+    return *handle;
   }
 
   client::Result<client::Outcome> run(msg::PlanRequest r, client::Callbacks cb = {},
@@ -205,19 +226,9 @@ TEST(EndToEnd, AWorldChangeThatContradictsThePlanIsReplanned) {
 TEST(EndToEnd, CancelMidExecutionEndsCanceledWithTheAgentsStopped) {
   Deployment d(103, "mobile_manipulation", "robotino1", {"base", "arm"}, 1);
   ASSERT_TRUE(d.ready());
-  std::atomic<bool> executing{false};
-  client::Callbacks cb;
-  cb.on_status = [&](const msg::ExecutionStatus& s) {
-    if (s.state == msg::RequestState::kExecuting && !s.active_steps.empty()) executing = true;
-  };
-  client::Timeouts t;
-  t.answer = 20s;
-  t.total = 60s;
-  auto handle = d.client->request(
-      d.request("cancel-me", "mobile_manipulation", "stacking-03.kvp", "robotino1"), cb, t);
+  auto handle = d.start_until_a_step_runs(
+      d.request("cancel-me", "mobile_manipulation", "stacking-03.kvp", "robotino1"));
   ASSERT_TRUE(handle);
-  for (int i = 0; i < 200 && !executing; ++i) std::this_thread::sleep_for(50ms);
-  ASSERT_TRUE(executing);
   std::this_thread::sleep_for(300ms);  // the first motion (4 s at speed 1) is under way
   const auto asked = std::chrono::steady_clock::now();
   ASSERT_TRUE(d.client->cancel("cancel-me", "test"));
@@ -245,19 +256,9 @@ TEST(EndToEnd, CancelMidExecutionEndsCanceledWithTheAgentsStopped) {
 TEST(EndToEnd, AgentKilledMidStepIsDetectedAndTheRequestFails) {
   Deployment d(104, "mobile_manipulation", "robotino1", {"base", "arm"}, 1);
   ASSERT_TRUE(d.ready());
-  std::atomic<bool> base_running{false};
-  client::Callbacks cb;
-  cb.on_status = [&](const msg::ExecutionStatus& s) {
-    if (s.state == msg::RequestState::kExecuting && !s.active_steps.empty()) base_running = true;
-  };
-  client::Timeouts t;
-  t.answer = 20s;
-  t.total = 60s;
-  auto handle = d.client->request(
-      d.request("kill", "mobile_manipulation", "stacking-03.kvp", "robotino1"), cb, t);
-  ASSERT_TRUE(handle);
-  for (int i = 0; i < 200 && !base_running; ++i) std::this_thread::sleep_for(50ms);
-  ASSERT_TRUE(base_running);  // the first step, moveCloseTo, runs on the base agent
+  auto handle = d.start_until_a_step_runs(
+      d.request("kill", "mobile_manipulation", "stacking-03.kvp", "robotino1"));
+  ASSERT_TRUE(handle);  // the first step, moveCloseTo, runs on the base agent
   d.agents.at("base").kill(SIGKILL);
   const auto killed = std::chrono::steady_clock::now();
   auto outcome = handle->result().get();
@@ -354,19 +355,9 @@ TEST(EndToEnd, AServerKilledMidPlanComesBackFromItsJournalWithoutRunningTheReque
   std::filesystem::remove(journal);
   Deployment d(107, "force_sensing", "lwr1", {"arm", "force"}, 20, journal);
   ASSERT_TRUE(d.ready());
-  std::atomic<bool> running{false};
-  client::Callbacks cb;
-  cb.on_status = [&](const msg::ExecutionStatus& s) {
-    if (s.state == msg::RequestState::kExecuting && !s.active_steps.empty()) running = true;
-  };
-  client::Timeouts t;
-  t.answer = 20s;
-  t.total = 60s;
   auto handle =
-      d.client->request(d.request("cut-short", "force_sensing", "force-03.kvp", "lwr1"), cb, t);
+      d.start_until_a_step_runs(d.request("cut-short", "force_sensing", "force-03.kvp", "lwr1"));
   ASSERT_TRUE(handle);
-  for (int i = 0; i < 400 && !running; ++i) std::this_thread::sleep_for(25ms);
-  ASSERT_TRUE(running);
   d.server->kill(SIGKILL);  // no shutdown: the journal shows the request as running
 
   // The restarted server ends it ABORTED, and does not take it up again although the client's
