@@ -20,7 +20,8 @@ kvp_warnings(kvp_client)
 add_library(kvp_cli STATIC
   cli/app.cc
   cli/commands.cc
-  cli/common.cc)
+  cli/common.cc
+  cli/interrupt.cc)
 target_link_libraries(kvp_cli PUBLIC kvp_client CLI11::CLI11)
 kvp_warnings(kvp_cli)
 

@@ -3,8 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <random>
 #include <set>
+#include <thread>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -18,6 +20,8 @@
 
 namespace kvp::client {
 namespace {
+
+using namespace std::chrono_literals;
 
 using Clock = std::chrono::steady_clock;
 using detail::RequestState;
@@ -219,9 +223,31 @@ Result<void> Client::cancel(const std::string& request_id, std::string reason,
   if (auto ok = msg::validate(c); !ok) {
     return fail(ErrorCode::kInvalidArgument, "invalid cancel: " + ok.error());
   }
-  {
-    std::lock_guard lock(impl_->mutex);
-    if (impl_->stopped) return fail(ErrorCode::kShutdown, "the client is shut down");
+  // A request is named by (client_id, request_id): a cancel names the client that sent it.
+  // This client's own request, or one whose status was heard (`kvp cancel` from another
+  // process), or, while none was heard yet, this client's id.
+  // The server's transient-local statuses arrive soon after matching: a few seconds at most.
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::min<std::chrono::milliseconds>(match_timeout, 3s);
+  for (;;) {
+    {
+      std::lock_guard lock(impl_->mutex);
+      if (impl_->stopped) return fail(ErrorCode::kShutdown, "the client is shut down");
+      bool found = false;
+      auto [first, last] = impl_->tracked.equal_range(request_id);
+      for (auto it = first; it != last; ++it) {
+        if (it->second.own) {
+          c.client_id = it->second.key_client_id;
+          found = true;
+        }
+      }
+      if (auto k = impl_->known.find(request_id); !found && k != impl_->known.end()) {
+        c.client_id = k->second.client_id;
+        found = true;
+      }
+      if (found || std::chrono::steady_clock::now() >= deadline) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   // Transient-local history dies with the writer: give the server's reader a chance to match
   // so that a cancel from a process that exits right away still arrives.
@@ -338,10 +364,17 @@ void Client::run() {
     for (auto& state : lost_seeds) add(state->on_writers_lost());
 
     // 2. Plans, then statuses (a terminal status waits briefly for its plan anyway).
-    auto targets = [&im](const std::string& id) {
+    // The handles a sample about request `id` of client `client` goes to: a request is named
+    // by (client_id, request_id), so an own request never takes another client's sample under
+    // the same id. Followers (follow()) name only the id. `client` empty: a sample without it
+    // (an instance-state change), for everyone tracking the id.
+    auto targets = [&im](const std::string& id, const std::string& client) {
       std::vector<std::shared_ptr<RequestState>> out;
       auto [first, last] = im.tracked.equal_range(id);
-      for (auto it = first; it != last; ++it) out.push_back(it->second.state);
+      for (auto it = first; it != last; ++it) {
+        if (it->second.own && !client.empty() && client != it->second.key_client_id) continue;
+        out.push_back(it->second.state);
+      }
       return out;
     };
     for (;;) {
@@ -357,7 +390,7 @@ void Client::run() {
             if (cached.request_id.empty() || s.data.revision >= cached.revision) cached = s.data;
             if (auto k = im.known.find(id); k != im.known.end()) k->second.has_plan = true;
           }
-          to = targets(id);
+          to = targets(id, s.info.valid_data ? s.data.client_id : std::string());
         }
         for (auto& state : to) {
           if (s.info.valid_data) add(state->on_plan(s.data));
@@ -396,7 +429,7 @@ void Client::run() {
                                        im.last_plan.contains(id)};
             im.trim_caches_locked();
           }
-          to = targets(id);
+          to = targets(id, s.info.valid_data ? s.data.client_id : std::string());
         }
         for (auto& state : to) {
           if (s.info.valid_data) add(state->on_status(s.data));

@@ -51,16 +51,20 @@ RequestState::Deferred RequestState::finish_locked(Result<Outcome> result) {
       settle_plan_locked(std::unexpected(result.error()));
     }
   }
-  result_promise_.set_value(result);
   if (callbacks_.on_done) out.push_back([cb = callbacks_.on_done, result] { cb(result); });
-  changed_.notify_all();
+  // Last: the result is delivered once the callbacks queued before it (and on_done) have run.
+  out.push_back([self = shared_from_this(), result] {
+    std::lock_guard lock(self->mutex_);
+    self->result_promise_.set_value(result);
+    self->changed_.notify_all();
+  });
   return out;
 }
 
 RequestState::Deferred RequestState::on_plan(const msg::Plan& plan) {
   std::lock_guard lock(mutex_);
   Deferred out;
-  if (done_ && plan_) return out;  // a late duplicate after the end
+  if (done_) return out;  // nothing after the end: no callback once the result is delivered
   if (plan_ && plan.revision < plan_->revision) return out;
   answered_ = true;
   plan_ = plan;

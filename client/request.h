@@ -57,7 +57,10 @@ struct Callbacks {
 namespace detail {
 
 /// State shared by the Client's background thread and the handles. Internal.
-class RequestState {
+// The result future becomes ready only after every callback of the request has run, the last
+// being on_done: no callback runs after a caller's result().get() has returned, so callbacks may
+// capture locals of the thread waiting for the result.
+class RequestState : public std::enable_shared_from_this<RequestState> {
  public:
   using Clock = std::chrono::steady_clock;
   using Deferred = std::vector<std::function<void()>>;

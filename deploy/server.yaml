@@ -20,8 +20,10 @@ domains:
   - name: force_sensing
     file: domains/force_sensing.kvp
     standing_problem: domains/problems/force-03.kvp
-    # A container the world state shows within 0.15 m of a table's location is on that table:
-    # where that contradicts what the plan assumes, the server replans before the next step.
-    world_facts: {object_at: on, within: 0.15}
+    # A container the world state shows within 0.15 m of a table's location is on that table,
+    # and one it shows held by the robot is held (the hand is then not empty): where that
+    # contradicts what the plan assumes, the server replans before the next step, and a plan
+    # starts from it (e.g. after an abort left a container in the hand).
+    world_facts: {object_at: on, within: 0.15, held: holding, hand_empty: handEmpty}
     # lift is the force-sensor agent's: it lifts and weighs (see deploy/scenarios/force_sensing.yaml)
     roles: {grasp: arm, lift: force, transferFast: arm, transferUpright: arm, putDown: arm}

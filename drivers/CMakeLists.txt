@@ -3,13 +3,14 @@
 # Executables: kvp-agent (one agent: --role base|arm|force) and kvp-sim.
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 add_library(kvp_drivers STATIC
   agent.cc
   command_ledger.cc
   role.cc
   shutdown_signal.cc)
-target_link_libraries(kvp_drivers PUBLIC kvp_idl)
+target_link_libraries(kvp_drivers PUBLIC kvp_idl PRIVATE nlohmann_json::nlohmann_json)
 kvp_expose_headers(kvp_drivers drivers)
 kvp_warnings(kvp_drivers)
 

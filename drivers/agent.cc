@@ -2,17 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
 
 #include <spdlog/spdlog.h>
 
 #include "idl/msg/time.h"
+#include "idl/msg/validate.h"
 
 namespace kvp::drivers {
 namespace {
 
 constexpr intptr_t kCommandsToken = 1;
+
+uint64_t random_incarnation() {
+  std::random_device rd;
+  uint64_t v = 0;
+  while (v == 0) v = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+  return v;
+}
 
 const char* state_name(msg::StepState s) {
   switch (s) {
@@ -47,7 +57,12 @@ Result<std::unique_ptr<Agent>> Agent::create(AgentConfig config,
   if (!commands) return dds_error(commands.error());
   auto results = dds::Writer<msg::StepResult>::create(participant);
   if (!results) return dds_error(results.error());
-  auto status = dds::Writer<msg::AgentStatus>::create(participant);
+  if (!(config.liveliness_lease > 0)) {
+    return std::unexpected(Error{"agent: liveliness lease must be positive"});
+  }
+  auto status_qos = msg::Topic<msg::AgentStatus>::qos();
+  status_qos.liveliness_lease = config.liveliness_lease;
+  auto status = dds::Writer<msg::AgentStatus>::create(participant, status_qos);
   if (!status) return dds_error(status.error());
   auto waitset = dds::WaitSet::create(participant);
   if (!waitset) return dds_error(waitset.error());
@@ -68,7 +83,15 @@ Agent::Agent(AgentConfig config, Backend& backend, dds::Reader<msg::StepCommand>
       commands_(std::move(commands)),
       results_(std::move(results)),
       status_(std::move(status)),
-      waitset_(std::move(waitset)) {}
+      waitset_(std::move(waitset)),
+      incarnation_(random_incarnation()) {
+  if (!config_.execution_log.empty()) {
+    execution_log_ = std::fopen(config_.execution_log.c_str(), "a");
+    if (execution_log_ == nullptr) {
+      spdlog::error("agent: cannot append to the execution log {}", config_.execution_log);
+    }
+  }
+}
 
 Agent::~Agent() {
   // A step still running (run() never called or failed) is stopped before members go away.
@@ -76,6 +99,7 @@ Agent::~Agent() {
     worker_.request_stop();
     worker_.join();
   }
+  if (execution_log_ != nullptr) std::fclose(execution_log_);
 }
 
 void Agent::request_shutdown() {
@@ -87,8 +111,8 @@ Result<void> Agent::run() {
   using Clock = std::chrono::steady_clock;
   const auto period = config_.heartbeat_period;
   auto next_beat = Clock::now();
-  spdlog::info("agent {}/{}: serving actions [{}]", config_.robot_id, role_name(config_.role),
-               fmt::join(actions_, ", "));
+  spdlog::info("agent {}/{}: run {:016x} serving actions [{}]", config_.robot_id,
+               role_name(config_.role), incarnation_, fmt::join(actions_, ", "));
   while (!shutdown_) {
     const auto left =
         std::max(std::chrono::nanoseconds::zero(),
@@ -105,7 +129,7 @@ Result<void> Agent::run() {
       handle_command(s.data);
     }
     if (Clock::now() >= next_beat) {
-      if (running_) publish(result_for(running_->command_id, msg::StepState::kRunning));
+      if (running_) publish(result_for(running_->id, msg::StepState::kRunning));
       heartbeat(running_ ? msg::AgentState::kBusy : msg::AgentState::kIdle);
       next_beat += period;
       // After a stall (a loaded machine) beat from now on rather than in a burst.
@@ -123,28 +147,36 @@ Result<void> Agent::run() {
 }
 
 void Agent::handle_command(const msg::StepCommand& command) {
-  const uint64_t running = running_ ? running_->command_id : 0;
-  const auto decision = ledger_.decide(command, running, actions_);
+  std::optional<CommandLedger::Id> running;
+  if (running_) running = running_->id;
+  const CommandLedger::Id id{command.incarnation, command.command_id};
+  const auto decision = ledger_.decide(command, running, actions_, incarnation_);
   switch (decision.verdict) {
     case CommandLedger::Verdict::kExecute:
+      log_execution(command);
       start(command);
       return;
-    case CommandLedger::Verdict::kResend:
+    case CommandLedger::Verdict::kResend: {
       spdlog::debug("agent: command {} seen before: re-sending its latest result",
                     command.command_id);
-      (void)results_.write(*ledger_.latest(command.request_id, command.command_id));
+      msg::StepResult again = *ledger_.latest(id);
+      again.stamp = msg::now();
+      (void)results_.write(again);
       return;
+    }
     case CommandLedger::Verdict::kReject:
-    case CommandLedger::Verdict::kCancelUnknown: {
-      auto r = result_for(command.command_id, decision.verdict == CommandLedger::Verdict::kReject
-                                                  ? msg::StepState::kRejected
-                                                  : msg::StepState::kCanceled);
+    case CommandLedger::Verdict::kCancelUnknown:
+    case CommandLedger::Verdict::kUnknownQuery: {
+      const auto state = decision.verdict == CommandLedger::Verdict::kCancelUnknown
+                             ? msg::StepState::kCanceled
+                             : msg::StepState::kRejected;
+      auto r = result_for(id, state);
       r.request_id = command.request_id;
       r.step_id = command.step_id;
       r.reason = decision.reason;
-      spdlog::info("agent: command {} ({}) {}: {}", command.command_id, command.action,
-                   decision.verdict == CommandLedger::Verdict::kReject ? "rejected" : "canceled",
-                   decision.reason);
+      spdlog::info("agent: command {} ({}) {}: {}", command.command_id,
+                   msg::excerpt(command.action, 32),
+                   state == msg::StepState::kRejected ? "rejected" : "canceled", decision.reason);
       publish(std::move(r));
       return;
     }
@@ -158,7 +190,8 @@ void Agent::handle_command(const msg::StepCommand& command) {
 void Agent::start(const msg::StepCommand& command) {
   // The previous worker has finished (running_ was empty); join it before reusing the slot.
   if (worker_.joinable()) worker_.join();
-  running_ = Running{command.command_id, command.request_id, command.step_id};
+  running_ =
+      Running{{command.incarnation, command.command_id}, command.request_id, command.step_id};
   progress_ = 0;
   {
     std::lock_guard lock(done_mutex_);
@@ -166,11 +199,11 @@ void Agent::start(const msg::StepCommand& command) {
   }
   spdlog::info("agent: command {} accepted: {}({})", command.command_id, command.action,
                fmt::join(command.arguments, ", "));
-  publish(result_for(command.command_id, msg::StepState::kAccepted));
-  publish(result_for(command.command_id, msg::StepState::kRunning));
+  publish(result_for(running_->id, msg::StepState::kAccepted));
+  publish(result_for(running_->id, msg::StepState::kRunning));
   heartbeat(msg::AgentState::kBusy);
-  StepRequest step{command.command_id, command.request_id, command.step_id,
-                   command.action,     command.arguments,  command.motion};
+  StepRequest step{command.command_id, command.incarnation, command.request_id, command.step_id,
+                   command.action,     command.arguments,   command.motion,     command.depends_on};
   worker_ = std::jthread([this, step = std::move(step)](std::stop_token stop) {
     const ProgressFn progress = [this](float p) {
       progress_ = std::clamp(std::isfinite(p) ? p : 0.0f, 0.0f, 1.0f);
@@ -211,13 +244,17 @@ void Agent::finish_if_done() {
       state = msg::StepState::kCanceled;
       break;
   }
-  auto r = result_for(running_->command_id, state);
-  if (state == msg::StepState::kSucceeded) r.progress = 1;
+  auto r = result_for(running_->id, state);
+  if (state == msg::StepState::kSucceeded) {
+    r.progress = 1;
+    r.effect = std::move(outcome->effect);
+  }
   r.outcome = std::move(outcome->outcome);
   r.reason = std::move(outcome->reason);
   spdlog::info("agent: command {} ended {}{}{}", r.command_id, state_name(state),
                r.reason.empty() ? "" : ": ", r.reason);
   running_.reset();
+  last_ended_ = r;
   publish(std::move(r));
   heartbeat(msg::AgentState::kIdle);
 }
@@ -239,7 +276,14 @@ void Agent::heartbeat(msg::AgentState state) {
   s.robot_id = config_.robot_id;
   s.role = config_.role;
   s.state = state;
-  s.current_command_id = running_ ? running_->command_id : 0;
+  s.agent_incarnation = incarnation_;
+  s.current_incarnation = running_ ? running_->id.incarnation : 0;
+  s.current_command_id = running_ ? running_->id.command_id : 0;
+  if (last_ended_) {
+    s.last_incarnation = last_ended_->incarnation;
+    s.last_command_id = last_ended_->command_id;
+    s.last_state = last_ended_->state;
+  }
   s.progress = running_ ? progress_.load() : 0.0f;
   s.actions = actions_;
   s.heartbeat_period = std::chrono::duration<double>(config_.heartbeat_period).count();
@@ -255,13 +299,32 @@ void Agent::publish(msg::StepResult result) {
   ledger_.record(result);
 }
 
-msg::StepResult Agent::result_for(uint64_t command_id, msg::StepState state) const {
+void Agent::log_execution(const msg::StepCommand& c) {
+  if (execution_log_ == nullptr) return;
+  const nlohmann::json line = {
+      {"agent_incarnation", fmt::format("{:016x}", incarnation_)},
+      {"incarnation", fmt::format("{:016x}", c.incarnation)},
+      {"command_id", c.command_id},
+      {"request_id", c.request_id},
+      {"revision", c.revision},
+      {"step_id", c.step_id},
+      {"action", c.action},
+      {"arguments", c.arguments},
+  };
+  const std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::fprintf(execution_log_, "%s\n", text.c_str());
+  std::fflush(execution_log_);
+}
+
+msg::StepResult Agent::result_for(CommandLedger::Id id, msg::StepState state) const {
   msg::StepResult r;
   r.robot_id = config_.robot_id;
   r.role = config_.role;
-  r.command_id = command_id;
+  r.incarnation = id.incarnation;
+  r.command_id = id.command_id;
+  r.agent_incarnation = incarnation_;
   r.state = state;
-  if (running_ && running_->command_id == command_id) {
+  if (running_ && running_->id == id) {
     r.request_id = running_->request_id;
     r.step_id = running_->step_id;
     r.progress = progress_.load();

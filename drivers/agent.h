@@ -14,16 +14,21 @@
 // - a new command id: STEP_ACCEPTED, then STEP_RUNNING (progress) at once and every heartbeat,
 //   then STEP_SUCCEEDED (with the sensing outcome) / STEP_FAILED (reason) / STEP_CANCELED;
 //   STEP_REJECTED (reason) when busy with another command or when the action is unknown;
-// - a command id seen before (execute or stop): writes its latest result again, runs nothing;
+// - a command seen before (execute, stop or query): writes its latest result again, runs
+//   nothing; commands are named by (server incarnation, command id), so a restarted server is
+//   never answered from its predecessor's entries;
+// - COMMAND_QUERY for a command never seen: REJECTED "never received", remembered so that it
+//   never runs later; an EXECUTE addressed to another run of this agent is REJECTED;
 // - COMMAND_STOP for the running command: asks the backend to stop (stop token);
-// - heartbeats AgentStatus every heartbeat period with its state, current command, progress
-//   and actions; on shutdown stops a running step, writes AGENT_SHUTDOWN and disposes its
-//   AgentStatus instance.
+// - heartbeats AgentStatus every heartbeat period with its run's incarnation, state, current
+//   and last ended command, progress and actions; on shutdown stops a running step, writes
+//   AGENT_SHUTDOWN and disposes its AgentStatus instance.
 // All DDS work happens on the thread calling run() (a waitset loop, no listeners); the backend
 // runs on a worker thread the runtime owns.
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -46,6 +51,13 @@ struct AgentConfig {
   /// Period of AgentStatus heartbeats and of RUNNING progress reports.
   std::chrono::nanoseconds heartbeat_period =
       std::chrono::nanoseconds(static_cast<int64_t>(msg::kHeartbeatPeriod * 1e9));
+  /// AUTOMATIC liveliness lease offered on AgentStatus (seconds): a server declares the agent
+  /// lost this long after its process stops. Raise it on a loaded machine.
+  double liveliness_lease = msg::kAgentLease;
+  /// When not empty, one JSON line per step this agent starts executing is appended here
+  /// (incarnation, command id, request, revision, step, action, arguments): the evidence that
+  /// no step ran twice.
+  std::string execution_log;
 };
 
 /// Thread safety: run() from one thread; request_shutdown() from any thread. Not movable (its
@@ -74,12 +86,13 @@ class Agent {
         dds::WaitSet waitset);
 
   void handle_command(const msg::StepCommand& command);
+  void log_execution(const msg::StepCommand& command);
   void start(const msg::StepCommand& command);
   void finish_if_done();
   void stop_running(const std::string& why);
   void heartbeat(msg::AgentState state);
   void publish(msg::StepResult result);
-  msg::StepResult result_for(uint64_t command_id, msg::StepState state) const;
+  msg::StepResult result_for(CommandLedger::Id id, msg::StepState state) const;
 
   AgentConfig config_;
   Backend& backend_;
@@ -91,10 +104,13 @@ class Agent {
   CommandLedger ledger_;
 
   std::atomic<bool> shutdown_{false};
+  const uint64_t incarnation_;  // random, nonzero: this run of the agent
+  std::optional<msg::StepResult> last_ended_;
+  std::FILE* execution_log_ = nullptr;
 
   // The running step (loop thread only, except the fields marked).
   struct Running {
-    uint64_t command_id = 0;
+    CommandLedger::Id id;
     std::string request_id;
     uint32_t step_id = 0;
   };

@@ -30,12 +30,16 @@ namespace kvp::drivers {
 
 /// One step to execute, as the server commanded it (fields of msg::StepCommand).
 struct StepRequest {
-  uint64_t command_id = 0;
+  uint64_t command_id = 0;  // with the issuing server's incarnation, names the command
+  uint64_t incarnation = 0;
   std::string request_id;
   uint32_t step_id = 0;
   std::string action;                  // an action name from Backend::actions()
   std::vector<std::string> arguments;  // the action's arguments, in the domain's order
   msg::Motion motion;                  // planned trajectory (may be empty); world frame, SI units
+  /// World effects of earlier steps (of any agent) this step relies on: a backend that reads
+  /// the world waits, bounded, until its view includes them, instead of acting on a stale view.
+  std::vector<msg::WorldDependency> depends_on;
 };
 
 /// How a step ended.
@@ -44,12 +48,17 @@ struct StepOutcome {
   Status status = Status::kSucceeded;
   msg::Outcome outcome;  // the sensing outcome of a sensing action, kind kNone otherwise
   std::string reason;    // why it failed or was canceled; empty on success
+  /// Where the step's effect on the world shows (e.g. the simulator report it made), so that
+  /// later steps can depend on it; empty source_id when it changed nothing observable.
+  msg::WorldDependency effect;
 
-  static StepOutcome succeeded(msg::Outcome sensed = {}) {
-    return {Status::kSucceeded, std::move(sensed), {}};
+  static StepOutcome succeeded(msg::Outcome sensed = {}, msg::WorldDependency effect = {}) {
+    return {Status::kSucceeded, std::move(sensed), {}, std::move(effect)};
   }
-  static StepOutcome failed(std::string why) { return {Status::kFailed, {}, std::move(why)}; }
-  static StepOutcome canceled(std::string why) { return {Status::kCanceled, {}, std::move(why)}; }
+  static StepOutcome failed(std::string why) { return {Status::kFailed, {}, std::move(why), {}}; }
+  static StepOutcome canceled(std::string why) {
+    return {Status::kCanceled, {}, std::move(why), {}};
+  }
 };
 
 /// Reports the fraction of the step done, 0..1 (values outside are clamped). Cheap, callable

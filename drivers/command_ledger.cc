@@ -5,43 +5,60 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "idl/msg/validate.h"
+
 namespace kvp::drivers {
 
-CommandLedger::Decision CommandLedger::decide(const msg::StepCommand& command, uint64_t running,
-                                              const std::vector<std::string>& actions) const {
-  const bool seen = latest_.contains({command.request_id, command.command_id});
-  if (command.kind == msg::CommandKind::kStop) {
-    // The running command is identified by its id alone: a stop is never ignored for a
-    // mismatching request id.
-    if (running != 0 && command.command_id == running) return {Verdict::kStop, {}};
-    if (seen) return {Verdict::kResend, {}};
-    return {Verdict::kCancelUnknown, "stopped before it was started"};
+CommandLedger::Decision CommandLedger::decide(const msg::StepCommand& command,
+                                              const std::optional<Id>& running,
+                                              const std::vector<std::string>& actions,
+                                              uint64_t agent_incarnation) const {
+  const Id id{command.incarnation, command.command_id};
+  const bool seen = latest_.contains(id);
+  const bool is_running = running && *running == id;
+  switch (command.kind) {
+    case msg::CommandKind::kStop:
+      if (is_running) return {Verdict::kStop, {}};
+      if (seen) return {Verdict::kResend, {}};
+      return {Verdict::kCancelUnknown, "stopped before it was started"};
+    case msg::CommandKind::kQuery:
+      if (seen) return {Verdict::kResend, {}};
+      return {Verdict::kUnknownQuery,
+              fmt::format("command {} of server run {:016x} was never received by this agent run",
+                          command.command_id, command.incarnation)};
+    case msg::CommandKind::kExecute:
+      break;
   }
   if (seen) return {Verdict::kResend, {}};
-  if (running != 0) {
-    return {Verdict::kReject, fmt::format("busy with command {}", running)};
+  if (command.agent_incarnation != 0 && command.agent_incarnation != agent_incarnation) {
+    return {Verdict::kReject,
+            fmt::format("addressed to an earlier run of this agent ({:016x}; this run is {:016x})",
+                        command.agent_incarnation, agent_incarnation)};
+  }
+  if (running) {
+    return {Verdict::kReject, fmt::format("busy with command {} of server run {:016x}",
+                                          running->command_id, running->incarnation)};
   }
   if (std::find(actions.begin(), actions.end(), command.action) == actions.end()) {
-    return {Verdict::kReject, fmt::format("unknown action '{}' (this agent executes: {})",
-                                          command.action, fmt::join(actions, ", "))};
+    return {Verdict::kReject, fmt::format("unknown action {} (this agent executes: {})",
+                                          msg::excerpt(command.action), fmt::join(actions, ", "))};
   }
   return {Verdict::kExecute, {}};
 }
 
 void CommandLedger::record(const msg::StepResult& result) {
-  Key key{result.request_id, result.command_id};
+  Id key{result.incarnation, result.command_id};
   auto [it, inserted] = latest_.insert_or_assign(key, result);
   if (!inserted) return;
-  order_.push_back(std::move(key));
+  order_.push_back(key);
   while (order_.size() > capacity_) {
     latest_.erase(order_.front());
     order_.pop_front();
   }
 }
 
-const msg::StepResult* CommandLedger::latest(const std::string& request_id,
-                                             uint64_t command_id) const {
-  auto it = latest_.find({request_id, command_id});
+const msg::StepResult* CommandLedger::latest(Id id) const {
+  auto it = latest_.find(id);
   return it == latest_.end() ? nullptr : &it->second;
 }
 

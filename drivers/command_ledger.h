@@ -3,7 +3,7 @@
 // command (idl/README.md "A step"). Pure logic, no DDS: unit-tested on its own.
 //
 //   CommandLedger ledger;
-//   auto d = ledger.decide(command, running_id, backend.actions());
+//   auto d = ledger.decide(command, running, backend.actions(), agent_incarnation);
 //   switch (d.verdict) { case Verdict::kExecute: ...; case Verdict::kResend: ...; }
 //   ledger.record(result);  // every result the agent publishes
 
@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,14 @@ class CommandLedger {
     kStop,           // COMMAND_STOP for the running command: stop it (CANCELED when it halts)
     kCancelUnknown,  // COMMAND_STOP for an id never seen: remember it as CANCELED, so that a
                      // late EXECUTE with that id never runs
+    kUnknownQuery,   // COMMAND_QUERY for a command never seen: answer REJECTED ("never
+                     // received") and remember that, so that a late EXECUTE never runs
+  };
+  /// A command's name: the issuing server run and its id within that run.
+  struct Id {
+    uint64_t incarnation = 0;
+    uint64_t command_id = 0;
+    auto operator<=>(const Id&) const = default;
   };
   struct Decision {
     Verdict verdict;
@@ -36,29 +45,30 @@ class CommandLedger {
   };
 
   /// Remembers the latest results of at most `capacity` commands (the oldest are forgotten; a
-  /// server never re-sends a command that old). A command is identified by its request_id and
-  /// command_id together: command ids are unique per server run only, so a restarted server
-  /// that counts from 1 again is not mistaken for a repetition (its requests have new ids).
+  /// server never re-sends a command that old). A command is identified by the issuing server's
+  /// incarnation and its command_id: ids are unique per server run only, so a restarted server
+  /// that counts from 1 again is never answered from an entry of its predecessor, whatever
+  /// request ids its clients chose.
   explicit CommandLedger(size_t capacity = 4096) : capacity_(capacity) {}
 
-  /// What to do with `command` (already known to be addressed to this agent), given the id of
-  /// the command running now (0: idle) and the actions the backend executes.
-  Decision decide(const msg::StepCommand& command, uint64_t running,
-                  const std::vector<std::string>& actions) const;
+  /// What to do with `command` (already known to be addressed to this agent), given the
+  /// command running now (nullopt: idle), the actions the backend executes and this agent
+  /// run's incarnation (a command addressed to another run of the agent is rejected).
+  Decision decide(const msg::StepCommand& command, const std::optional<Id>& running,
+                  const std::vector<std::string>& actions, uint64_t agent_incarnation) const;
 
-  /// Records `result` as the latest for its (request_id, command_id).
+  /// Records `result` as the latest for its (incarnation, command_id).
   void record(const msg::StepResult& result);
 
   /// The latest result recorded for the command, or nullptr.
-  const msg::StepResult* latest(const std::string& request_id, uint64_t command_id) const;
+  const msg::StepResult* latest(Id id) const;
 
   size_t size() const { return latest_.size(); }
 
  private:
   size_t capacity_;
-  using Key = std::pair<std::string, uint64_t>;  // request_id, command_id
-  std::map<Key, msg::StepResult> latest_;
-  std::deque<Key> order_;  // insertion order, for forgetting the oldest
+  std::map<Id, msg::StepResult> latest_;
+  std::deque<Id> order_;  // insertion order, for forgetting the oldest
 };
 
 }  // namespace kvp::drivers

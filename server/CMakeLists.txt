@@ -17,6 +17,7 @@ add_library(kvp_server STATIC
   engine/agent_registry.cc
   engine/engine.cc
   shell/config.cc
+  shell/supervision_config.cc
   shell/core_planner.cc
   shell/journal.cc
   shell/server.cc

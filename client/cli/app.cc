@@ -49,6 +49,9 @@ int run_app(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   add_plan_options(*plan, plan_args);
   auto* execute = app.add_subcommand("execute", "request a plan, execute it, show progress");
   add_plan_options(*execute, execute_args);
+  execute->add_flag("--detach", execute_args.detach,
+                    "Ctrl-C leaves the request running (default: Ctrl-C cancels it and waits for "
+                    "CANCELED; a second Ctrl-C leaves at once)");
 
   std::string cancel_id, cancel_reason;
   auto* cancel = app.add_subcommand("cancel", "cancel a request (anyone's)");

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "client/cli/interrupt.h"
 #include "client/monitor_view.h"
 #include "client/render.h"
 #include "idl/msg/names.h"
@@ -122,7 +123,23 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
     return kExitOk;
   };
   info << fmt::format("request {} sent to domain {}\n", handle->request_id(), common.domain_id);
+  // Ctrl-C cancels what it started, unless --detach: a robot must not go on with a plan whose
+  // operator has left.
+  const bool cancel_on_interrupt = execute && !args.detach;
+  if (cancel_on_interrupt) install_interrupt_handlers();
+  bool cancel_sent = false;
   for (;;) {
+    if (cancel_on_interrupt && interrupts() > 0 && !cancel_sent) {
+      cancel_sent = true;
+      info << fmt::format("interrupted: canceling request {} (Ctrl-C again to leave now)\n",
+                          handle->request_id());
+      info.flush();
+      if (auto ok = (*client)->cancel(handle->request_id(), "interrupted (Ctrl-C on kvp execute)",
+                                      to_ms(common.timeout));
+          !ok) {
+        err << fmt::format("kvp: cancel: {}\n", ok.error().message);
+      }
+    }
     seen = handle->wait_for_update(seen, 200ms);
     const auto plan = handle->latest_plan();
     if (plan) {
@@ -139,6 +156,7 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
     info.flush();
     if (handle->result().wait_for(0s) == std::future_status::ready) break;
   }
+  if (cancel_on_interrupt) remove_interrupt_handlers();
   const auto& outcome = handle->result().get();
   if (outcome && outcome->plan) {
     if (int rc = print_plan(*outcome->plan); rc != kExitOk) return rc;

@@ -23,6 +23,7 @@ struct PlanArgs {
   std::string format = "text";  // of the printed plan: text, json, dot
   std::string output;           // plan file; empty: stdout
   double deadline = 0;          // seconds until the terminal state; 0: none
+  bool detach = false;          // execute: Ctrl-C leaves the request running
 };
 
 struct MonitorArgs {

@@ -23,8 +23,19 @@ int main(int argc, char** argv) {
   drivers::ShutdownSignal signals;  // before any thread starts
   CLI::App app{"KVP robot agent (simulated backend)"};
   drivers::apps::CommonOptions options;
-  std::string robot, role_text;
+  std::string robot, role_text, execution_log;
+  double lease = msg::kAgentLease, heartbeat = msg::kHeartbeatPeriod;
   add_common_options(app, options);
+  app.add_option("--liveliness-lease", lease,
+                 "seconds after this process stops before a server declares the agent lost; "
+                 "raise on a loaded machine (server.yaml supervision.agent_stale_after follows)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--heartbeat-period", heartbeat, "seconds between AgentStatus heartbeats")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--execution-log", execution_log,
+                 "append one JSON line per step started (the exactly-once evidence)");
   app.add_option("--robot", robot, "robot id (as in the scenario)")->required();
   app.add_option("--role", role_text, "base, arm or force")
       ->required()
@@ -56,7 +67,13 @@ int main(int argc, char** argv) {
   }
   drivers::sim::SimBackend backend({.robot_id = robot, .role = role, .speed = options.speed},
                                    *scenario, **link);
-  auto agent = drivers::Agent::create({.robot_id = robot, .role = role}, *participant, backend);
+  auto agent = drivers::Agent::create(
+      {.robot_id = robot,
+       .role = role,
+       .heartbeat_period = std::chrono::nanoseconds(static_cast<int64_t>(heartbeat * 1e9)),
+       .liveliness_lease = lease,
+       .execution_log = execution_log},
+      *participant, backend);
   if (!agent) {
     spdlog::error("{}", agent.error().message);
     return 1;

@@ -45,6 +45,17 @@ StepOutcome SimBackend::execute(const StepRequest& step, const ProgressFn& progr
   Effects effects;
   std::optional<FaultSpec> fault;
   const bool needs_truth = spec.effect != Effect::kNone || spec.senses();
+  if (!step.depends_on.empty()) {
+    // The effects of the steps this one follows (of any agent) must show in the truth first:
+    // another agent's grasp may not have reached this agent's view yet.
+    const auto missing = link_.wait_for(step.depends_on, config_.truth_timeout);
+    if (!missing.empty()) {
+      return StepOutcome::failed(
+          fmt::format("the world view does not include {} #{} after {} ms (is kvp-sim running?)",
+                      missing.front().source_id, missing.front().sequence_number,
+                      config_.truth_timeout.count()));
+    }
+  }
   std::optional<msg::WorldState> truth =
       link_.truth(needs_truth ? config_.truth_timeout : std::chrono::milliseconds(0));
   if (needs_truth && !truth) {
@@ -112,13 +123,16 @@ StepOutcome SimBackend::execute(const StepRequest& step, const ProgressFn& progr
         std::clamp(std::chrono::duration_cast<std::chrono::nanoseconds>(left),
                    std::chrono::nanoseconds(0), std::chrono::nanoseconds(10'000'000)));
   }
+  msg::WorldDependency effect;
   if (!effects.changes.objects.empty() || !effects.changes.robots.empty()) {
-    if (!link_.report(effects.changes, config_.report_timeout)) {
+    if (auto sent = link_.report(effects.changes, config_.report_timeout)) {
+      effect = std::move(*sent);
+    } else {
       spdlog::warn("sim {}: the simulator did not reflect the effects of {} within {} ms",
                    config_.robot_id, spec.name, config_.report_timeout.count());
     }
   }
-  return StepOutcome::succeeded(effects.outcome.outcome);
+  return StepOutcome::succeeded(effects.outcome.outcome, std::move(effect));
 }
 
 }  // namespace kvp::drivers::sim

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "idl/msg/time.h"
+
 namespace kvp::drivers::sim {
 
 Result<std::unique_ptr<Simulator>> Simulator::create(const dds::Participant& participant,
@@ -36,6 +38,7 @@ void Simulator::publish() {
 }
 
 Result<void> Simulator::run() {
+  started_ = msg::to_seconds(msg::now());
   publish();
   while (!shutdown_) {
     auto woke = waitset_.wait(std::chrono::seconds(1));
@@ -46,6 +49,11 @@ Result<void> Simulator::run() {
     bool changed = false;
     for (const auto& s : *samples) {
       if (!s.info.valid_data || !s.data.source_id.starts_with("agent/")) continue;
+      if (msg::to_seconds(s.data.stamp) < started_) {
+        spdlog::info("simulator: ignored {} #{}: reported before this simulator started",
+                     s.data.source_id, s.data.sequence_number);
+        continue;
+      }
       if (world_.merge(s.data)) {
         spdlog::info("simulator: merged {} #{} ({} objects, {} robots)", s.data.source_id,
                      s.data.sequence_number, s.data.objects.size(), s.data.robots.size());

@@ -8,6 +8,7 @@
 //   sim->run();  // disposes both instances on the way out
 
 #include <atomic>
+#include <cstddef>
 #include <memory>
 
 #include "drivers/error.h"
@@ -39,6 +40,9 @@ class Simulator {
   dds::Writer<msg::WorldState> writer_;
   dds::WaitSet waitset_;
   std::atomic<bool> shutdown_{false};
+  // Wall-clock seconds when this simulator started: an agent's report stamped before it is a
+  // leftover of an earlier simulator run (transient-local history), not a change of this world.
+  double started_ = 0;
 };
 
 }  // namespace kvp::drivers::sim

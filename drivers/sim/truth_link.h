@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <optional>
+#include <vector>
 
 #include "idl/msg/types.h"
 
@@ -16,9 +17,14 @@ class TruthLink {
   virtual ~TruthLink() = default;
   /// The latest truth, waiting up to `timeout` for a first one; nullopt if none came.
   virtual std::optional<msg::WorldState> truth(std::chrono::milliseconds timeout) = 0;
-  /// Reports a step's changes (drivers/sim/effects.h); returns once the truth reflects them,
-  /// false if it does not within `timeout`.
-  virtual bool report(const msg::WorldState& changes, std::chrono::milliseconds timeout) = 0;
+  /// Reports a step's changes (drivers/sim/effects.h); returns the report's source and sequence
+  /// number once the truth reflects them, nullopt if it does not within `timeout`.
+  virtual std::optional<msg::WorldDependency> report(const msg::WorldState& changes,
+                                                     std::chrono::milliseconds timeout) = 0;
+  /// Waits until the truth includes every report in `deps` (WorldState::includes); returns the
+  /// ones still missing after `timeout` (empty: all seen).
+  virtual std::vector<msg::WorldDependency> wait_for(const std::vector<msg::WorldDependency>& deps,
+                                                     std::chrono::milliseconds timeout) = 0;
 };
 
 }  // namespace kvp::drivers::sim

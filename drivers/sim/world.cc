@@ -35,6 +35,7 @@ msg::WorldState World::state(bool truth) const {
   w.stamp = msg::now();
   w.robots = robots_;
   w.locations = locations_;
+  for (const auto& [source, sequence] : last_report_) w.includes.push_back({source, sequence});
   for (const auto& o : objects_) {
     msg::ObjectState copy = o;
     if (!truth) {

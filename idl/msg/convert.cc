@@ -79,6 +79,14 @@ Outcome from_c_el(const kvp_msgs_msg_dds__Outcome_& in) {
   return {static_cast<OutcomeKind>(in.kind), in.flag, from_c_str(in.value)};
 }
 
+void to_c_el(const WorldDependency& in, kvp_msgs_msg_dds__WorldDependency_& out) {
+  out.source_id = to_c_str(in.source_id);
+  out.sequence_number = in.sequence_number;
+}
+WorldDependency from_c_el(const kvp_msgs_msg_dds__WorldDependency_& in) {
+  return {from_c_str(in.source_id), in.sequence_number};
+}
+
 void to_c_el(const JointTrajectoryPoint& in, kvp_msgs_msg_dds__JointTrajectoryPoint_& out) {
   out.time_from_start = in.time_from_start;
   num_seq_to_c(in.positions, out.positions);
@@ -208,6 +216,7 @@ void to_c(const WorldState& in, kvp_msgs_msg_dds__WorldState_& out) {
   seq_to_c(in.objects, out.objects);
   seq_to_c(in.robots, out.robots);
   seq_to_c(in.locations, out.locations);
+  seq_to_c(in.includes, out.includes);
 }
 WorldState from_c(const kvp_msgs_msg_dds__WorldState_& in) {
   return {from_c_str(in.source_id),
@@ -215,7 +224,8 @@ WorldState from_c(const kvp_msgs_msg_dds__WorldState_& in) {
           from_c_time(in.stamp),
           seq_from_c<ObjectState>(in.objects),
           seq_from_c<RobotState>(in.robots),
-          seq_from_c<NamedLocation>(in.locations)};
+          seq_from_c<NamedLocation>(in.locations),
+          seq_from_c<WorldDependency>(in.includes)};
 }
 
 void to_c(const PlanRequest& in, kvp_msgs_msg_dds__PlanRequest_& out) {
@@ -248,6 +258,7 @@ PlanRequest from_c(const kvp_msgs_msg_dds__PlanRequest_& in) {
 void to_c(const Plan& in, kvp_msgs_msg_dds__Plan_& out) {
   out.slot = in.slot;
   out.request_id = to_c_str(in.request_id);
+  out.client_id = to_c_str(in.client_id);
   out.revision = in.revision;
   out.status = static_cast<uint8_t>(in.status);
   out.reason = to_c_str(in.reason);
@@ -259,6 +270,7 @@ Plan from_c(const kvp_msgs_msg_dds__Plan_& in) {
   Plan p;
   p.slot = in.slot;
   p.request_id = from_c_str(in.request_id);
+  p.client_id = from_c_str(in.client_id);
   p.revision = in.revision;
   p.status = static_cast<PlanStatus>(in.status);
   p.reason = from_c_str(in.reason);
@@ -271,7 +283,9 @@ Plan from_c(const kvp_msgs_msg_dds__Plan_& in) {
 void to_c(const StepCommand& in, kvp_msgs_msg_dds__StepCommand_& out) {
   out.robot_id = to_c_str(in.robot_id);
   out.role = static_cast<uint8_t>(in.role);
+  out.incarnation = in.incarnation;
   out.command_id = in.command_id;
+  out.agent_incarnation = in.agent_incarnation;
   out.kind = static_cast<uint8_t>(in.kind);
   out.request_id = to_c_str(in.request_id);
   out.revision = in.revision;
@@ -279,13 +293,16 @@ void to_c(const StepCommand& in, kvp_msgs_msg_dds__StepCommand_& out) {
   out.action = to_c_str(in.action);
   str_seq_to_c(in.arguments, out.arguments);
   to_c_el(in.motion, out.motion);
+  seq_to_c(in.depends_on, out.depends_on);
   to_c_time(in.stamp, out.stamp);
 }
 StepCommand from_c(const kvp_msgs_msg_dds__StepCommand_& in) {
   StepCommand c;
   c.robot_id = from_c_str(in.robot_id);
   c.role = static_cast<Role>(in.role);
+  c.incarnation = in.incarnation;
   c.command_id = in.command_id;
+  c.agent_incarnation = in.agent_incarnation;
   c.kind = static_cast<CommandKind>(in.kind);
   c.request_id = from_c_str(in.request_id);
   c.revision = in.revision;
@@ -293,6 +310,7 @@ StepCommand from_c(const kvp_msgs_msg_dds__StepCommand_& in) {
   c.action = from_c_str(in.action);
   c.arguments = str_seq_from_c(in.arguments);
   c.motion = from_c_el(in.motion);
+  c.depends_on = seq_from_c<WorldDependency>(in.depends_on);
   c.stamp = from_c_time(in.stamp);
   return c;
 }
@@ -300,26 +318,32 @@ StepCommand from_c(const kvp_msgs_msg_dds__StepCommand_& in) {
 void to_c(const StepResult& in, kvp_msgs_msg_dds__StepResult_& out) {
   out.robot_id = to_c_str(in.robot_id);
   out.role = static_cast<uint8_t>(in.role);
+  out.incarnation = in.incarnation;
   out.command_id = in.command_id;
+  out.agent_incarnation = in.agent_incarnation;
   out.request_id = to_c_str(in.request_id);
   out.step_id = in.step_id;
   out.state = static_cast<uint8_t>(in.state);
   out.progress = in.progress;
   to_c_el(in.outcome, out.outcome);
   out.reason = to_c_str(in.reason);
+  to_c_el(in.effect, out.effect);
   to_c_time(in.stamp, out.stamp);
 }
 StepResult from_c(const kvp_msgs_msg_dds__StepResult_& in) {
   StepResult r;
   r.robot_id = from_c_str(in.robot_id);
   r.role = static_cast<Role>(in.role);
+  r.incarnation = in.incarnation;
   r.command_id = in.command_id;
+  r.agent_incarnation = in.agent_incarnation;
   r.request_id = from_c_str(in.request_id);
   r.step_id = in.step_id;
   r.state = static_cast<StepState>(in.state);
   r.progress = in.progress;
   r.outcome = from_c_el(in.outcome);
   r.reason = from_c_str(in.reason);
+  r.effect = from_c_el(in.effect);
   r.stamp = from_c_time(in.stamp);
   return r;
 }
@@ -357,7 +381,12 @@ void to_c(const AgentStatus& in, kvp_msgs_msg_dds__AgentStatus_& out) {
   out.robot_id = to_c_str(in.robot_id);
   out.role = static_cast<uint8_t>(in.role);
   out.state = static_cast<uint8_t>(in.state);
+  out.agent_incarnation = in.agent_incarnation;
+  out.current_incarnation = in.current_incarnation;
   out.current_command_id = in.current_command_id;
+  out.last_incarnation = in.last_incarnation;
+  out.last_command_id = in.last_command_id;
+  out.last_state = static_cast<uint8_t>(in.last_state);
   out.progress = in.progress;
   str_seq_to_c(in.actions, out.actions);
   out.heartbeat_period = in.heartbeat_period;
@@ -368,7 +397,12 @@ AgentStatus from_c(const kvp_msgs_msg_dds__AgentStatus_& in) {
   a.robot_id = from_c_str(in.robot_id);
   a.role = static_cast<Role>(in.role);
   a.state = static_cast<AgentState>(in.state);
+  a.agent_incarnation = in.agent_incarnation;
+  a.current_incarnation = in.current_incarnation;
   a.current_command_id = in.current_command_id;
+  a.last_incarnation = in.last_incarnation;
+  a.last_command_id = in.last_command_id;
+  a.last_state = static_cast<StepState>(in.last_state);
   a.progress = in.progress;
   a.actions = str_seq_from_c(in.actions);
   a.heartbeat_period = in.heartbeat_period;

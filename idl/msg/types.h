@@ -74,6 +74,13 @@ struct Motion {
   bool operator==(const Motion&) const = default;
 };
 
+/// A sample of a world-state source (WorldDependency_ in common.idl).
+struct WorldDependency {
+  std::string source_id;
+  uint64_t sequence_number = 0;
+  bool operator==(const WorldDependency&) const = default;
+};
+
 // --- rt/kvp/world_state
 /// The ObjectState attribute naming the robot that holds the object ("" or absent: nobody). A
 /// held object's pose moves with the robot; the server reads no location fact from it.
@@ -104,6 +111,7 @@ struct WorldState {
   std::vector<ObjectState> objects;
   std::vector<RobotState> robots;
   std::vector<NamedLocation> locations;
+  std::vector<WorldDependency> includes;  ///< other sources' reports this state reflects
   bool operator==(const WorldState&) const = default;
 };
 
@@ -159,6 +167,7 @@ struct PlanNode {
 struct Plan {
   uint32_t slot = 0;  // key: the server's slot for the request (idl/README.md, "Keys")
   std::string request_id;
+  std::string client_id;
   uint32_t revision = 0;
   PlanStatus status = PlanStatus::kPending;
   std::string reason;
@@ -169,12 +178,14 @@ struct Plan {
 };
 
 // --- rt/kvp/step_command, rt/kvp/step_result
-enum class CommandKind : uint8_t { kExecute = 0, kStop = 1 };
-inline constexpr uint8_t kCommandKindMax = 1;
+enum class CommandKind : uint8_t { kExecute = 0, kStop = 1, kQuery = 2 };
+inline constexpr uint8_t kCommandKindMax = 2;
 struct StepCommand {
-  std::string robot_id;     // key
-  Role role = Role::kNone;  // key
+  std::string robot_id;      // key
+  Role role = Role::kNone;   // key
+  uint64_t incarnation = 0;  ///< the issuing server run; with command_id names the command
   uint64_t command_id = 0;
+  uint64_t agent_incarnation = 0;  ///< the agent run addressed; 0: any
   CommandKind kind = CommandKind::kExecute;
   std::string request_id;
   uint32_t revision = 0;
@@ -182,6 +193,7 @@ struct StepCommand {
   std::string action;
   std::vector<std::string> arguments;
   Motion motion;
+  std::vector<WorldDependency> depends_on;  ///< effects of earlier steps this one needs seen
   Time stamp;
   bool operator==(const StepCommand&) const = default;
 };
@@ -195,15 +207,18 @@ enum class StepState : uint8_t {
 };
 inline constexpr uint8_t kStepStateMax = 5;
 struct StepResult {
-  std::string robot_id;     // key
-  Role role = Role::kNone;  // key
-  uint64_t command_id = 0;  // the command this answers (not a key: see Step.idl)
+  std::string robot_id;      // key
+  Role role = Role::kNone;   // key
+  uint64_t incarnation = 0;  // of the command this answers
+  uint64_t command_id = 0;   // the command this answers (not a key: see Step.idl)
+  uint64_t agent_incarnation = 0;
   std::string request_id;
   uint32_t step_id = 0;
   StepState state = StepState::kAccepted;
   float progress = 0;
   Outcome outcome;
   std::string reason;
+  WorldDependency effect;  ///< where a succeeded step's effect shows; empty source: none
   Time stamp;
   bool operator==(const StepResult&) const = default;
 };
@@ -255,7 +270,12 @@ struct AgentStatus {
   std::string robot_id;     // key
   Role role = Role::kNone;  // key
   AgentState state = AgentState::kIdle;
+  uint64_t agent_incarnation = 0;
+  uint64_t current_incarnation = 0;
   uint64_t current_command_id = 0;
+  uint64_t last_incarnation = 0;  ///< the last command the agent ended, by incarnation and id
+  uint64_t last_command_id = 0;
+  StepState last_state = StepState::kAccepted;
   float progress = 0;
   std::vector<std::string> actions;
   double heartbeat_period = 0;  // seconds

@@ -18,9 +18,49 @@ Valid check_enum(E value, uint8_t max, std::string_view field) {
   return {};
 }
 
+Valid check_text(const std::string& text, size_t max, std::string_view field) {
+  if (text.size() > max) {
+    return bad(field, fmt::format("{} bytes, larger than the limit of {} ({})", text.size(), max,
+                                  excerpt(text)));
+  }
+  return {};
+}
+
 Valid check_id(const std::string& id, std::string_view field) {
   if (id.empty()) return bad(field, "must not be empty");
-  if (id.size() > 256) return bad(field, "longer than 256 bytes");
+  return check_text(id, kMaxIdBytes, field);
+}
+
+template <class Seq>
+Valid check_count(const Seq& seq, size_t max, std::string_view field) {
+  if (seq.size() > max) {
+    return bad(field, fmt::format("{} elements, more than the limit of {}", seq.size(), max));
+  }
+  return {};
+}
+
+Valid check_names(const std::vector<std::string>& names, size_t max, std::string_view field) {
+  if (names.size() > max) {
+    return bad(field, fmt::format("{} elements, more than the limit of {}", names.size(), max));
+  }
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i].size() > kMaxIdBytes) {
+      return check_text(names[i], kMaxIdBytes, fmt::format("{}[{}]", field, i));
+    }
+  }
+  return {};
+}
+
+Valid check_dependencies(const std::vector<WorldDependency>& deps, size_t max,
+                         std::string_view field) {
+  if (deps.size() > max) {
+    return bad(field, fmt::format("{} elements, more than the limit of {}", deps.size(), max));
+  }
+  for (size_t i = 0; i < deps.size(); ++i) {
+    if (auto ok = check_id(deps[i].source_id, fmt::format("{}[{}].source_id", field, i)); !ok) {
+      return ok;
+    }
+  }
   return {};
 }
 
@@ -51,11 +91,24 @@ Valid check_pose2d(const Pose2D& p, std::string_view field) {
 }
 
 Valid check_outcome(const Outcome& o, std::string_view field) {
+  if (auto ok = check_text(o.value, kMaxIdBytes, fmt::format("{}.value", field)); !ok) return ok;
   return check_enum(o.kind, kOutcomeKindMax, fmt::format("{}.kind", field));
 }
 
 Valid check_motion(const Motion& m, std::string_view field) {
   const size_t n = m.joints.joint_names.size();
+  if (auto ok = check_names(m.joints.joint_names, kMaxJoints, fmt::format("{}.joints", field));
+      !ok) {
+    return ok;
+  }
+  if (auto ok = check_count(m.joints.points, kMaxTrajectoryPoints,
+                            fmt::format("{}.joints.points", field));
+      !ok) {
+    return ok;
+  }
+  if (auto ok = check_count(m.base, kMaxTrajectoryPoints, fmt::format("{}.base", field)); !ok) {
+    return ok;
+  }
   double last = -1;
   for (size_t i = 0; i < m.joints.points.size(); ++i) {
     const auto& p = m.joints.points[i];
@@ -95,17 +148,49 @@ Valid check_motion(const Motion& m, std::string_view field) {
 
 }  // namespace
 
+std::string excerpt(std::string_view text, size_t max_bytes) {
+  if (text.size() <= max_bytes) return fmt::format("'{}'", text);
+  size_t cut = max_bytes;
+  // Do not cut a UTF-8 sequence: back up over continuation bytes.
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return fmt::format("'{}...' ({} bytes)", text.substr(0, cut), text.size());
+}
+
+std::string bounded(std::string text, size_t max_bytes) {
+  if (text.size() <= max_bytes) return text;
+  const std::string tail = fmt::format("... ({} bytes)", text.size());
+  size_t cut = max_bytes > tail.size() ? max_bytes - tail.size() : 0;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  text.resize(cut);
+  return text + tail;
+}
+
 Valid validate(const WorldState& m) {
   KVP_TRY(check_id(m.source_id, "world_state.source_id"));
+  KVP_TRY(check_count(m.objects, kMaxWorldObjects, "world_state.objects"));
+  KVP_TRY(check_count(m.robots, kMaxWorldObjects, "world_state.robots"));
+  KVP_TRY(check_count(m.locations, kMaxWorldObjects, "world_state.locations"));
+  KVP_TRY(check_dependencies(m.includes, kMaxIncludes, "world_state.includes"));
   for (size_t i = 0; i < m.objects.size(); ++i) {
     const auto& o = m.objects[i];
     KVP_TRY(check_id(o.id, fmt::format("world_state.objects[{}].id", i)));
+    KVP_TRY(check_text(o.type, kMaxIdBytes, fmt::format("world_state.objects[{}].type", i)));
+    KVP_TRY(check_text(o.shape, kMaxReasonBytes, fmt::format("world_state.objects[{}].shape", i)));
+    KVP_TRY(check_count(o.attributes, kMaxAttributes,
+                        fmt::format("world_state.objects[{}].attributes", i)));
+    for (const auto& a : o.attributes) {
+      KVP_TRY(check_text(a.key, kMaxIdBytes, fmt::format("world_state.objects[{}] key", i)));
+      KVP_TRY(check_text(a.value, kMaxReasonBytes,
+                         fmt::format("world_state.objects[{}].{}", i, excerpt(a.key, 32))));
+    }
     KVP_TRY(check_pose(o.pose, fmt::format("world_state.objects[{}] ({}).pose", i, o.id)));
   }
   for (size_t i = 0; i < m.robots.size(); ++i) {
     const auto& r = m.robots[i];
     KVP_TRY(check_id(r.id, fmt::format("world_state.robots[{}].id", i)));
     KVP_TRY(check_pose2d(r.base_pose, fmt::format("world_state.robots[{}].base_pose", i)));
+    KVP_TRY(check_names(r.joint_names, kMaxJoints,
+                        fmt::format("world_state.robots[{}].joint_names", i)));
     if (r.joint_names.size() != r.joint_positions.size()) {
       return bad(fmt::format("world_state.robots[{}]", i), "joint names and positions differ");
     }
@@ -127,9 +212,9 @@ Valid validate(const PlanRequest& m) {
   if (m.problem.empty() && m.goal.empty()) {
     return bad("plan_request", "needs a problem or a goal");
   }
-  if (m.problem.size() > kMaxTextBytes || m.goal.size() > kMaxTextBytes) {
-    return bad("plan_request.problem", fmt::format("larger than {} bytes", kMaxTextBytes));
-  }
+  KVP_TRY(check_text(m.problem, kMaxTextBytes, "plan_request.problem"));
+  KVP_TRY(check_text(m.goal, kMaxTextBytes, "plan_request.goal"));
+  KVP_TRY(check_count(m.robot_ids, kMaxRobotIds, "plan_request.robot_ids"));
   for (size_t i = 0; i < m.robot_ids.size(); ++i) {
     KVP_TRY(check_id(m.robot_ids[i], fmt::format("plan_request.robot_ids[{}]", i)));
   }
@@ -142,13 +227,21 @@ Valid validate(const PlanRequest& m) {
 
 Valid validate(const Plan& m) {
   KVP_TRY(check_id(m.request_id, "plan.request_id"));
+  KVP_TRY(check_text(m.client_id, kMaxIdBytes, "plan.client_id"));
   KVP_TRY(check_enum(m.status, kPlanStatusMax, "plan.status"));
+  KVP_TRY(check_text(m.reason, kMaxReasonBytes, "plan.reason"));
+  KVP_TRY(check_count(m.nodes, kMaxPlanNodes, "plan.nodes"));
   for (size_t i = 0; i < m.nodes.size(); ++i) {
     const auto& n = m.nodes[i];
     const auto where = fmt::format("plan.nodes[{}]", i);
     KVP_TRY(check_enum(n.kind, kNodeKindMax, where + ".kind"));
     KVP_TRY(check_enum(n.role, kRoleMax, where + ".role"));
     KVP_TRY(check_motion(n.motion, where + ".motion"));
+    KVP_TRY(check_text(n.action, kMaxIdBytes, where + ".action"));
+    KVP_TRY(check_names(n.arguments, kMaxArguments, where + ".arguments"));
+    KVP_TRY(check_text(n.robot_id, kMaxIdBytes, where + ".robot_id"));
+    KVP_TRY(check_text(n.sensed, kMaxReasonBytes, where + ".sensed"));
+    KVP_TRY(check_count(n.edges, kMaxEdges, where + ".edges"));
     if (n.kind == NodeKind::kGoal && !n.edges.empty()) return bad(where, "a goal has no edges");
     if (n.kind == NodeKind::kAction && n.edges.size() != 1) {
       return bad(where, fmt::format("an action has one edge, not {}", n.edges.size()));
@@ -175,6 +268,9 @@ Valid validate(const StepCommand& m) {
   if (m.command_id == 0) return bad("step_command.command_id", "must not be 0");
   KVP_TRY(check_id(m.request_id, "step_command.request_id"));
   if (m.kind == CommandKind::kExecute) KVP_TRY(check_id(m.action, "step_command.action"));
+  KVP_TRY(check_text(m.action, kMaxIdBytes, "step_command.action"));
+  KVP_TRY(check_names(m.arguments, kMaxArguments, "step_command.arguments"));
+  KVP_TRY(check_dependencies(m.depends_on, kMaxDependencies, "step_command.depends_on"));
   KVP_TRY(check_motion(m.motion, "step_command.motion"));
   return {};
 }
@@ -185,6 +281,9 @@ Valid validate(const StepResult& m) {
   if (m.command_id == 0) return bad("step_result.command_id", "must not be 0");
   KVP_TRY(check_enum(m.state, kStepStateMax, "step_result.state"));
   KVP_TRY(check_outcome(m.outcome, "step_result.outcome"));
+  KVP_TRY(check_text(m.request_id, kMaxIdBytes, "step_result.request_id"));
+  KVP_TRY(check_text(m.reason, kMaxReasonBytes, "step_result.reason"));
+  KVP_TRY(check_text(m.effect.source_id, kMaxIdBytes, "step_result.effect.source_id"));
   if (!std::isfinite(m.progress) || m.progress < 0 || m.progress > 1) {
     return bad("step_result.progress", "must be within 0..1");
   }
@@ -193,7 +292,12 @@ Valid validate(const StepResult& m) {
 
 Valid validate(const ExecutionStatus& m) {
   KVP_TRY(check_id(m.request_id, "execution_status.request_id"));
+  KVP_TRY(check_text(m.client_id, kMaxIdBytes, "execution_status.client_id"));
   KVP_TRY(check_enum(m.state, kRequestStateMax, "execution_status.state"));
+  KVP_TRY(check_text(m.reason, kMaxReasonBytes, "execution_status.reason"));
+  KVP_TRY(check_count(m.nodes, kMaxPlanNodes, "execution_status.nodes"));
+  KVP_TRY(check_count(m.branches, kMaxPlanNodes, "execution_status.branches"));
+  KVP_TRY(check_count(m.active_steps, kMaxPlanNodes, "execution_status.active_steps"));
   for (size_t i = 0; i < m.nodes.size(); ++i) {
     KVP_TRY(check_enum(m.nodes[i].state, kNodeStateMax,
                        fmt::format("execution_status.nodes[{}].state", i)));
@@ -212,6 +316,8 @@ Valid validate(const AgentStatus& m) {
   KVP_TRY(check_id(m.robot_id, "agent_status.robot_id"));
   KVP_TRY(check_enum(m.role, kRoleMax, "agent_status.role"));
   KVP_TRY(check_enum(m.state, kAgentStateMax, "agent_status.state"));
+  KVP_TRY(check_enum(m.last_state, kStepStateMax, "agent_status.last_state"));
+  KVP_TRY(check_names(m.actions, kMaxActions, "agent_status.actions"));
   if (!std::isfinite(m.heartbeat_period) || m.heartbeat_period < 0) {
     return bad("agent_status.heartbeat_period", "must be finite and >= 0");
   }
@@ -220,6 +326,8 @@ Valid validate(const AgentStatus& m) {
 
 Valid validate(const Cancel& m) {
   KVP_TRY(check_id(m.request_id, "cancel.request_id"));
+  KVP_TRY(check_text(m.client_id, kMaxIdBytes, "cancel.client_id"));
+  KVP_TRY(check_text(m.reason, kMaxReasonBytes, "cancel.reason"));
   return {};
 }
 

@@ -196,7 +196,7 @@ std::expected<LoadedProblem, std::string> load_problem(
 
 std::optional<std::string> PlanningCore::contradiction(const Request& request) const {
   auto it = impl_->domains.find(request.domain);
-  if (it == impl_->domains.end() || it->second.spec.object_at.empty() || request.seen.empty()) {
+  if (it == impl_->domains.end() || !it->second.spec.uses_world() || request.seen.empty()) {
     return std::nullopt;
   }
   const auto& d = it->second;
@@ -228,7 +228,9 @@ std::optional<std::string> PlanningCore::contradiction(const Request& request) c
   k::ExternCache cache(task, oracle);
   auto s = replay(task, request.history, cache);
   if (!s) return std::nullopt;
-  auto changes = apply_seen(task, it->second.spec.object_at, request.seen, *s);
+  const auto& spec = it->second.spec;
+  auto changes = apply_world(task, {spec.object_at, spec.held, spec.hand_empty, request.robot_id},
+                             request.seen, *s);
   if (changes.empty()) return std::nullopt;
   std::string out;
   for (const auto& c : changes) out += (out.empty() ? "" : "; ") + c;
@@ -267,9 +269,11 @@ Plan PlanningCore::plan(const Request& request) const {
     start = std::move(*s);
   }
   std::vector<std::string> corrections;
-  if (!domain.spec.object_at.empty() && !request.seen.empty()) {
+  if (domain.spec.uses_world() && !request.seen.empty()) {
     k::KnowledgeState s = start ? *start : task.initial_state();
-    corrections = apply_seen(task, domain.spec.object_at, request.seen, s);
+    const auto& spec = domain.spec;
+    corrections = apply_world(task, {spec.object_at, spec.held, spec.hand_empty, request.robot_id},
+                              request.seen, s);
     if (!corrections.empty()) start = std::move(s);
   }
 

@@ -51,6 +51,11 @@ struct DomainSpec {
   /// not used.
   std::string object_at;
   double object_at_within = 0.05;  ///< m: an object this close to a named location is at it
+  /// The predicate "the hand holds o" (e.g. holding, inHand) and the 0-ary "the hand is empty"
+  /// (handEmpty): what the world shows held corrects them (world_facts.h apply_held); "" none.
+  std::string held;
+  std::string hand_empty;
+  bool uses_world() const { return !object_at.empty() || !held.empty(); }
 };
 
 struct CoreConfig {

@@ -40,6 +40,8 @@ struct Request {
   /// Where the world state shows objects (DomainSpec::object_at says what that means): where it
   /// contradicts the knowledge (after the history), the world wins (world_facts.h).
   std::vector<SeenObject> seen;
+  /// The robot executing the request: only what its hand holds counts as held ("" any).
+  std::string robot_id;
   const std::atomic<bool>* cancel = nullptr;
 };
 

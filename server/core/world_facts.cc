@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -83,6 +84,63 @@ std::vector<std::string> apply_seen(const k::Task& task, const std::string& rela
                                   names(task, known_true)));
   }
   if (!changes.empty()) k::apply_kx_inference(task, s);
+  return changes;
+}
+
+std::vector<std::string> apply_held(const k::Task& task, const WorldRelations& relations,
+                                    const std::vector<SeenObject>& seen, k::KnowledgeState& s) {
+  std::vector<std::string> changes;
+  if (relations.held.empty() || seen.empty()) return changes;
+  std::map<k::ObjectId, k::AtomId> held_atoms;  // object -> held(object)
+  std::optional<k::AtomId> hand_empty;
+  for (k::AtomId a = 0; a < task.num_atoms(); ++a) {
+    const auto& atom = task.atoms()[a];
+    if (atom.predicate == relations.held && atom.args.size() == 1) held_atoms[atom.args[0]] = a;
+    if (atom.predicate == relations.hand_empty && atom.args.empty()) hand_empty = a;
+  }
+  std::map<std::string, k::ObjectId> object_ids;
+  for (k::ObjectId o = 0; o < static_cast<k::ObjectId>(task.objects().size()); ++o) {
+    object_ids[task.objects()[o].name] = o;
+  }
+  bool holds_any = false;
+  bool released = false;
+  for (const auto& obj : seen) {
+    const auto o = object_ids.find(obj.object);
+    if (o == object_ids.end()) continue;
+    const auto atom = held_atoms.find(o->second);
+    if (atom == held_atoms.end()) continue;
+    const bool held =
+        !obj.held_by.empty() && (relations.robot.empty() || obj.held_by == relations.robot);
+    holds_any = holds_any || held;
+    const k::Truth known = s.kf(atom->second);
+    if (held && known != k::Truth::kTrue) {
+      s.set_kf(atom->second, k::Truth::kTrue);
+      changes.push_back(fmt::format("{} is held by {}", obj.object, obj.held_by));
+    } else if (!held && obj.held_by.empty() && known == k::Truth::kTrue) {
+      s.set_kf(atom->second, k::Truth::kFalse);
+      changes.push_back(fmt::format("{} is not held", obj.object));
+      released = true;
+    }
+  }
+  if (hand_empty) {
+    const k::Truth known = s.kf(*hand_empty);
+    if (holds_any && known == k::Truth::kTrue) {
+      s.set_kf(*hand_empty, k::Truth::kFalse);
+      changes.push_back(fmt::format("the hand is not empty"));
+    } else if (!holds_any && released && known != k::Truth::kTrue) {
+      s.set_kf(*hand_empty, k::Truth::kTrue);
+      changes.push_back(fmt::format("the hand is empty"));
+    }
+  }
+  if (!changes.empty()) k::apply_kx_inference(task, s);
+  return changes;
+}
+
+std::vector<std::string> apply_world(const k::Task& task, const WorldRelations& relations,
+                                     const std::vector<SeenObject>& seen, k::KnowledgeState& s) {
+  auto changes = apply_seen(task, relations.object_at, seen, s);
+  auto held = apply_held(task, relations, seen, s);
+  changes.insert(changes.end(), held.begin(), held.end());
   return changes;
 }
 

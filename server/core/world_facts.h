@@ -21,8 +21,32 @@ namespace kvp::server::core {
 /// coincide, e.g. a stack slot named twice). Names are the problem's.
 struct SeenObject {
   std::string object;
-  std::vector<std::string> locations;
+  std::vector<std::string> locations;  ///< empty for a held object (it moves with the hand)
+  std::string held_by;                 ///< the robot holding it; "" when nobody does
 };
+
+/// The world's facts of a domain: where objects are, and what a hand holds.
+struct WorldRelations {
+  std::string object_at;   ///< rel(o, l) or rel(o) = l; "" none
+  std::string held;        ///< held(o): the hand holds o (e.g. holding, inHand); "" none
+  std::string hand_empty;  ///< 0-ary: the hand holds nothing (e.g. handEmpty); "" none
+  /// Only objects held by this robot count as held ("" any robot).
+  std::string robot;
+  bool empty() const { return object_at.empty() && held.empty(); }
+};
+
+/// apply_seen for `object_at`, then apply_held: every correction the world makes to `s`.
+std::vector<std::string> apply_world(const knowledge::Task& task, const WorldRelations& relations,
+                                     const std::vector<SeenObject>& seen,
+                                     knowledge::KnowledgeState& s);
+
+/// Corrects what `s` knows of held objects where the world contradicts it: an object the world
+/// shows held by the robot becomes known held and the hand known not empty; an object known
+/// held that the world shows held by nobody becomes known not held, and the hand known empty
+/// once the world shows it holds nothing. Kx inference is applied afterwards.
+std::vector<std::string> apply_held(const knowledge::Task& task, const WorldRelations& relations,
+                                    const std::vector<SeenObject>& seen,
+                                    knowledge::KnowledgeState& s);
 
 /// Corrects `s` where it contradicts `seen`, for the relation named `relation` (predicate or
 /// function, see the file comment); Kx inference is applied afterwards. Objects, locations or

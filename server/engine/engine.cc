@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <random>
 #include <set>
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 
 #include "idl/msg/names.h"
 #include "idl/msg/time.h"
+#include "idl/msg/validate.h"
 
 namespace kvp::server {
 namespace {
@@ -17,6 +19,34 @@ std::string describe(const msg::PlanNode& n) {
   std::string s = n.action + "(";
   for (size_t i = 0; i < n.arguments.size(); ++i) s += (i ? ", " : "") + n.arguments[i];
   return s + ")";
+}
+
+std::string agent_name(const std::string& robot, msg::Role role) {
+  return fmt::format("{}/{}", robot, msg::to_string(role));
+}
+
+uint64_t random_incarnation() {
+  std::random_device rd;
+  uint64_t v = 0;
+  while (v == 0) v = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+  return v;
+}
+
+// FNV-1a over what makes a request what it is (not its stamp or slot): a re-delivery has the
+// same fingerprint, a different request under the same name almost surely not.
+uint64_t content_fingerprint(const msg::PlanRequest& r) {
+  uint64_t h = 1469598103934665603ull;
+  const auto mix = [&](std::string_view s) {
+    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+    h = (h ^ 0xff) * 1099511628211ull;  // field separator
+  };
+  mix(r.domain);
+  mix(r.problem);
+  mix(r.goal);
+  for (const auto& robot : r.robot_ids) mix(robot);
+  mix(fmt::format("{}|{}|{}", r.options.time_limit, static_cast<int>(r.options.mode),
+                  r.options.max_replans));
+  return h == 0 ? 1 : h;
 }
 
 bool outcome_matches(const msg::Outcome& edge, const msg::Outcome& got) {
@@ -54,6 +84,8 @@ int remaining_depth(const msg::Plan& plan, uint32_t node) {
 
 struct Engine::Record {
   msg::PlanRequest request;
+  RequestKey key;
+  uint64_t fingerprint = 0;
   msg::ExecutionStatus status;
   std::optional<msg::Plan> plan;
   uint32_t revision = 0;
@@ -70,10 +102,18 @@ struct Engine::Record {
   // The step being executed.
   std::optional<uint32_t> node;
   uint64_t command_id = 0;
+  uint64_t agent_incarnation = 0;  // the agent run the step was sent to
   TimePoint sent_at{};
   int resends = 0;
   bool acked = false;
-  std::optional<TimePoint> idle_since;
+  std::optional<TimePoint> idle_since;  // the agent reports not running our acked step
+  bool querying = false;                // asking the agent for the step's result
+  TimePoint queried_at{};
+  // Replanning waits until then (back-off), then starts; the failure that caused it.
+  std::optional<TimePoint> replan_at;
+  std::string last_failure;  // "step action(args): reason" of the last failed step
+  // World effects of the executed steps, latest per source: what later commands depend on.
+  std::map<std::string, uint64_t> effects;
   std::vector<msg::NodeState> node_states;
   int done_steps = 0;
   std::vector<std::string> sent_arguments;     // of the current step, run-time values filled
@@ -89,28 +129,36 @@ Engine::Engine(Outbox& outbox, EngineConfig config, std::vector<std::string> kno
     : out_(outbox),
       config_(config),
       known_robots_(std::move(known_robots)),
-      agents_(std::chrono::duration<double>(config.agent_stale_after)) {}
+      agents_(std::chrono::duration<double>(config.agent_stale_after)),
+      incarnation_(config.incarnation != 0 ? config.incarnation : random_incarnation()) {}
 
 Engine::~Engine() = default;
 
-Engine::Record* Engine::find_active(const std::string& request_id) {
-  auto it = active_.find(request_id);
+Engine::Record* Engine::find_active(const RequestKey& key) {
+  auto it = active_.find(key);
   return it == active_.end() ? nullptr : it->second.get();
 }
 
-std::optional<msg::ExecutionStatus> Engine::status(const std::string& request_id) const {
-  if (auto it = active_.find(request_id); it != active_.end()) return it->second->status;
-  if (auto it = finished_.find(request_id); it != finished_.end()) return it->second;
+std::optional<msg::ExecutionStatus> Engine::status(const RequestKey& key) const {
+  if (auto it = active_.find(key); it != active_.end()) return it->second->status;
+  if (auto it = finished_.find(key); it != finished_.end()) return it->second.status;
   return std::nullopt;
 }
 
-void Engine::remember_finished(const msg::ExecutionStatus& status) {
-  if (!active_.contains(status.request_id)) keep_finished(status);
+void Engine::remember_finished(const msg::ExecutionStatus& status, uint64_t fp) {
+  if (!active_.contains({status.client_id, status.request_id})) keep_finished(status, fp);
 }
 
-void Engine::keep_finished(const msg::ExecutionStatus& status) {
-  if (!finished_.contains(status.request_id)) finished_order_.push_back(status.request_id);
-  finished_[status.request_id] = status;
+uint64_t Engine::fingerprint(const RequestKey& key) const {
+  if (auto it = active_.find(key); it != active_.end()) return it->second->fingerprint;
+  if (auto it = finished_.find(key); it != finished_.end()) return it->second.fingerprint;
+  return 0;
+}
+
+void Engine::keep_finished(const msg::ExecutionStatus& status, uint64_t fp) {
+  const RequestKey key{status.client_id, status.request_id};
+  if (!finished_.contains(key)) finished_order_.push_back(key);
+  finished_[key] = {status, fp};
   while (finished_order_.size() > config_.finished_kept) {
     finished_.erase(finished_order_.front());
     finished_order_.pop_front();
@@ -119,6 +167,7 @@ void Engine::keep_finished(const msg::ExecutionStatus& status) {
 
 void Engine::publish(Record& r) {
   auto& s = r.status;
+  s.reason = msg::bounded(std::move(s.reason));
   s.revision = r.revision;
   s.active_steps.clear();
   s.nodes.clear();
@@ -137,21 +186,74 @@ void Engine::publish(Record& r) {
   out_.publish_status(s);
 }
 
+void Engine::refuse_reused_id(const msg::PlanRequest& request,
+                              const msg::ExecutionStatus& earlier) {
+  // The name now stands for the refused request: its status says why, never the earlier
+  // request's outcome.
+  msg::Plan plan;
+  plan.request_id = request.request_id;
+  plan.client_id = request.client_id;
+  plan.revision = 1;
+  plan.status = msg::PlanStatus::kInvalid;
+  plan.reason = fmt::format(
+      "request id {} of client {} was already used for a different request (which ended {}); "
+      "a new request needs a new id",
+      msg::excerpt(request.request_id), msg::excerpt(request.client_id),
+      msg::to_string(earlier.state));
+  plan.stamp = msg::now();
+  out_.publish_plan(plan);
+  msg::ExecutionStatus s;
+  s.request_id = request.request_id;
+  s.client_id = request.client_id;
+  s.revision = 1;
+  s.state = msg::RequestState::kFailed;
+  s.reason = plan.reason;
+  s.stamp = msg::now();
+  out_.publish_status(s);
+  keep_finished(s, content_fingerprint(request));
+  spdlog::warn("request {} of {}: {}", msg::excerpt(request.request_id),
+               msg::excerpt(request.client_id), plan.reason);
+}
+
 void Engine::on_request(const msg::PlanRequest& request, TimePoint now) {
-  if (active_.contains(request.request_id) || finished_.contains(request.request_id)) {
-    spdlog::debug("request {}: already known, ignored", request.request_id);
+  const RequestKey key{request.client_id, request.request_id};
+  const uint64_t fp = content_fingerprint(request);
+  if (auto it = active_.find(key); it != active_.end()) {
+    if (it->second->fingerprint != fp) {
+      // Not answered: the status under this name belongs to the running request. The client
+      // library never does this (it refuses an id in use); a raw writer is told in the log.
+      spdlog::warn(
+          "request {} of {}: a different request under the name of a running one, "
+          "ignored",
+          msg::excerpt(request.request_id), msg::excerpt(request.client_id));
+    }
+    return;
+  }
+  if (auto it = finished_.find(key); it != finished_.end()) {
+    if (it->second.fingerprint == fp || it->second.fingerprint == 0) {
+      // The same request again (re-delivered, or re-sent): idempotent. Its outcome is offered
+      // again, so a client that re-sends it learns it, and it is not run a second time.
+      spdlog::debug("request {}: already finished, its status offered again", request.request_id);
+      auto again = it->second.status;
+      again.stamp = msg::now();
+      out_.publish_status(again);
+    } else {
+      refuse_reused_id(request, it->second.status);
+    }
     return;
   }
   auto record = std::make_unique<Record>();
   Record& r = *record;
   r.request = request;
+  r.key = key;
+  r.fingerprint = fp;
   r.accepted_at = now;
   r.replans_left =
       request.options.max_replans > 0 ? request.options.max_replans : config_.default_max_replans;
   r.status.request_id = request.request_id;
   r.status.client_id = request.client_id;
   r.status.state = msg::RequestState::kAccepted;
-  active_.emplace(request.request_id, std::move(record));
+  active_.emplace(key, std::move(record));
   publish(r);
 
   if (r.executes() && !request.robot_ids.empty()) {
@@ -162,9 +264,10 @@ void Engine::on_request(const msg::PlanRequest& request, TimePoint now) {
       r.revision = 1;
       msg::Plan plan;
       plan.request_id = request.request_id;
+      plan.client_id = request.client_id;
       plan.revision = 1;
       plan.status = msg::PlanStatus::kInvalid;
-      plan.reason = fmt::format("unknown robot '{}'", robot);
+      plan.reason = fmt::format("unknown robot '{}'", msg::excerpt(robot));
       plan.stamp = msg::now();
       out_.publish_plan(plan);
       finish(r, msg::RequestState::kFailed, plan.reason);
@@ -175,6 +278,7 @@ void Engine::on_request(const msg::PlanRequest& request, TimePoint now) {
 }
 
 void Engine::start_planning(Record& r, TimePoint) {
+  r.replan_at.reset();
   r.revision += 1;
   r.planning = true;
   r.node.reset();
@@ -182,6 +286,7 @@ void Engine::start_planning(Record& r, TimePoint) {
   publish(r);
   PlanJob job;
   job.request_id = r.request.request_id;
+  job.client_id = r.request.client_id;
   job.revision = r.revision;
   job.request = r.request;
   job.robot_id = r.robot;
@@ -191,12 +296,14 @@ void Engine::start_planning(Record& r, TimePoint) {
 }
 
 void Engine::on_plan(PlanJobResult result, TimePoint now) {
-  Record* rp = find_active(result.request_id);
+  Record* rp = find_active({result.client_id, result.request_id});
   if (rp == nullptr || result.revision != rp->revision || !rp->planning) return;  // stale
   Record& r = *rp;
   r.planning = false;
   msg::Plan& plan = result.plan;
   plan.request_id = r.request.request_id;
+  plan.client_id = r.request.client_id;
+  plan.reason = msg::bounded(std::move(plan.reason));
   plan.revision = r.revision;
   plan.stamp = msg::now();
   if (r.canceling) {
@@ -242,7 +349,7 @@ std::optional<std::string> Engine::choose_robot(const Record& r, TimePoint now, 
     if (!agents_.able(robot, r.roles)) continue;
     any_able = true;
     auto holder = robot_holder_.find(robot);
-    if (holder == robot_holder_.end() || holder->second == r.request.request_id) return robot;
+    if (holder == robot_holder_.end() || holder->second == r.key) return robot;
   }
   // Able but busy robots: wait for one. None able: wait a little for agents to appear.
   *wait = any_able || now - r.accepted_at < std::chrono::duration<double>(config_.robot_wait);
@@ -262,17 +369,27 @@ void Engine::start_execution(Record& r, TimePoint now) {
         publish(r);
         return;
       }
-      finish(r, msg::RequestState::kFailed,
-             r.request.robot_ids.empty()
-                 ? "no robot has alive agents for every role the plan needs"
-                 : fmt::format("robot '{}' has no alive agent for some role the plan needs",
-                               r.request.robot_ids.front()));
+      std::string missing;
+      for (auto role : r.roles) {
+        const std::string robot =
+            r.request.robot_ids.empty() ? std::string() : r.request.robot_ids.front();
+        if (robot.empty() || !agents_.alive(robot, role)) {
+          missing += fmt::format("{}{}", missing.empty() ? "" : ", ", msg::to_string(role));
+        }
+      }
+      finish(
+          r, msg::RequestState::kFailed,
+          r.request.robot_ids.empty()
+              ? fmt::format("no robot has alive agents for every role the plan needs ({})", missing)
+              : fmt::format("robot '{}' has no alive agent for the role(s) the plan needs: "
+                            "{} (waited {:.1f} s; server.yaml supervision.robot_wait)",
+                            r.request.robot_ids.front(), missing, config_.robot_wait));
       return;
     }
     r.robot = *robot;
   }
   r.waiting_for_robot = false;
-  robot_holder_[r.robot] = r.request.request_id;
+  robot_holder_[r.robot] = r.key;
   r.status.state = msg::RequestState::kExecuting;
   r.status.reason = r.revision > 1 ? r.status.reason : "";
   dispatch(r, 0, now);
@@ -327,10 +444,13 @@ void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
   }
   r.node = node;
   r.command_id = next_command_id_++;
-  command_owner_[r.command_id] = r.request.request_id;
+  command_owner_[r.command_id] = r.key;
   r.resends = 0;
   r.acked = false;
+  r.querying = false;
   r.idle_since.reset();
+  const auto* agent = agents_.find(r.robot, n.role);
+  r.agent_incarnation = agent ? agent->last.agent_incarnation : 0;
   r.node_states[node] = msg::NodeState::kActive;
   // Run-time arguments "[f(a)]" take the value sensed for f(a).
   r.sent_arguments = n.arguments;
@@ -341,8 +461,7 @@ void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
     }
   }
   if (!agents_.alive(r.robot, n.role)) {
-    step_failed(r, fmt::format("agent {}/{} is not alive", r.robot, static_cast<int>(n.role)), true,
-                now);
+    step_failed(r, fmt::format("agent {} is not alive", agent_name(r.robot, n.role)), true, now);
     return;
   }
   send_current(r, now);
@@ -355,7 +474,9 @@ msg::StepCommand Engine::command_for(const Record& r, msg::CommandKind kind) con
   msg::StepCommand c;
   c.robot_id = r.robot;
   c.role = n.role;
+  c.incarnation = incarnation_;
   c.command_id = r.command_id;
+  c.agent_incarnation = r.agent_incarnation;
   c.kind = kind;
   c.request_id = r.request.request_id;
   c.revision = r.revision;
@@ -364,6 +485,9 @@ msg::StepCommand Engine::command_for(const Record& r, msg::CommandKind kind) con
     c.action = n.action;
     c.arguments = r.sent_arguments;
     c.motion = n.motion;
+    for (const auto& [source, sequence] : r.effects) {
+      if (c.depends_on.size() < msg::kMaxDependencies) c.depends_on.push_back({source, sequence});
+    }
   }
   c.stamp = msg::now();
   return c;
@@ -374,18 +498,32 @@ void Engine::send_current(Record& r, TimePoint now) {
   out_.send_command(command_for(r, msg::CommandKind::kExecute));
 }
 
+void Engine::query_result(Record& r, TimePoint now) {
+  if (!r.querying) {
+    spdlog::info("request {}: asking agent {} for the result of step {} (command {})",
+                 r.request.request_id, agent_name(r.robot, r.plan->nodes[*r.node].role),
+                 r.plan->nodes[*r.node].step_id, r.command_id);
+  }
+  r.querying = true;
+  r.queried_at = now;
+  out_.send_command(command_for(r, msg::CommandKind::kQuery));
+}
+
 void Engine::on_step_result(const msg::StepResult& result, TimePoint now) {
+  if (result.incarnation != incarnation_) return;  // answers a command of another server run
   auto owner = command_owner_.find(result.command_id);
   if (owner == command_owner_.end()) return;
   Record* rp = find_active(owner->second);
   if (rp == nullptr || !rp->node || rp->command_id != result.command_id) return;  // stale
   Record& r = *rp;
+  if (result.robot_id != r.robot || result.role != r.plan->nodes[*r.node].role) return;
   switch (result.state) {
     case msg::StepState::kAccepted:
       r.acked = true;
       break;
     case msg::StepState::kRunning:
       r.acked = true;
+      r.querying = false;
       r.idle_since.reset();
       break;
     case msg::StepState::kSucceeded:
@@ -394,19 +532,23 @@ void Engine::on_step_result(const msg::StepResult& result, TimePoint now) {
     case msg::StepState::kFailed:
     case msg::StepState::kRejected:
       if (r.canceling) {
-        finish(r, msg::RequestState::kCanceled, "canceled");
+        finish(r, msg::RequestState::kCanceled, r.status.reason);
       } else {
         step_failed(r,
                     fmt::format("step {} {} {}: {}", r.plan->nodes[*r.node].step_id,
                                 describe(r.plan->nodes[*r.node]),
                                 result.state == msg::StepState::kFailed ? "failed" : "rejected",
                                 result.reason.empty() ? "no reason given" : result.reason),
-                    true, now);
+                    true, now,
+                    // The same action failing for the same reason in the next revision (whose
+                    // step ids differ) is the same failure.
+                    fmt::format("{} {}: {}", describe(r.plan->nodes[*r.node]),
+                                static_cast<int>(result.state), result.reason));
       }
       break;
     case msg::StepState::kCanceled:
       if (r.canceling) {
-        finish(r, msg::RequestState::kCanceled, "canceled");
+        finish(r, msg::RequestState::kCanceled, r.status.reason);
       } else {
         step_failed(r, "step canceled by the agent: " + result.reason, true, now);
       }
@@ -420,6 +562,10 @@ void Engine::step_succeeded(Record& r, const msg::StepResult& result, TimePoint 
   r.node_states[node] = msg::NodeState::kDone;
   r.done_steps += 1;
   r.history.push_back({n.action, r.sent_arguments, result.outcome});
+  if (!result.effect.source_id.empty()) {
+    auto& seq = r.effects[result.effect.source_id];
+    seq = std::max(seq, result.effect.sequence_number);
+  }
   if (!n.sensed.empty() && result.outcome.kind != msg::OutcomeKind::kNone) {
     r.sensed[n.sensed] = result.outcome;
   }
@@ -432,31 +578,59 @@ void Engine::step_succeeded(Record& r, const msg::StepResult& result, TimePoint 
   dispatch(r, n.edges.front().child, now);
 }
 
-void Engine::step_failed(Record& r, const std::string& reason, bool can_replan, TimePoint now) {
+void Engine::step_failed(Record& r, const std::string& why, bool can_replan, TimePoint now,
+                         const std::string& signature) {
+  const std::string reason = msg::bounded(why, msg::kMaxReasonBytes / 2);
+  const std::string failure = signature.empty() ? reason : signature;
   if (r.node) {
     r.node_states[*r.node] = msg::NodeState::kFailed;
     command_owner_.erase(r.command_id);
   }
   r.node.reset();
+  r.querying = false;
   spdlog::info("request {}: {}", r.request.request_id, reason);
+  if (can_replan && !r.canceling && !r.last_failure.empty() && failure == r.last_failure) {
+    finish(r, msg::RequestState::kFailed,
+           reason + " (the same step failed the same way twice: not replanning again)");
+    return;
+  }
+  r.last_failure = failure;
   if (can_replan && r.replans_left > 0 && !r.canceling) {
-    r.replans_left -= 1;
-    r.status.reason = fmt::format("replanning (revision {}): {}", r.revision + 1, reason);
-    start_planning(r, now);
+    replan_or_fail(r, reason, now);
     return;
   }
   finish(r, msg::RequestState::kFailed,
          r.replans_left == 0 && can_replan ? reason + " (no replanning attempt left)" : reason);
 }
 
+void Engine::replan_or_fail(Record& r, const std::string& reason, TimePoint now) {
+  const uint32_t max = r.request.options.max_replans > 0 ? r.request.options.max_replans
+                                                         : config_.default_max_replans;
+  const uint32_t attempt = max - r.replans_left;  // 0 for the first replanning
+  r.replans_left -= 1;
+  r.status.reason = fmt::format("replanning (revision {}): {}", r.revision + 1, reason);
+  // Back off: the world (or an agent) may need a moment; each later attempt waits longer.
+  const double wait = config_.replan_backoff * static_cast<double>(1u << std::min(attempt, 6u));
+  if (wait <= 0) {
+    start_planning(r, now);
+    return;
+  }
+  r.replan_at =
+      now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait));
+  r.status.state = msg::RequestState::kExecuting;
+  publish(r);
+}
+
 void Engine::on_cancel(const msg::Cancel& cancel, TimePoint now) {
-  Record* rp = find_active(cancel.request_id);
+  Record* rp = find_active({cancel.client_id, cancel.request_id});
   if (rp == nullptr || rp->canceling) return;
   Record& r = *rp;
   r.canceling = true;
   r.cancel->store(true);
   r.cancel_started = now;
-  const std::string reason = cancel.reason.empty() ? "canceled" : "canceled: " + cancel.reason;
+  const std::string reason =
+      cancel.reason.empty() ? "canceled" : "canceled: " + msg::excerpt(cancel.reason, 512);
+  r.replan_at.reset();
   if (r.planning) {  // on_plan() finishes it when the planner returns (it polls the flag)
     r.status.state = msg::RequestState::kCanceling;
     r.status.reason = reason;
@@ -467,6 +641,7 @@ void Engine::on_cancel(const msg::Cancel& cancel, TimePoint now) {
     finish(r, msg::RequestState::kCanceled, reason);
     return;
   }
+  r.querying = false;
   r.status.state = msg::RequestState::kCanceling;
   r.status.reason = reason;
   out_.send_command(command_for(r, msg::CommandKind::kStop));
@@ -479,17 +654,43 @@ void Engine::on_agent_status(const msg::AgentStatus& status, TimePoint now) {
     on_agent_lost(status.robot_id, status.role, now);
     return;
   }
-  // An agent that reports idle (or another command) while it should run our acknowledged step
-  // has lost it, e.g. after a restart.
+  // What the heartbeat says of the step we believe this agent runs.
+  std::vector<Record*> restarted;
   for (auto& [id, rec] : active_) {
     Record& r = *rec;
-    if (!r.node || !r.acked || r.robot != status.robot_id) continue;
+    if (!r.node || r.robot != status.robot_id) continue;
     if (r.plan->nodes[*r.node].role != status.role) continue;
-    if (status.current_command_id == r.command_id) {
+    if (r.agent_incarnation != 0 && status.agent_incarnation != r.agent_incarnation) {
+      restarted.push_back(&r);
+      continue;
+    }
+    const bool ours =
+        status.current_incarnation == incarnation_ && status.current_command_id == r.command_id;
+    const bool ended_ours =
+        status.last_incarnation == incarnation_ && status.last_command_id == r.command_id;
+    if (ours) {
+      r.acked = true;
       r.idle_since.reset();
-    } else if (!r.idle_since) {
+    } else if (ended_ours && !r.canceling) {
+      // It ended our step and we missed the result (loss): ask for it now.
+      r.acked = true;
+      if (!r.querying || now - r.queried_at > std::chrono::duration<double>(config_.query_period)) {
+        query_result(r, now);
+      }
+    } else if (r.acked && !r.idle_since) {
       r.idle_since = now;
     }
+  }
+  for (Record* r : restarted) {
+    if (r->canceling) {
+      finish(*r, msg::RequestState::kCanceled, r->status.reason + " (the agent restarted)");
+      continue;
+    }
+    step_failed(
+        *r,
+        fmt::format("agent {} restarted during step {}; whether the step ran is unknown",
+                    agent_name(status.robot_id, status.role), r->plan->nodes[*r->node].step_id),
+        true, now);
   }
 }
 
@@ -509,7 +710,7 @@ void Engine::on_agent_lost(const std::string& robot, msg::Role role, TimePoint n
       robot_holder_.erase(robot);
       r->robot.clear();
       step_failed(*r,
-                  fmt::format("agent {}/{} lost during step {}", robot, static_cast<int>(role),
+                  fmt::format("agent {} lost during step {}", agent_name(robot, role),
                               r->plan->nodes[*r->node].step_id),
                   r->request.robot_ids.empty(), now);
     }
@@ -526,6 +727,10 @@ void Engine::on_tick(TimePoint now) {
       start_execution(r, now);
       continue;
     }
+    if (r.replan_at && now >= *r.replan_at && !r.canceling) {
+      start_planning(r, now);
+      continue;
+    }
     if (!r.node) continue;
     if (r.canceling) {
       if (now - r.cancel_started > std::chrono::duration<double>(config_.stop_timeout)) {
@@ -534,9 +739,17 @@ void Engine::on_tick(TimePoint now) {
       }
       continue;
     }
+    if (r.querying) {
+      // Waiting for the agent's answer; the answer, its liveliness or a restart decides.
+      if (now - r.queried_at > std::chrono::duration<double>(config_.query_period)) {
+        query_result(r, now);
+      }
+      continue;
+    }
     if (!r.acked && now - r.sent_at > std::chrono::duration<double>(config_.ack_timeout)) {
       if (r.resends >= config_.max_resends) {
-        step_failed(r, "the agent did not acknowledge the step", true, now);
+        // It may have arrived and run with every answer lost: ask, never assume.
+        query_result(r, now);
         continue;
       }
       r.resends += 1;
@@ -544,7 +757,7 @@ void Engine::on_tick(TimePoint now) {
       continue;
     }
     if (r.idle_since && now - *r.idle_since > std::chrono::duration<double>(config_.idle_grace)) {
-      step_failed(r, "the agent stopped reporting the step as running", true, now);
+      query_result(r, now);  // its result may be late or lost: retrieve it, never re-run
     }
   }
 }
@@ -558,14 +771,12 @@ void Engine::finish(Record& r, msg::RequestState state, const std::string& reaso
   publish(r);
   if (!r.robot.empty()) {
     auto holder = robot_holder_.find(r.robot);
-    if (holder != robot_holder_.end() && holder->second == r.request.request_id) {
-      robot_holder_.erase(holder);
-    }
+    if (holder != robot_holder_.end() && holder->second == r.key) robot_holder_.erase(holder);
   }
-  const std::string id = r.request.request_id;
-  spdlog::info("request {}: {} {}", id, msg::to_string(state), reason);
-  keep_finished(r.status);
-  active_.erase(id);  // r is gone after this line
+  const RequestKey key = r.key;
+  spdlog::info("request {}: {} {}", key.request_id, msg::to_string(state), reason);
+  keep_finished(r.status, r.fingerprint);
+  active_.erase(key);  // r is gone after this line
 }
 
 void Engine::abort_all(const std::string& reason, TimePoint) {

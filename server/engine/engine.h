@@ -5,15 +5,25 @@
 // and it answers through an Outbox. That keeps it testable without DDS and free of races.
 //
 // Guarantees:
-// - every request ends in exactly one terminal state with a reason (SUCCEEDED, FAILED,
-//   CANCELED, ABORTED), and a re-delivered request id is not started again;
-// - a step is sent with one command_id; re-sending (when no acknowledgement came) re-uses it,
-//   so an agent never runs a step twice; a new command id is used only for a new step;
+// - a request is named by (client_id, request_id); every request ends in exactly one terminal
+//   state with a reason (SUCCEEDED, FAILED, CANCELED, ABORTED); a re-delivered request (same
+//   content) is not started again, and a different request under a name already used is
+//   refused with a reason, never answered with the earlier request's outcome;
+// - a command is named by (incarnation, command_id): `incarnation` is random per engine (per
+//   server run), so no agent answers a command of this run from an entry of an earlier one;
+// - a step is sent with one command id; re-sending (no acknowledgement yet) re-uses it, so an
+//   agent never runs a step twice. A result that is late is retrieved (COMMAND_QUERY, same
+//   id), never re-executed: a step fails only on evidence (the agent says so, says it never
+//   received the command, restarted, or its liveliness is lost), and a step that may have
+//   run is never re-sent under a new id;
+// - each command lists the world effects of the steps executed before it (depends_on), so an
+//   agent acting on the world waits until its view includes them;
 // - no fixed guess of a step's duration: a running step is supervised through its agent's
 //   liveliness and heartbeat; only the acknowledgement and a stop have bounded waits;
 // - a failed step, a lost agent, or a world state that contradicts the knowledge before the
-//   next step (Outbox::world_contradiction) triggers replanning from the executed history (bounded
-//   attempts, each a new plan revision), or FAILED when no attempt is left.
+//   next step (Outbox::world_contradiction) triggers replanning from the executed history
+//   (bounded attempts with growing back-off, each a new plan revision; the same step failing
+//   the same way twice ends the request), or FAILED when no attempt is left.
 
 #include <chrono>
 #include <cstdint>
@@ -29,15 +39,27 @@
 
 namespace kvp::server {
 
+/// Supervision settings (server.yaml `supervision:`; seconds). The defaults suit an idle
+/// machine on loopback; on a loaded one raise agent_stale_after with the agents' lease.
 struct EngineConfig {
   double ack_timeout = 1.0;        ///< s without STEP_ACCEPTED before the command is re-sent
-  int max_resends = 5;             ///< re-sends of one command before the step fails
+  int max_resends = 5;             ///< re-sends of one command before asking whether it arrived
+  double query_period = 1.0;       ///< s between COMMAND_QUERYs for a result not yet received
   double agent_stale_after = 2.0;  ///< s without a heartbeat before an agent counts as lost
-  double idle_grace = 1.0;         ///< s an agent may report idle while running our step
+  double idle_grace = 1.0;         ///< s an agent may report not running our step before the
+                                   ///< server asks it for the step's result
   double stop_timeout = 3.0;       ///< s to wait for an agent to confirm a stop
   double robot_wait = 5.0;         ///< s to wait for a requested robot's agents to appear
+  double replan_backoff = 0.5;     ///< s before the first replanning, doubled for each next one
   uint32_t default_max_replans = 3;
   size_t finished_kept = 1000;  ///< finished requests remembered (duplicate detection)
+  uint64_t incarnation = 0;     ///< this server run's id; 0: a random one
+};
+
+/// A request's name: the client and the id it chose.
+struct RequestKey {
+  std::string client_id, request_id;
+  auto operator<=>(const RequestKey&) const = default;
 };
 
 class Engine {
@@ -50,6 +72,9 @@ class Engine {
   ~Engine();
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;
+
+  /// This engine's incarnation (the server run's id every command carries).
+  uint64_t incarnation() const { return incarnation_; }
 
   void on_request(const msg::PlanRequest& request, TimePoint now);
   void on_cancel(const msg::Cancel& cancel, TimePoint now);
@@ -64,26 +89,35 @@ class Engine {
   size_t active_requests() const { return active_.size(); }
   size_t finished_requests() const { return finished_order_.size(); }
   /// The latest status of a request, active or finished.
-  std::optional<msg::ExecutionStatus> status(const std::string& request_id) const;
+  std::optional<msg::ExecutionStatus> status(const RequestKey& key) const;
   /// Remembers a request finished before (by an earlier run of the server: the journal), so
   /// that it is not started again when its request is delivered again. Ignored for a request
   /// that is active.
-  void remember_finished(const msg::ExecutionStatus& status);
+  void remember_finished(const msg::ExecutionStatus& status, uint64_t fingerprint = 0);
+  /// The content fingerprint of a request (active or finished; 0 if unknown): what tells a
+  /// re-delivery from a different request under the same name. The journal keeps it.
+  uint64_t fingerprint(const RequestKey& key) const;
   const AgentRegistry& agents() const { return agents_; }
 
  private:
   struct Record;
 
-  Record* find_active(const std::string& request_id);
+  Record* find_active(const RequestKey& key);
+  void refuse_reused_id(const msg::PlanRequest& request, const msg::ExecutionStatus& earlier);
+  void query_result(Record& r, TimePoint now);
+  void replan_or_fail(Record& r, const std::string& reason, TimePoint now);
   /// Remembers a finished request's status, the last `finished_kept` of them.
-  void keep_finished(const msg::ExecutionStatus& status);
+  void keep_finished(const msg::ExecutionStatus& status, uint64_t fingerprint);
   void start_planning(Record& r, TimePoint now);
   void start_execution(Record& r, TimePoint now);
   void dispatch(Record& r, uint32_t node, TimePoint now);
   void send_current(Record& r, TimePoint now);
   msg::StepCommand command_for(const Record& r, msg::CommandKind kind) const;
   void step_succeeded(Record& r, const msg::StepResult& result, TimePoint now);
-  void step_failed(Record& r, const std::string& reason, bool can_replan, TimePoint now);
+  /// `signature`: what makes two failures "the same" across revisions (the action, its
+  /// arguments and the agent's reason, without step ids); empty: the reason.
+  void step_failed(Record& r, const std::string& reason, bool can_replan, TimePoint now,
+                   const std::string& signature = "");
   void finish(Record& r, msg::RequestState state, const std::string& reason);
   void publish(Record& r);
   std::optional<std::string> choose_robot(const Record& r, TimePoint now, bool* wait) const;
@@ -92,12 +126,17 @@ class Engine {
   EngineConfig config_;
   std::vector<std::string> known_robots_;
   AgentRegistry agents_;
+  uint64_t incarnation_;
   uint64_t next_command_id_ = 1;
-  std::map<std::string, std::unique_ptr<Record>> active_;
-  std::unordered_map<uint64_t, std::string> command_owner_;  // command id -> request id
-  std::map<std::string, std::string> robot_holder_;          // robot -> executing request
-  std::unordered_map<std::string, msg::ExecutionStatus> finished_;
-  std::deque<std::string> finished_order_;
+  std::map<RequestKey, std::unique_ptr<Record>> active_;
+  std::unordered_map<uint64_t, RequestKey> command_owner_;  // command id -> request
+  std::map<std::string, RequestKey> robot_holder_;          // robot -> executing request
+  struct Finished {
+    msg::ExecutionStatus status;
+    uint64_t fingerprint = 0;  // of the request's content; 0: unknown (from the journal)
+  };
+  std::map<RequestKey, Finished> finished_;
+  std::deque<RequestKey> finished_order_;
 };
 
 }  // namespace kvp::server

@@ -24,6 +24,7 @@ struct ExecutedStep {
 /// the request is canceled; the planner polls it.
 struct PlanJob {
   std::string request_id;
+  std::string client_id;
   uint32_t revision = 0;
   msg::PlanRequest request;
   std::string robot_id;               // "" when planning only
@@ -35,6 +36,7 @@ struct PlanJob {
 /// motions; robot ids are filled in by the engine.
 struct PlanJobResult {
   std::string request_id;
+  std::string client_id;
   uint32_t revision = 0;
   msg::Plan plan;
 };

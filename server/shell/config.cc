@@ -8,6 +8,7 @@
 
 #include "knowledge/parser.h"
 #include "server/core/geometric_oracle.h"
+#include "server/shell/supervision_config.h"
 
 namespace kvp::server {
 
@@ -29,6 +30,11 @@ std::expected<FullConfig, std::string> load_config(const std::string& path) {
     }
     out.core.default_time_limit = root["default_time_limit"].as<double>(10.0);
     out.server.engine.default_max_replans = root["max_replans"].as<uint32_t>(3);
+    if (const auto sup = root["supervision"]) {
+      if (auto ok = parse_supervision(sup, path, out.server.engine); !ok) {
+        return std::unexpected(ok.error());
+      }
+    }
     if (const auto s = root["world_sources"]) {
       out.server.world_sources = s.as<std::vector<std::string>>();
     }
@@ -75,6 +81,8 @@ std::expected<FullConfig, std::string> load_config(const std::string& path) {
       if (const auto w = d["world_facts"]) {
         spec.object_at = w["object_at"].as<std::string>("");
         spec.object_at_within = w["within"].as<double>(0.05);
+        spec.held = w["held"].as<std::string>("");
+        spec.hand_empty = w["hand_empty"].as<std::string>("");
         if (spec.object_at.empty() || !(spec.object_at_within > 0)) {
           return std::unexpected(fmt::format(
               "{}: domain {}: world_facts needs 'object_at' (a relation) and 'within' > 0 (m)",

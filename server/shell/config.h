@@ -8,6 +8,7 @@
 //   instances_kept: 200                  # finished requests late joiners still find (slot_ring.h)
 //   finished_kept: 1000                  # finished requests remembered to drop duplicates
 //   journal: ""                          # file kept across restarts (journal.h); "": none
+//   supervision: {robot_wait: 5, ...}    # agent supervision (shell/supervision_config.h)
 //   world_sources: [simulator]
 //   robots: [robotino1]
 //   domains:

@@ -94,11 +94,16 @@ std::vector<core::SeenObject> seen_objects(const WorldView& world, double within
   for (const auto& [source, w] : world) {
     for (const auto& o : w.objects) {
       if (std::find(exclude.begin(), exclude.end(), o.id) != exclude.end()) continue;
-      const bool held = std::any_of(o.attributes.begin(), o.attributes.end(), [](const auto& kv) {
-        return kv.key == msg::kHeldByAttribute && !kv.value.empty();
-      });
-      if (held) continue;
-      core::SeenObject seen{o.id, {}};
+      std::string held_by;
+      for (const auto& kv : o.attributes) {
+        if (kv.key == msg::kHeldByAttribute) held_by = kv.value;
+      }
+      // A held object moves with the hand: it says what the hand holds, not where it is.
+      if (!held_by.empty()) {
+        out.push_back({o.id, {}, held_by});
+        continue;
+      }
+      core::SeenObject seen{o.id, {}, {}};
       for (const auto& [other, w2] : world) {
         for (const auto& l : w2.locations) {
           const auto& a = o.pose.position;
@@ -108,7 +113,7 @@ std::vector<core::SeenObject> seen_objects(const WorldView& world, double within
           }
         }
       }
-      if (!seen.locations.empty()) out.push_back(std::move(seen));
+      out.push_back(std::move(seen));  // at no named location: still known not to be held
     }
   }
   return out;
@@ -135,20 +140,23 @@ std::optional<std::string> CorePlanner::world_contradiction(
     const msg::PlanRequest& request, const std::vector<ExecutedStep>& history,
     const std::vector<std::string>& exclude, const WorldView& world) {
   const auto* spec = core_->domain(request.domain);
-  if (spec == nullptr || spec->object_at.empty()) return std::nullopt;
+  if (spec == nullptr || !spec->uses_world()) return std::nullopt;
   auto r = core_request(request, history);
   r.seen = seen_objects(world, spec->object_at_within, exclude);
+  if (!request.robot_ids.empty()) r.robot_id = request.robot_ids.front();
   return core_->contradiction(r);
 }
 
 PlanJobResult CorePlanner::plan(const PlanJob& job, const WorldView& world) {
   PlanJobResult result;
   result.request_id = job.request_id;
+  result.client_id = job.client_id;
   result.revision = job.revision;
   core::Request request = core_request(job.request, job.history);
+  request.robot_id = job.robot_id;
   request.request_id = job.request_id;
   request.cancel = job.cancel.get();
-  if (const auto* spec = core_->domain(job.request.domain); spec && !spec->object_at.empty()) {
+  if (const auto* spec = core_->domain(job.request.domain); spec && spec->uses_world()) {
     // Plans start from the world as it is, except for what the last step just moved.
     request.seen = seen_objects(
         world, spec->object_at_within,

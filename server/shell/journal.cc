@@ -13,16 +13,26 @@ namespace {
 
 using nlohmann::json;
 
+// Requests are named by (client_id, request_id); the journal keys them the same way.
+std::string key_of(const msg::ExecutionStatus& s) { return s.client_id + '\x1f' + s.request_id; }
+
 std::string started_line(const msg::ExecutionStatus& s) {
-  return json{{"event", "started"}, {"request_id", s.request_id}, {"client_id", s.client_id}}
-      .dump();
+  return json{{"event", "started"},
+              {"request_id", s.request_id},
+              {"client_id", s.client_id},
+              {"revision", s.revision}}
+      .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-std::string ended_line(const msg::ExecutionStatus& s) {
-  return json{{"event", "ended"},         {"request_id", s.request_id},
-              {"client_id", s.client_id}, {"state", static_cast<int>(s.state)},
-              {"revision", s.revision},   {"reason", s.reason}}
-      .dump();
+std::string ended_line(const msg::ExecutionStatus& s, uint64_t fingerprint) {
+  return json{{"event", "ended"},
+              {"request_id", s.request_id},
+              {"client_id", s.client_id},
+              {"state", static_cast<int>(s.state)},
+              {"revision", s.revision},
+              {"reason", s.reason},
+              {"fingerprint", fmt::format("{:016x}", fingerprint)}}
+      .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 msg::ExecutionStatus status_of(const json& j) {
@@ -45,6 +55,7 @@ std::expected<Journal, std::string> Journal::open(const std::string& path, size_
   Recovered r;
   std::map<std::string, msg::ExecutionStatus> live;
   std::deque<msg::ExecutionStatus> ended;
+  std::deque<uint64_t> fingerprints;
   if (std::ifstream in(path); in) {
     std::string line;
     while (std::getline(in, line)) {
@@ -55,16 +66,19 @@ std::expected<Journal, std::string> Journal::open(const std::string& path, size_
         auto s = status_of(e);
         if (s.request_id.empty()) throw std::runtime_error("no request_id");
         if (event == "started") {
-          live[s.request_id] = s;
-          j.live_[s.request_id] = started_line(s);
+          live[key_of(s)] = s;
+          j.live_[key_of(s)] = started_line(s);
         } else if (event == "ended") {
-          live.erase(s.request_id);
-          j.live_.erase(s.request_id);
+          live.erase(key_of(s));
+          j.live_.erase(key_of(s));
           if (!msg::is_terminal(s.state)) s.state = msg::RequestState::kAborted;
+          const uint64_t fp = std::stoull(e.value("fingerprint", std::string("0")), nullptr, 16);
           ended.push_back(s);
-          j.ended_.push_back({s.request_id, ended_line(s)});
+          fingerprints.push_back(fp);
+          j.ended_.push_back({key_of(s), ended_line(s, fp)});
           if (ended.size() > kept) {
             ended.pop_front();
+            fingerprints.pop_front();
             j.ended_.pop_front();
           }
         } else {
@@ -78,6 +92,7 @@ std::expected<Journal, std::string> Journal::open(const std::string& path, size_
   }
   if (!j.rewrite()) return std::unexpected(fmt::format("journal {}: cannot write it", path));
   r.ended.assign(ended.begin(), ended.end());
+  r.fingerprints.assign(fingerprints.begin(), fingerprints.end());
   for (auto& [id, s] : live) r.interrupted.push_back(std::move(s));
   if (recovered) *recovered = std::move(r);
   return j;
@@ -118,16 +133,17 @@ void Journal::append(const std::string& line) {
 }
 
 void Journal::started(const msg::ExecutionStatus& s) {
-  if (live_.contains(s.request_id)) return;
   auto line = started_line(s);
-  live_[s.request_id] = line;
+  auto& live = live_[key_of(s)];
+  if (live == line) return;
+  live = line;  // a later line for the same request (a new revision) replaces the earlier
   append(line);
 }
 
-void Journal::ended(const msg::ExecutionStatus& s) {
-  live_.erase(s.request_id);
-  auto line = ended_line(s);
-  ended_.push_back({s.request_id, line});
+void Journal::ended(const msg::ExecutionStatus& s, uint64_t fingerprint) {
+  live_.erase(key_of(s));
+  auto line = ended_line(s, fingerprint);
+  ended_.push_back({key_of(s), line});
   if (ended_.size() > kept_) ended_.pop_front();
   append(line);
 }

@@ -6,7 +6,7 @@
 //
 // One JSON object per line, appended and flushed as requests start and end:
 //
-//   {"event":"started","request_id":"c/1","client_id":"c"}
+//   {"event":"started","request_id":"c/1","client_id":"c","revision":0}
 //   {"event":"ended","request_id":"c/1","client_id":"c","state":4,"revision":1,"reason":""}
 //
 // (state: the wire's REQUEST_* value). open() reads the file back: the ended requests (the
@@ -33,6 +33,7 @@ class Journal {
  public:
   struct Recovered {
     std::vector<msg::ExecutionStatus> ended;  ///< oldest first, at most `kept`
+    std::vector<uint64_t> fingerprints;       ///< of `ended`'s requests (0: not journaled)
     std::vector<msg::ExecutionStatus>
         interrupted;           ///< started, never ended (request_id, client_id)
     size_t skipped_lines = 0;  ///< lines that did not parse
@@ -43,8 +44,12 @@ class Journal {
   static std::expected<Journal, std::string> open(const std::string& path, size_t kept,
                                                   Recovered* recovered = nullptr);
 
+  /// A request started, or runs a new revision (a line is appended when it differs from the
+  /// request's last "started" line).
   void started(const msg::ExecutionStatus& s);
-  void ended(const msg::ExecutionStatus& s);
+  /// A request ended; `fingerprint` (Engine::fingerprint) lets a restarted server tell a
+  /// re-delivery of it from a different request under its name.
+  void ended(const msg::ExecutionStatus& s, uint64_t fingerprint = 0);
 
   const std::string& path() const { return path_; }
   /// Lines in the file now (after open: what it was rewritten with).
@@ -59,9 +64,9 @@ class Journal {
   size_t kept_;
   std::ofstream out_;
   size_t lines_ = 0;
-  std::map<std::string, std::string> live_;  // request_id -> its "started" line
+  std::map<std::string, std::string> live_;  // (client_id, request_id) -> its "started" line
   std::deque<std::pair<std::string, std::string>>
-      ended_;  // (request_id, "ended" line), oldest first
+      ended_;  // ((client_id, request_id), "ended" line), oldest first
 };
 
 }  // namespace kvp::server

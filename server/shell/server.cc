@@ -2,6 +2,7 @@
 
 #include <deque>
 #include <mutex>
+#include <unordered_map>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -9,6 +10,7 @@
 #include "idl/dds/typed.h"
 #include "idl/dds/waitset.h"
 #include "idl/msg/time.h"
+#include "idl/msg/validate.h"
 #include "server/shell/journal.h"
 #include "server/shell/slot_ring.h"
 #include "server/shell/worker_pool.h"
@@ -40,6 +42,7 @@ struct Server::Impl final : Outbox {
   std::optional<dds::Writer<msg::StepCommand>> commands;
   std::optional<dds::WaitSet> waitset;
   ServerCounters* counters = nullptr;
+  std::unordered_map<std::string, uint32_t> journaled_revision;  // live requests' last journaled
 
   WorldView world;  // owned by the I/O thread; jobs get a copy
   std::mutex done_mutex;
@@ -52,26 +55,42 @@ struct Server::Impl final : Outbox {
     counters->commands.fetch_add(1);
     if (auto ok = commands->write(c); !ok) spdlog::error("step command: {}", ok.error().message);
   }
+  // The slot ring's name of a request (client_id, request_id): the two joined by a byte that
+  // neither may hold in practice; distinct clients' equal request ids get distinct slots.
+  static std::string slot_key(const std::string& client_id, const std::string& request_id) {
+    return client_id + '\x1f' + request_id;
+  }
   void publish_plan(const msg::Plan& p) override {
     counters->plans.fetch_add(1);
     msg::Plan keyed = p;
-    keyed.slot = slots.slot(p.request_id);
+    keyed.slot = slots.slot(slot_key(p.client_id, p.request_id));
     if (auto ok = plans->write(keyed); !ok) spdlog::error("plan: {}", ok.error().message);
   }
   void publish_status(const msg::ExecutionStatus& s) override {
     write_status(s);
     if (journal) {
-      if (s.state == msg::RequestState::kAccepted) journal->started(s);
-      if (msg::is_terminal(s.state)) journal->ended(s);
+      // Journaled again with each new revision, so an interrupted request is known with the
+      // revision it ran.
+      auto& journaled = journaled_revision[slot_key(s.client_id, s.request_id)];
+      if (s.state == msg::RequestState::kAccepted ||
+          (!msg::is_terminal(s.state) && s.revision > journaled)) {
+        journal->started(s);
+        journaled = s.revision;
+      }
+      if (msg::is_terminal(s.state)) journaled_revision.erase(slot_key(s.client_id, s.request_id));
+      if (msg::is_terminal(s.state)) {
+        journal->ended(s, engine.fingerprint({s.client_id, s.request_id}));
+      }
     }
   }
 
   // Writes a status under its request's slot (slot_ring.h).
   void write_status(const msg::ExecutionStatus& s) {
     msg::ExecutionStatus keyed = s;
-    keyed.slot = slots.slot(s.request_id);
+    const auto key = slot_key(s.client_id, s.request_id);
+    keyed.slot = slots.slot(key);
     if (auto ok = statuses->write(keyed); !ok) spdlog::error("status: {}", ok.error().message);
-    if (msg::is_terminal(s.state)) slots.finished(s.request_id);
+    if (msg::is_terminal(s.state)) slots.finished(key);
     counters->slots.store(slots.slots());
   }
 
@@ -79,14 +98,16 @@ struct Server::Impl final : Outbox {
   // last status is offered again to late joiners, not journaled again); the ones it was running
   // end ABORTED now.
   void recover(const Journal::Recovered& r) {
-    for (auto s : r.ended) {
-      engine.remember_finished(s);
+    for (size_t i = 0; i < r.ended.size(); ++i) {
+      auto s = r.ended[i];
+      engine.remember_finished(s, i < r.fingerprints.size() ? r.fingerprints[i] : 0);
       s.stamp = msg::now();
       write_status(s);
     }
     for (auto s : r.interrupted) {
       s.state = msg::RequestState::kAborted;
       s.reason = "kvp-server stopped while the request ran; restarted without resuming it";
+      s.revision = std::max<uint32_t>(s.revision, 1);
       s.stamp = msg::now();
       engine.remember_finished(s);
       publish_status(s);  // journals it as ended
@@ -120,6 +141,7 @@ struct Server::Impl final : Outbox {
         result.plan.reason = fmt::format("internal error while planning: {}", e.what());
       }
       result.request_id = job.request_id;
+      result.client_id = job.client_id;
       result.revision = job.revision;
       {
         std::lock_guard lock(done_mutex);
@@ -131,13 +153,16 @@ struct Server::Impl final : Outbox {
 
   void answer_invalid(const msg::PlanRequest& r, const std::string& reason) {
     counters->rejected_requests.fetch_add(1);
-    if (r.request_id.empty() || r.request_id.size() > 256) return;  // nothing to answer to
-    if (engine.status(r.request_id)) return;  // a duplicate of a request already answered
+    // Nothing to answer to without a usable name.
+    if (r.request_id.empty() || r.request_id.size() > msg::kMaxIdBytes) return;
+    if (r.client_id.empty() || r.client_id.size() > msg::kMaxIdBytes) return;
+    if (engine.status({r.client_id, r.request_id})) return;  // a duplicate already answered
     msg::Plan plan;
     plan.request_id = r.request_id;
+    plan.client_id = r.client_id;
     plan.revision = 1;
     plan.status = msg::PlanStatus::kInvalid;
-    plan.reason = "invalid request: " + reason;
+    plan.reason = msg::bounded("invalid request: " + reason);
     plan.stamp = msg::now();
     publish_plan(plan);
     msg::ExecutionStatus s;
@@ -169,7 +194,12 @@ struct Server::Impl final : Outbox {
           counters->rejected_world_states.fetch_add(1);
         })) {
       for (auto& s : *got) {
-        if (!s.info.valid_data) continue;
+        if (!s.info.valid_data) {
+          // A source that is gone (disposed, or its writer lost) shows nothing any more: plans
+          // must not start from a world that a restarted simulator no longer has.
+          if (s.info.instance_state != DDS_IST_ALIVE) world.erase(s.data.source_id);
+          continue;
+        }
         const auto& src = config.world_sources;
         if (std::find(src.begin(), src.end(), s.data.source_id) != src.end()) {
           world[s.data.source_id] = std::move(s.data);
@@ -222,11 +252,19 @@ dds::Result<std::unique_ptr<Server>> Server::create(ServerConfig config,
   KVP_OPEN(cancels, Reader, Cancel)
   KVP_OPEN(worlds, Reader, WorldState)
   KVP_OPEN(results, Reader, StepResult)
-  KVP_OPEN(agents, Reader, AgentStatus)
   KVP_OPEN(commands, Writer, StepCommand)
   KVP_OPEN(plans, Writer, Plan)
   KVP_OPEN(statuses, Writer, ExecutionStatus)
 #undef KVP_OPEN
+  {
+    // Request no liveliness lease of our own (infinite): any lease an agent offers is then
+    // compatible, and each agent is declared lost after the lease it offers (its --lease).
+    auto profile = msg::Topic<msg::AgentStatus>::qos();
+    profile.liveliness_lease = 0;
+    auto e = dds::Reader<msg::AgentStatus>::create(p, profile);
+    if (!e) return std::unexpected(e.error());
+    impl->agents.emplace(std::move(*e));
+  }
   {
     // Keep every request sample: a client may send several under one (client_id, slot) key,
     // e.g. one that leaves the slot at 0 (idl/README.md, "Keys").
@@ -283,7 +321,8 @@ void Server::start() {
     }
     s.engine.abort_all("server shutting down", std::chrono::steady_clock::now());
   });
-  spdlog::info("kvp-server up on DDS domain {}", impl_->participant.domain_id());
+  spdlog::info("kvp-server up on DDS domain {} (run {:016x})", impl_->participant.domain_id(),
+               impl_->engine.incarnation());
 }
 
 void Server::stop() {

@@ -2,6 +2,7 @@
 // for server/ in these tests only), a separate process over real loopback DDS. Each test uses
 // its own DDS domain id in 60..79 so that ctest may run them in parallel.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -35,6 +36,7 @@ enum Domain : uint32_t {
   kServerLost = 69,
   kNoDds = 70,  // tests that never hear a server
   kSlots = 71,
+  kCallbacks = 72,
 };
 
 constexpr auto kWait = 20s;  // generous bound of a future that must become ready
@@ -500,4 +502,50 @@ TEST(Client, ReusesTheSlotsOfEndedRequestsAndDisposesThem) {
   auto got = late->take();
   ASSERT_TRUE(got);
   for (const auto& s : *got) EXPECT_FALSE(s.info.valid_data) << s.data.request_id;
+}
+
+// Issue 12, item 9: an embedder's callbacks may capture locals of the thread that waits for the
+// result, so none may run once result() is ready. Many plan-only requests from four threads at
+// once; each callback checks whether its request's result was already delivered.
+TEST(Client, CallbacksNeverRunAfterTheResultIsDelivered) {
+  auto server = start_fake_server(kCallbacks, 1);
+  ASSERT_TRUE(server);
+  Timeouts t;
+  t.answer = 20s;
+  auto client = make_client(kCallbacks, t);
+  ASSERT_TRUE(client && client->wait_for_server(20s));
+  std::atomic<int> late{0}, calls{0}, succeeded{0};
+  auto worker = [&](int thread) {
+    for (int i = 0; i < 60; ++i) {
+      // What a callback of this request may touch: valid until the result is delivered.
+      auto delivered = std::make_shared<std::atomic<bool>>(false);
+      Callbacks cb;
+      cb.on_plan = [&, delivered](const msg::Plan&) {
+        calls.fetch_add(1);
+        std::this_thread::sleep_for(std::chrono::microseconds(200));  // widen any window
+        if (delivered->load()) late.fetch_add(1);
+      };
+      cb.on_status = [&, delivered](const msg::ExecutionStatus&) {
+        calls.fetch_add(1);
+        if (delivered->load()) late.fetch_add(1);
+      };
+      cb.on_done = [&, delivered](const Result<Outcome>&) {
+        if (delivered->load()) late.fetch_add(1);
+      };
+      auto req = plan_request("mobile-manipulation", false);
+      req.request_id = fmt::format("cb-{}-{}", thread, i);
+      auto handle = client->request(req, cb);
+      ASSERT_TRUE(handle);
+      const auto& result = handle->result().get();
+      delivered->store(true);
+      if (result && result->succeeded()) succeeded.fetch_add(1);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 4; ++i) threads.emplace_back(worker, i);
+  for (auto& th : threads) th.join();
+  client.reset();
+  EXPECT_EQ(succeeded.load(), 240);
+  EXPECT_GT(calls.load(), 240);
+  EXPECT_EQ(late.load(), 0) << "callbacks ran after their request's result was delivered";
 }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -38,13 +39,27 @@ class MemoryLink : public TruthLink {
     if (!available) return std::nullopt;
     return world_.truth();
   }
-  bool report(const msg::WorldState& changes, std::chrono::milliseconds) override {
+  std::optional<msg::WorldDependency> report(const msg::WorldState& changes,
+                                             std::chrono::milliseconds) override {
     msg::WorldState r = changes;
     r.source_id = "agent/test";
     r.sequence_number = ++sequence_;
     world_.merge(r);
     ++reports;
-    return reflects(world_.truth(), changes);
+    if (!reflects(world_.truth(), changes)) return std::nullopt;
+    return msg::WorldDependency{r.source_id, r.sequence_number};
+  }
+  std::vector<msg::WorldDependency> wait_for(const std::vector<msg::WorldDependency>& deps,
+                                             std::chrono::milliseconds) override {
+    std::vector<msg::WorldDependency> missing;
+    const auto t = world_.truth();
+    for (const auto& d : deps) {
+      const bool seen = std::any_of(t.includes.begin(), t.includes.end(), [&](const auto& i) {
+        return i.source_id == d.source_id && i.sequence_number >= d.sequence_number;
+      });
+      if (!seen) missing.push_back(d);
+    }
+    return missing;
   }
   World world_;
   bool available = true;

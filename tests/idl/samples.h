@@ -28,6 +28,7 @@ inline msg::WorldState sample_world(const std::string& key) {
                 {{"color", "red"}}}};
   w.robots = {{"robotino1", {0.5, -0.5, 1.57}, {"j1", "j2"}, {0.1, 0.2}}};
   w.locations = {{"table", {{2, 0, 0.7}, {0, 0, 0, 1}}}};
+  w.includes = {{"agent/robotino1/arm", 41}};
   return w;
 }
 
@@ -54,6 +55,7 @@ inline msg::Plan sample_plan(const std::string& key, uint32_t revision = 1) {
   msg::Plan p;
   p.slot = sample_slot(key);
   p.request_id = key;
+  p.client_id = "client-a";
   p.revision = revision;
   p.status = msg::PlanStatus::kSolved;
   p.planning_time = 0.012;
@@ -83,25 +85,39 @@ inline msg::Plan sample_plan(const std::string& key, uint32_t revision = 1) {
 }
 
 inline msg::StepCommand sample_command(const std::string& robot) {
-  return {robot,
-          msg::Role::kArm,
-          77,
-          msg::CommandKind::kExecute,
-          "req-1",
-          2,
-          9,
-          "pickUp",
-          {"block1", "loc2"},
-          sample_motion(),
-          {5, 6}};
+  msg::StepCommand c;
+  c.robot_id = robot;
+  c.role = msg::Role::kArm;
+  c.incarnation = 0x1234567890abcdefull;
+  c.command_id = 77;
+  c.agent_incarnation = 0xfedcba0987654321ull;
+  c.kind = msg::CommandKind::kExecute;
+  c.request_id = "req-1";
+  c.revision = 2;
+  c.step_id = 9;
+  c.action = "pickUp";
+  c.arguments = {"block1", "loc2"};
+  c.motion = sample_motion();
+  c.depends_on = {{"agent/robotino1/arm", 42}};
+  c.stamp = {5, 6};
+  return c;
 }
 
 inline msg::StepResult sample_result(const std::string& robot) {
-  return {robot, msg::Role::kForceSensor,
-          77,    "req-1",
-          9,     msg::StepState::kSucceeded,
-          1.0f,  {msg::OutcomeKind::kValue, false, "heavy"},
-          "",    {7, 8}};
+  msg::StepResult r;
+  r.robot_id = robot;
+  r.role = msg::Role::kForceSensor;
+  r.incarnation = 0x1234567890abcdefull;
+  r.command_id = 77;
+  r.agent_incarnation = 3;
+  r.request_id = "req-1";
+  r.step_id = 9;
+  r.state = msg::StepState::kSucceeded;
+  r.progress = 1.0f;
+  r.outcome = {msg::OutcomeKind::kValue, false, "heavy"};
+  r.effect = {"agent/robotino1/force_sensor", 43};
+  r.stamp = {7, 8};
+  return r;
 }
 
 inline msg::ExecutionStatus sample_status(const std::string& key) {
@@ -119,8 +135,21 @@ inline msg::ExecutionStatus sample_status(const std::string& key) {
 }
 
 inline msg::AgentStatus sample_agent(const std::string& robot) {
-  return {robot, msg::Role::kBase, msg::AgentState::kBusy, 77, 0.25f, {"moveCloseTo"},
-          0.2,   {11, 12}};
+  msg::AgentStatus a;
+  a.robot_id = robot;
+  a.role = msg::Role::kBase;
+  a.state = msg::AgentState::kBusy;
+  a.agent_incarnation = 5;
+  a.current_incarnation = 6;
+  a.current_command_id = 77;
+  a.last_incarnation = 6;
+  a.last_command_id = 76;
+  a.last_state = msg::StepState::kSucceeded;
+  a.progress = 0.25f;
+  a.actions = {"moveCloseTo"};
+  a.heartbeat_period = 0.2;
+  a.stamp = {11, 12};
+  return a;
 }
 
 inline msg::Cancel sample_cancel(const std::string& key) {

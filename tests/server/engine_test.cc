@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "server/engine/engine.h"
 
 using namespace kvp;
@@ -73,7 +75,7 @@ msg::PlanEdge when(bool flag, uint32_t child) {
 
 // move -> sense -> branch on spillable (true: upright -> goal) (false: fast -> goal)
 PlanJobResult branching_plan(const PlanJob& job) {
-  PlanJobResult r{job.request_id, job.revision, {}};
+  PlanJobResult r{job.request_id, job.client_id, job.revision, {}};
   r.plan.status = msg::PlanStatus::kSolved;
   msg::PlanNode branch;
   branch.step_id = 3;
@@ -92,7 +94,7 @@ PlanJobResult branching_plan(const PlanJob& job) {
 }
 
 PlanJobResult line_plan(const PlanJob& job, int steps) {
-  PlanJobResult r{job.request_id, job.revision, {}};
+  PlanJobResult r{job.request_id, job.client_id, job.revision, {}};
   r.plan.status = msg::PlanStatus::kSolved;
   for (int i = 0; i < steps; ++i) {
     r.plan.nodes.push_back(action(100 * job.revision + i, "a" + std::to_string(i), msg::Role::kArm,
@@ -106,6 +108,7 @@ msg::StepResult result_of(const msg::StepCommand& c, msg::StepState state, msg::
   msg::StepResult r;
   r.robot_id = c.robot_id;
   r.role = c.role;
+  r.incarnation = c.incarnation;
   r.command_id = c.command_id;
   r.request_id = c.request_id;
   r.step_id = c.step_id;
@@ -123,6 +126,7 @@ struct EngineTest : ::testing::Test {
 
   void SetUp() override {
     config.default_max_replans = 2;
+    config.replan_backoff = 0;  // replanning at once, unless a test says otherwise
     engine = std::make_unique<Engine>(out, config, std::vector<std::string>{"r1"});
   }
   void beat(const std::string& robot = "r1", uint64_t current = 0) {
@@ -131,6 +135,7 @@ struct EngineTest : ::testing::Test {
       s.robot_id = robot;
       s.role = role;
       s.state = current ? msg::AgentState::kBusy : msg::AgentState::kIdle;
+      s.current_incarnation = current ? engine->incarnation() : 0;
       s.current_command_id = current;
       engine->on_agent_status(s, now);
     }
@@ -243,7 +248,9 @@ TEST_F(EngineTest, FailsWhenNoReplanningAttemptIsLeft) {
   engine->on_request(request("q", true), now);
   for (uint32_t attempt = 0; attempt < 3; ++attempt) {
     engine->on_plan(line_plan(out.jobs.back(), 1), now);
-    engine->on_step_result(result_of(out.commands.back(), msg::StepState::kFailed), now);
+    auto failed = result_of(out.commands.back(), msg::StepState::kFailed);
+    failed.reason = "failure " + std::to_string(attempt);  // a new way each time
+    engine->on_step_result(failed, now);
   }
   EXPECT_EQ(out.jobs.size(), 3u);  // the first plan and two replans
   EXPECT_EQ(out.last_state(), msg::RequestState::kFailed);
@@ -317,7 +324,9 @@ TEST_F(EngineTest, DuplicateRequestIdIsNotStartedAgain) {
   engine->on_plan(line_plan(out.jobs[0], 1), now);
   engine->on_request(request("q", false), now);
   EXPECT_EQ(out.jobs.size(), 1u);
-  EXPECT_EQ(out.terminal_count("q"), 1);
+  // Idempotent: the re-delivered request is answered with its outcome again, not run again.
+  EXPECT_EQ(out.terminal_count("q"), 2);
+  EXPECT_EQ(out.last_state(), msg::RequestState::kSucceeded);
 }
 
 TEST_F(EngineTest, UnknownRobotFailsWithTheReason) {
@@ -359,7 +368,7 @@ TEST_F(EngineTest, AbortAllEndsEveryActiveRequest) {
 TEST_F(EngineTest, RunTimeArgumentsTakeTheSensedValue) {
   beat();
   engine->on_request(request("q", true), now);
-  PlanJobResult r{out.jobs[0].request_id, out.jobs[0].revision, {}};
+  PlanJobResult r{out.jobs[0].request_id, out.jobs[0].client_id, out.jobs[0].revision, {}};
   r.plan.status = msg::PlanStatus::kSolved;
   r.plan.nodes = {action(1, "look", msg::Role::kBase, {next(1)}),
                   action(2, "pick", msg::Role::kArm, {next(2)}), goal(3)};
@@ -412,4 +421,202 @@ TEST_F(EngineTest, AWorldContradictionBeforeTheNextStepReplansOnce) {
   complete();
   EXPECT_EQ(out.last_state(), msg::RequestState::kSucceeded);
   EXPECT_EQ(out.terminal_count("w"), 1);
+}
+
+// --- exactly once (issue 12): identity, epochs, retrieval instead of re-execution
+
+namespace {
+
+msg::AgentStatus heartbeat(const Engine& e, msg::Role role, uint64_t agent_run, uint64_t current,
+                           uint64_t last, msg::StepState last_state = msg::StepState::kSucceeded) {
+  msg::AgentStatus s;
+  s.robot_id = "r1";
+  s.role = role;
+  s.agent_incarnation = agent_run;
+  s.state = current ? msg::AgentState::kBusy : msg::AgentState::kIdle;
+  s.current_incarnation = current ? e.incarnation() : 0;
+  s.current_command_id = current;
+  s.last_incarnation = last ? e.incarnation() : 0;
+  s.last_command_id = last;
+  s.last_state = last_state;
+  return s;
+}
+
+size_t executes_of_step(const Recorder& out, uint32_t step_id) {
+  std::set<uint64_t> ids;
+  for (const auto& c : out.commands) {
+    if (c.kind == msg::CommandKind::kExecute && c.step_id == step_id) ids.insert(c.command_id);
+  }
+  return ids.size();
+}
+
+}  // namespace
+
+TEST_F(EngineTest, CommandsCarryTheIncarnationAndResultsOfAnotherRunAreIgnored) {
+  beat();
+  engine->on_request(request("q", true), now);
+  engine->on_plan(line_plan(out.jobs[0], 1), now);
+  const auto c = out.commands.back();
+  EXPECT_EQ(c.incarnation, engine->incarnation());
+  EXPECT_NE(c.incarnation, 0u);
+  auto foreign = result_of(c, msg::StepState::kSucceeded);
+  foreign.incarnation = c.incarnation + 1;  // an answer from an old entry of another server run
+  engine->on_step_result(foreign, now);
+  EXPECT_EQ(out.last_state(), msg::RequestState::kExecuting);
+  complete();
+  EXPECT_EQ(out.last_state(), msg::RequestState::kSucceeded);
+  // Two engines (two server runs) never share an incarnation.
+  Recorder other;
+  Engine second(other, config, {"r1"});
+  EXPECT_NE(second.incarnation(), engine->incarnation());
+}
+
+TEST_F(EngineTest, ALateResultIsQueriedNeverReExecuted) {
+  engine->on_agent_status(heartbeat(*engine, msg::Role::kArm, 7, 0, 0), now);
+  engine->on_request(request("q", true), now);
+  engine->on_plan(line_plan(out.jobs[0], 2), now);
+  const auto c = out.commands.back();
+  EXPECT_EQ(c.agent_incarnation, 7u);
+  engine->on_step_result(result_of(c, msg::StepState::kAccepted), now);
+  // The agent finished (its heartbeat says so) but the result was lost: the server asks.
+  for (int i = 0; i < 50; ++i) {
+    now += 100ms;
+    engine->on_agent_status(heartbeat(*engine, msg::Role::kArm, 7, 0, c.command_id), now);
+    engine->on_tick(now);
+  }
+  EXPECT_EQ(out.last_state(), msg::RequestState::kExecuting);
+  ASSERT_EQ(out.commands.back().kind, msg::CommandKind::kQuery);
+  EXPECT_EQ(out.commands.back().command_id, c.command_id);
+  EXPECT_EQ(executes_of_step(out, c.step_id), 1u);
+  engine->on_step_result(result_of(c, msg::StepState::kSucceeded), now);
+  EXPECT_EQ(out.commands.back().kind, msg::CommandKind::kExecute);
+  EXPECT_NE(out.commands.back().step_id, c.step_id);  // the next step
+}
+
+TEST_F(EngineTest, AnIdleHeartbeatDoesNotFailARunningStepItAsksForTheResult) {
+  engine->on_agent_status(heartbeat(*engine, msg::Role::kArm, 7, 0, 0), now);
+  engine->on_request(request("q", true), now);
+  engine->on_plan(line_plan(out.jobs[0], 1), now);
+  const auto c = out.commands.back();
+  engine->on_step_result(result_of(c, msg::StepState::kRunning), now);
+  // Heartbeats that overtook the command (idle, never saw it) for 5 s: no failure, no new id.
+  for (int i = 0; i < 50; ++i) {
+    now += 100ms;
+    engine->on_agent_status(heartbeat(*engine, msg::Role::kArm, 7, 0, 0), now);
+    engine->on_tick(now);
+  }
+  EXPECT_EQ(out.last_state(), msg::RequestState::kExecuting);
+  EXPECT_EQ(executes_of_step(out, c.step_id), 1u);
+  EXPECT_EQ(out.commands.back().kind, msg::CommandKind::kQuery);
+  // The agent answers the query: it never received the command; only then is it replanned.
+  auto never = result_of(c, msg::StepState::kRejected);
+  never.reason = "never received by this agent run";
+  engine->on_step_result(never, now);
+  ASSERT_EQ(out.jobs.size(), 2u);
+}
+
+TEST_F(EngineTest, AnAgentThatRestartedMidStepFailsTheStepWithoutResendingIt) {
+  engine->on_agent_status(heartbeat(*engine, msg::Role::kArm, 7, 0, 0), now);
+  engine->on_request(request("q", true), now);
+  engine->on_plan(line_plan(out.jobs[0], 1), now);
+  const auto c = out.commands.back();
+  engine->on_step_result(result_of(c, msg::StepState::kRunning), now);
+  engine->on_agent_status(heartbeat(*engine, msg::Role::kArm, 8, 0, 0), now);  // a new run
+  ASSERT_EQ(out.jobs.size(), 2u);  // replanning, from the history without the step
+  EXPECT_TRUE(out.jobs[1].history.empty());
+  EXPECT_NE(out.statuses.back().reason.find("restarted"), std::string::npos);
+  EXPECT_EQ(executes_of_step(out, c.step_id), 1u);
+}
+
+TEST_F(EngineTest, TheSameStepFailingTheSameWayTwiceEndsTheRequest) {
+  beat();
+  config.default_max_replans = 5;
+  engine = std::make_unique<Engine>(out, config, std::vector<std::string>{"r1"});
+  beat();
+  engine->on_request(request("q", true), now);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    engine->on_plan(line_plan(out.jobs.back(), 1), now);
+    engine->on_step_result(result_of(out.commands.back(), msg::StepState::kFailed), now);
+  }
+  EXPECT_EQ(out.jobs.size(), 2u);
+  EXPECT_EQ(out.last_state(), msg::RequestState::kFailed);
+  EXPECT_NE(out.statuses.back().reason.find("same way twice"), std::string::npos);
+}
+
+TEST_F(EngineTest, ReplanningBacksOff) {
+  config.replan_backoff = 0.5;
+  engine = std::make_unique<Engine>(out, config, std::vector<std::string>{"r1"});
+  beat();
+  engine->on_request(request("q", true), now);
+  engine->on_plan(line_plan(out.jobs[0], 1), now);
+  engine->on_step_result(result_of(out.commands.back(), msg::StepState::kFailed), now);
+  EXPECT_EQ(out.jobs.size(), 1u);  // not yet
+  advance(300ms);
+  EXPECT_EQ(out.jobs.size(), 1u);
+  advance(300ms);
+  ASSERT_EQ(out.jobs.size(), 2u);
+  engine->on_plan(line_plan(out.jobs[1], 1), now);
+  auto second = result_of(out.commands.back(), msg::StepState::kFailed);
+  second.reason = "another reason";
+  engine->on_step_result(second, now);
+  advance(600ms);
+  EXPECT_EQ(out.jobs.size(), 2u);  // the second waits twice as long
+  advance(500ms);
+  EXPECT_EQ(out.jobs.size(), 3u);
+}
+
+TEST_F(EngineTest, ARequestIsNamedByClientAndIdAndAReusedIdIsRefused) {
+  engine->on_request(request("q", false), now);
+  engine->on_plan(line_plan(out.jobs[0], 1), now);
+  auto other_client = request("q", false);
+  other_client.client_id = "d";
+  engine->on_request(other_client, now);
+  EXPECT_EQ(out.jobs.size(), 2u);  // the same id from another client is another request
+  engine->on_plan(line_plan(out.jobs[1], 1), now);
+  const size_t plans = out.plans.size();
+  engine->on_request(request("q", false), now);  // re-delivered, same content: nothing new
+  EXPECT_EQ(out.plans.size(), plans);
+  auto changed = request("q", false);
+  changed.problem = "another problem";
+  engine->on_request(changed, now);
+  EXPECT_EQ(out.jobs.size(), 2u);
+  EXPECT_EQ(out.last_state(), msg::RequestState::kFailed);
+  EXPECT_EQ(out.statuses.back().client_id, "c");
+  EXPECT_NE(out.statuses.back().reason.find("already used"), std::string::npos);
+  EXPECT_EQ(out.plans.back().status, msg::PlanStatus::kInvalid);
+}
+
+TEST_F(EngineTest, ACommandDependsOnTheEffectsOfTheStepsBeforeIt) {
+  beat();
+  engine->on_request(request("q", true), now);
+  engine->on_plan(line_plan(out.jobs[0], 2), now);
+  EXPECT_TRUE(out.commands.back().depends_on.empty());
+  const auto c = out.commands.back();
+  engine->on_step_result(result_of(c, msg::StepState::kAccepted), now);
+  auto done = result_of(c, msg::StepState::kSucceeded);
+  done.effect = {"agent/r1/arm", 41};
+  engine->on_step_result(done, now);
+  ASSERT_EQ(out.commands.back().depends_on.size(), 1u);
+  EXPECT_EQ(out.commands.back().depends_on[0].source_id, "agent/r1/arm");
+  EXPECT_EQ(out.commands.back().depends_on[0].sequence_number, 41u);
+}
+
+TEST_F(EngineTest, ACancelsReasonIsKeptInTheFinalStatus) {
+  beat();
+  engine->on_request(request("q", true), now);
+  engine->on_plan(line_plan(out.jobs[0], 2), now);
+  const auto c = out.commands.back();
+  engine->on_step_result(result_of(c, msg::StepState::kRunning), now);
+  engine->on_cancel({"q", "c", "operator pressed stop", {}}, now);
+  engine->on_step_result(result_of(c, msg::StepState::kCanceled), now);
+  EXPECT_EQ(out.last_state(), msg::RequestState::kCanceled);
+  EXPECT_NE(out.statuses.back().reason.find("operator pressed stop"), std::string::npos);
+}
+
+TEST_F(EngineTest, ACancelFromAnotherClientIsNotHonoured) {
+  beat();
+  engine->on_request(request("q", true), now);
+  engine->on_plan(line_plan(out.jobs[0], 2), now);
+  engine->on_cancel({"q", "intruder", "", {}}, now);
+  EXPECT_EQ(out.last_state(), msg::RequestState::kExecuting);
 }

@@ -193,7 +193,11 @@ TEST(ServerWire, ARestartedServerRemembersFromItsJournalAndNeverRunsARequestTwic
   }
   ASSERT_FALSE(states["new"].empty());
   EXPECT_EQ(states["new"].back(), msg::RequestState::kSucceeded);
-  EXPECT_TRUE(states["done-before"].empty()) << "the finished request was run again";
+  // Offered again (idempotent re-delivery: its outcome, SUCCEEDED), never run again (no
+  // ACCEPTED, PLANNING, ...).
+  for (auto state : states["done-before"]) {
+    EXPECT_EQ(state, msg::RequestState::kSucceeded) << "the finished request was run again";
+  }
   (*srv)->stop();
 
   // The journal now holds all three as ended.
