@@ -154,7 +154,9 @@ std::optional<Path> Planner::best_first(const KnowledgeState& start, int tier, b
     FFHeuristic::Helpful cur_help = std::move(help[id]);
     std::optional<Path> found;
     successors(cur, nullptr, [&](const Move& m, KnowledgeState&& n) {
-      if (found || closed.count(n) || dead_.count(n)) return;
+      // Limits are also checked per successor: on large tasks (cloghuge) one expansion
+      // evaluates hundreds of successors and takes longer than the 0.5 s a limit allows.
+      if (found || out_of_limits() || closed.count(n) || dead_.count(n)) return;
       ++stats_.generated;
       int idx = static_cast<int>(nodes.size());
       closed.emplace(n, idx);

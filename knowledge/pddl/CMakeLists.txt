@@ -23,8 +23,9 @@ add_library(kvp_pddl
   translate_links.cc
   types.cc
   validator.cc
+  watchdog.cc
 )
-target_link_libraries(kvp_pddl PUBLIC kvp_knowledge fmt::fmt)
+target_link_libraries(kvp_pddl PUBLIC kvp_knowledge fmt::fmt Threads::Threads)
 kvp_warnings(kvp_pddl)
 
 # Command-line validator of DOT plans against PDDL (see README.md).

@@ -10,6 +10,12 @@
 namespace kvp::pddl {
 namespace {
 
+// Every recursive parse_* call opens a parenthesis first, so bounding the open parentheses
+// bounds the recursion (and the depth of every AST, hence of every later formula walk in the
+// checker, grounder and translator) instead of overflowing the stack on hostile input. The
+// suite's deepest file nests 7 levels; the KVP parser has the same bound.
+constexpr std::size_t kMaxDepth = kMaxParseDepth;
+
 // Recursive descent over the token list. Each parse_* returns std::expected so the first
 // error propagates unchanged to the caller; `open_` remembers where each pending '(' was,
 // which turns "unexpected end of file" into a message that points at the unclosed paren.
@@ -63,6 +69,10 @@ class Parser {
   std::expected<Location, Error> lparen(const char* context) {
     if (!at_lparen()) return std::unexpected(error_here(fmt::format("expected '(' {}", context)));
     const Location where = peek().where;
+    if (open_.size() >= kMaxDepth) {
+      return std::unexpected(error_at(
+          where, fmt::format("nesting too deep: more than {} open parentheses", kMaxDepth)));
+    }
     open_.push_back(where);
     ++pos_;
     return where;
@@ -92,6 +102,8 @@ class Parser {
   std::expected<Formula, Error> formula();
   std::expected<Effect, Error> effect();
   std::expected<Action, Error> action(Location where);
+  Status sensor(Location where, std::vector<Action>& out);
+  Status init_group(const std::string& head, Location where, std::vector<InitElement>& out);
   Status types(Domain& d);
   Status predicates(Domain& d);
   Status init_element(std::vector<InitElement>& out);
@@ -153,7 +165,8 @@ std::expected<Atom, Error> Parser::atom_after_lparen(Location where) {
 // error, which is how nested constructs such as a `oneof` inside a `oneof` are reported.
 bool is_operator(const std::string& s) {
   return s == "and" || s == "or" || s == "not" || s == "oneof" || s == "unknown" || s == "when" ||
-         s == "imply" || s == "forall" || s == "exists" || s == "invariant";
+         s == "imply" || s == "forall" || s == "exists" || s == "invariant" ||
+         s == "at-least-one" || s == "at-most-one" || s == "exactly-one";
 }
 
 std::expected<Atom, Error> Parser::atom(const char* context) {
@@ -279,6 +292,13 @@ std::expected<Effect, Error> Parser::effect() {
     return e;
   }
   if (head == "forall") return std::unexpected(error_here("'forall' effects are not supported"));
+  if (head == "oneof" || head == "probabilistic") {
+    return std::unexpected(error_here(fmt::format(
+        "'{}' in an effect makes actions non-deterministic (FOND / probabilistic planning), "
+        "which is out of scope: kvp-plan plans for deterministic actions with an uncertain "
+        "initial state and sensing (contingent planning)",
+        head)));
+  }
   if (is_operator(head)) {
     return std::unexpected(error_here(fmt::format("'{}' is not allowed in an effect", head)));
   }
@@ -326,6 +346,64 @@ std::expected<Action, Error> Parser::action(Location where) {
   }
   if (auto r = rparen("closing the action"); !r) return std::unexpected(r.error());
   return a;
+}
+
+// The GPT / K-replanner / PO-PRP sensing form: `(:sensor NAME :parameters (...) :condition F
+// :sensed A1 ... An)`. Each sensed atom becomes one CLG sensing action, precondition F and
+// `:observe Ai`: named NAME when n = 1, NAME-1 ... NAME-n otherwise. This is how PO-PRP
+// reads such sensors (an explicit sensing step) and gives the same task as the CLG form.
+Parser::Status Parser::sensor(Location where, std::vector<Action>& out) {
+  auto name = symbol("a sensor name");
+  if (!name) return std::unexpected(name.error());
+  Action base;
+  base.name = name->text;
+  base.where = where;
+  std::vector<Atom> sensed;
+  while (!at_rparen()) {
+    auto key = symbol("a sensor keyword (:parameters, :condition, :sensed)");
+    if (!key) return std::unexpected(key.error());
+    if (key->text == ":parameters") {
+      if (auto l = lparen("opening the parameter list"); !l) return std::unexpected(l.error());
+      auto params = typed_list("a parameter");
+      if (!params) return std::unexpected(params.error());
+      base.params = std::move(*params);
+      if (auto r = rparen("closing the parameter list"); !r) return std::unexpected(r.error());
+    } else if (key->text == ":condition" || key->text == ":precondition") {
+      auto f = formula();
+      if (!f) return std::unexpected(f.error());
+      base.precondition = std::move(*f);
+    } else if (key->text == ":sensed" || key->text == ":sense" || key->text == ":observe") {
+      // One atom, or `(and A1 ... An)`, or several atoms in a row.
+      if (at_lparen() && peek(1).kind == Token::Kind::kSymbol && peek(1).text == "and") {
+        if (auto l = lparen(""); !l) return std::unexpected(l.error());
+        ++pos_;
+        while (!at_rparen()) {
+          auto a = atom("sensed by a sensor");
+          if (!a) return std::unexpected(a.error());
+          sensed.push_back(std::move(*a));
+        }
+        if (auto r = rparen("closing 'and'"); !r) return std::unexpected(r.error());
+      } else {
+        do {
+          auto a = atom("sensed by a sensor");
+          if (!a) return std::unexpected(a.error());
+          sensed.push_back(std::move(*a));
+        } while (at_lparen());
+      }
+    } else {
+      return std::unexpected(
+          error_at(key->where, fmt::format("unknown sensor keyword '{}'", key->text)));
+    }
+  }
+  if (auto r = rparen("closing the sensor"); !r) return std::unexpected(r.error());
+  if (sensed.empty()) return std::unexpected(error_at(where, "a sensor without ':sensed' atoms"));
+  for (std::size_t k = 0; k < sensed.size(); ++k) {
+    Action a = base;
+    if (sensed.size() > 1) a.name = fmt::format("{}-{}", base.name, k + 1);
+    a.observe = std::move(sensed[k]);
+    out.push_back(std::move(a));
+  }
+  return {};
 }
 
 Parser::Status Parser::types(Domain& d) {
@@ -384,6 +462,9 @@ std::expected<Domain, Error> Parser::domain() {
       if (!a) return std::unexpected(a.error());
       d.actions.push_back(std::move(*a));
       continue;  // action() consumed the closing paren
+    } else if (k == ":sensor") {
+      if (auto s = sensor(*section, d.actions); !s) return std::unexpected(s.error());
+      continue;  // sensor() consumed the closing paren
     } else {
       return std::unexpected(error_at(
           key->where,
@@ -410,21 +491,9 @@ Parser::Status Parser::init_element(std::vector<InitElement>& out) {
     }
     return rparen("closing 'and'");
   }
-  if (head == "oneof" || head == "or") {
-    if (auto l = lparen(""); !l) return std::unexpected(l.error());
-    ++pos_;
-    InitElement e{head == "oneof" ? InitElement::Kind::kOneOf : InitElement::Kind::kOr, {}, where};
-    const std::string context =
-        fmt::format("in '{}' (opened at {}:{})", head, where.line, where.column);
-    while (!at_rparen()) {
-      auto l = literal(context.c_str());
-      if (!l) return std::unexpected(l.error());
-      e.literals.push_back(std::move(*l));
-    }
-    if (e.literals.empty())
-      return std::unexpected(error_at(where, fmt::format("empty '{}'", head)));
-    out.push_back(std::move(e));
-    return rparen("");
+  if (head == "oneof" || head == "or" || head == "invariant" || head == "at-least-one" ||
+      head == "exactly-one" || head == "at-most-one") {
+    return init_group(head, where, out);
   }
   if (head == "unknown") {
     if (auto l = lparen(""); !l) return std::unexpected(l.error());
@@ -436,7 +505,7 @@ Parser::Status Parser::init_element(std::vector<InitElement>& out) {
         InitElement{InitElement::Kind::kUnknown, {Literal{std::move(*a), true, aw}}, where});
     return rparen("closing 'unknown' (it takes one atom)");
   }
-  if (head == "invariant" || head == "forall" || head == "when" || head == "imply") {
+  if (head == "forall" || head == "when" || head == "imply") {
     return std::unexpected(
         error_at(peek(1).where, fmt::format("'{}' is not supported in :init", head)));
   }
@@ -444,6 +513,40 @@ Parser::Status Parser::init_element(std::vector<InitElement>& out) {
   if (!l) return std::unexpected(l.error());
   out.push_back(InitElement{InitElement::Kind::kLiteral, {std::move(*l)}, where});
   return {};
+}
+
+// A group of literals in :init. CLG: `oneof` (exactly one holds), `or` (at least one).
+// GPT / K-replanner / PO-PRP: `invariant` and `at-least-one` are `or`; `exactly-one` is
+// `oneof`; `at-most-one` is the binary clauses (or (not li) (not lj)) for i < j (the
+// translation turns an `or` whose literals are pairwise exclusive that way into a Kx set,
+// exactly as a `oneof`).
+Parser::Status Parser::init_group(const std::string& head, Location where,
+                                  std::vector<InitElement>& out) {
+  if (auto l = lparen(""); !l) return std::unexpected(l.error());
+  ++pos_;
+  const bool exactly_one = head == "oneof" || head == "exactly-one";
+  InitElement e{exactly_one ? InitElement::Kind::kOneOf : InitElement::Kind::kOr, {}, where};
+  const std::string context =
+      fmt::format("in '{}' (opened at {}:{})", head, where.line, where.column);
+  while (!at_rparen()) {
+    auto l = literal(context.c_str());
+    if (!l) return std::unexpected(l.error());
+    e.literals.push_back(std::move(*l));
+  }
+  if (e.literals.empty()) return std::unexpected(error_at(where, fmt::format("empty '{}'", head)));
+  if (head == "at-most-one") {
+    for (std::size_t i = 0; i < e.literals.size(); ++i) {
+      for (std::size_t j = i + 1; j < e.literals.size(); ++j) {
+        Literal a = e.literals[i], b = e.literals[j];
+        a.positive = !a.positive;
+        b.positive = !b.positive;
+        out.push_back(InitElement{InitElement::Kind::kOr, {std::move(a), std::move(b)}, where});
+      }
+    }
+  } else {
+    out.push_back(std::move(e));
+  }
+  return rparen("");
 }
 
 std::expected<Problem, Error> Parser::problem() {

@@ -10,6 +10,7 @@
 ///   if (!domain) std::cerr << domain.error().to_string() << "\n";
 /// @endcode
 
+#include <cstddef>
 #include <expected>
 #include <string>
 #include <string_view>
@@ -18,6 +19,10 @@
 #include "knowledge/pddl/error.h"
 
 namespace kvp::pddl {
+
+/// Most parentheses open at once. Deeper input is rejected with a located error ("nesting too
+/// deep") at the first parenthesis beyond the bound, never a stack overflow.
+inline constexpr std::size_t kMaxParseDepth = 200;
 
 /// Parses `(define (domain ...) ...)`. @param file name recorded in the AST and in errors.
 [[nodiscard]] std::expected<Domain, Error> parse_domain(std::string_view text,

@@ -11,6 +11,7 @@
 #include "knowledge/extern_oracle.h"
 #include "knowledge/pddl/grounder.h"
 #include "knowledge/pddl/load.h"
+#include "knowledge/pddl/watchdog.h"
 #include "knowledge/plan_tree.h"
 #include "knowledge/planner.h"
 
@@ -110,6 +111,8 @@ std::string_view to_string(PddlStatus s) {
       return "invalid-plan";
     case PddlStatus::kUnsolvable:
       return "unsolvable";
+    case PddlStatus::kNoPlanFound:
+      return "no-plan-found";
     case PddlStatus::kLimit:
       return "limit";
     case PddlStatus::kRejected:
@@ -164,9 +167,30 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   PddlSolution sol;
   sol.domain_file = domain_path;
   sol.problem_file = problem_path;
+  const auto limit = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(std::max(0.0, options.time_limit_s)));
+  Watchdog watchdog(start + limit, options.memory_limit_mb << 20, options.cancel,
+                    std::chrono::milliseconds(
+                        static_cast<long>(std::max(0.0, options.unresponsive_grace_s) * 1000)),
+                    options.on_unresponsive);
   auto finish = [&]() -> std::expected<PddlSolution, Error> {
     sol.times.total_s = since(start);
+    sol.peak_rss_bytes = std::max(watchdog.peak_rss_bytes(), resident_bytes());
     return std::move(sol);
+  };
+  // A limit reached by the watchdog: "no plan found (time limit of 60 s reached in grounding)".
+  auto limit_reason = [&](const char* phase) {
+    std::string why = watchdog.reason();
+    if (why == "time limit reached") {
+      why = fmt::format("time limit of {} s reached", options.time_limit_s);
+    }
+    return fmt::format("no plan found ({} {})", why, phase);
+  };
+  auto stopped = [&](const char* phase) -> std::optional<std::expected<PddlSolution, Error>> {
+    if (!watchdog.stop().load()) return std::nullopt;
+    sol.status = PddlStatus::kLimit;
+    sol.reason = limit_reason(phase);
+    return finish();
   };
   auto reject = [&](const Error& e) {
     sol.status = PddlStatus::kRejected;
@@ -182,6 +206,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   sol.domain_name = input->domain.name;
   sol.problem_name = input->problem.name;
   for (const Error& w : input->warnings) sol.notes.push_back(w.to_string("warning"));
+  if (auto s = stopped("while loading")) return std::move(*s);
 
   t0 = Clock::now();
   auto task = ground(*input);
@@ -192,6 +217,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   for (const GroundAction& a : task->actions) sol.task.sensing_actions += a.observe ? 1 : 0;
   sol.task.oneofs = task->oneof.size();
   sol.task.clauses = task->clauses.size();
+  if (auto s = stopped("while grounding")) return std::move(*s);
 
   t0 = Clock::now();
   auto tr = to_knowledge_task(*task, options.translate);
@@ -199,27 +225,43 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   if (!tr) return reject(tr.error());
   sol.notes.insert(sol.notes.end(), tr->notes.begin(), tr->notes.end());
   sol.task.knowledge_actions = tr->task.actions().size();
+  sol.incomplete = tr->incomplete;
+  if (auto s = stopped("while translating")) return std::move(*s);
 
   kn::SymbolicOracle oracle(kn::SymbolicRules{});
   kn::PlannerOptions popt;
-  popt.time_limit_s = options.time_limit_s;
+  // The planner's own clock is a second line: the watchdog's stop flag is the limit.
+  popt.time_limit_s = std::max(0.0, options.time_limit_s - since(start));
   popt.node_limit = options.node_limit;
-  popt.cancel = options.cancel;
+  popt.cancel = &watchdog.stop();
   t0 = Clock::now();
   const kn::PlanResult r = kn::plan(tr->task, oracle, popt);
   sol.times.plan_s = since(t0);
   sol.expanded = r.stats.expanded;
   sol.generated = r.stats.generated;
+  sol.evaluated = r.stats.evaluated;
+  sol.reused = r.stats.reused;
+  sol.planner_state_bytes = r.stats.peak_memory_bytes;
   switch (r.status) {
     case kn::PlanStatus::kSolved:
       break;
     case kn::PlanStatus::kUnsolvable:
+      // Exhausting the knowledge-level search proves nothing about the PDDL problem when the
+      // translation lost information on the way.
+      if (!sol.incomplete.empty()) {
+        sol.status = PddlStatus::kNoPlanFound;
+        std::string why;
+        for (const std::string& i : sol.incomplete) why += (why.empty() ? "" : "; ") + i;
+        sol.reason = "no plan found (incomplete: " + why + ")";
+        return finish();
+      }
       sol.status = PddlStatus::kUnsolvable;
       sol.reason = r.reason.empty() ? "no plan exists at the knowledge level" : r.reason;
       return finish();
     case kn::PlanStatus::kLimitReached:
       sol.status = PddlStatus::kLimit;
-      sol.reason = r.reason;
+      sol.reason = watchdog.stop().load() ? limit_reason("while planning")
+                                          : "no plan found (" + r.reason + ")";
       return finish();
     case kn::PlanStatus::kInvalidInput:
       return reject(make_error(problem_path, {}, "inconsistent initial knowledge: " + r.reason));
@@ -237,6 +279,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   if (!options.validate) return finish();
 
   ValidationOptions vopt = options.validation;
+  vopt.cancel = &watchdog.stop();
   vopt.branch_sources.clear();
   for (const ObservationLink& l : tr->links) {
     vopt.branch_sources.push_back({l.observed, l.informed, l.establishers, l.assigners});
@@ -250,6 +293,12 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
     return finish();
   }
   sol.validation = *v;
+  if (v->cancelled) {
+    // A plan that was not validated is not reported as solved.
+    sol.status = PddlStatus::kLimit;
+    sol.reason = limit_reason("while validating the plan found");
+    return finish();
+  }
   if (!v->valid) {
     sol.status = PddlStatus::kInvalidPlan;
     sol.reason = v->failure ? v->failure->to_string() : "the validator rejects the plan";
@@ -289,6 +338,11 @@ std::string to_json(const PddlSolution& s) {
       s.task.knowledge_actions);
   o += fmt::format("  \"search\": {{\"expanded\": {}, \"generated\": {}}},\n", s.expanded,
                    s.generated);
+  o += fmt::format("  \"incomplete\": {},\n", json_strings(s.incomplete));
+  o += fmt::format(
+      "  \"stats\": {{\"expanded\": {}, \"generated\": {}, \"evaluated\": {}, \"reused\": {}, "
+      "\"planner_state_bytes\": {}, \"peak_rss_bytes\": {}}},\n",
+      s.expanded, s.generated, s.evaluated, s.reused, s.planner_state_bytes, s.peak_rss_bytes);
   const bool has_plan = s.status == PddlStatus::kSolved || s.status == PddlStatus::kInvalidPlan;
   if (has_plan) {
     o += fmt::format(

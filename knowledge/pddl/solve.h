@@ -21,6 +21,7 @@
 #include <atomic>
 #include <cstddef>
 #include <expected>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -34,9 +35,21 @@
 namespace kvp::pddl {
 
 struct PddlSolveOptions {
-  double time_limit_s = 60.0;                 ///< Planner wall-clock limit, seconds.
+  /// Wall-clock limit of the whole call (load to validation), seconds. A watchdog thread
+  /// (watchdog.h) stops the planner and the validator when it passes; phases that cannot be
+  /// interrupted (parsing, grounding, translation) are followed by a check.
+  double time_limit_s = 60.0;
+  /// Bound on the process's resident memory, MB (0: none), watched like the time limit
+  /// (sampled every 10 ms, so a run may exceed it by what it allocates in that time).
+  std::size_t memory_limit_mb = 0;
+  /// Called (from the watchdog thread) when a limit was reached and the call is still busy
+  /// `unresponsive_grace_s` later: inside a phase that cannot be interrupted, or releasing a
+  /// large search space. Empty: the call just finishes. kvp-plan prints the limit status and
+  /// exits from it.
+  std::function<void(const std::string& reason, std::size_t peak_rss_bytes)> on_unresponsive;
+  double unresponsive_grace_s = 0.3;
   long node_limit = 20'000'000;               ///< Planner generated-state limit.
-  const std::atomic<bool>* cancel = nullptr;  ///< Not owned; checked by the planner.
+  const std::atomic<bool>* cancel = nullptr;  ///< Not owned; checked by the watchdog.
   TranslateOptions translate;                 ///< How constructs beyond PKS are handled.
   bool validate = true;                       ///< Run the independent validator on a plan.
   /// Validator bounds (exhaustive up to max_enumerated initial states, then `samples` seeded
@@ -47,11 +60,17 @@ struct PddlSolveOptions {
 enum class PddlStatus {
   kSolved,       ///< A plan was found and passed the validator (or validation was off).
   kInvalidPlan,  ///< The planner returned a plan that the validator rejects (a bug: report it).
-  kUnsolvable,   ///< The knowledge-level search space is exhausted (see `reason`).
-  kLimit,        ///< Time limit, node limit or cancellation.
-  kRejected,     ///< A construct the knowledge level cannot express; `rejection` says where.
+  /// Proven: the knowledge-level search space is exhausted and the translation is exact
+  /// (Translation::incomplete is empty), so no contingent plan exists.
+  kUnsolvable,
+  /// The search space is exhausted, but the translation approximated something
+  /// (PddlSolution::incomplete): a plan may exist. `reason` is "no plan found (incomplete:
+  /// ...)". Never reported as "no plan exists".
+  kNoPlanFound,
+  kLimit,     ///< Time, memory or node limit, or cancellation: nothing proven either way.
+  kRejected,  ///< A construct the knowledge level cannot express; `rejection` says where.
 };
-/// "solved", "invalid-plan", "unsolvable", "limit", "rejected".
+/// "solved", "invalid-plan", "unsolvable", "no-plan-found", "limit", "rejected".
 [[nodiscard]] std::string_view to_string(PddlStatus s);
 
 /// Wall-clock seconds per phase (0 for a phase that did not run).
@@ -94,7 +113,13 @@ struct PddlSolution {
   std::vector<std::string> notes;  ///< Loader warnings and translation approximations.
   PhaseTimes times;
   TaskSize task;
-  long expanded = 0, generated = 0;  ///< Planner search statistics.
+  long expanded = 0, generated = 0;     ///< Planner search statistics.
+  long evaluated = 0;                   ///< Heuristic evaluations.
+  long reused = 0;                      ///< Sub-plans reused by the planner.
+  std::size_t planner_state_bytes = 0;  ///< Planner's estimate of the search states it held.
+  std::size_t peak_rss_bytes = 0;       ///< Largest resident set size seen during the call.
+  /// The translation's approximations that may lose plans (Translation::incomplete).
+  std::vector<std::string> incomplete;
   /// The plan on PDDL actions (kSolved, kInvalidPlan): action nodes name ground PDDL actions;
   /// branch nodes (PlanNode::Kind::kObserve) name the atom whose observed value selects the
   /// child, observed by an earlier sensing action on the same path (the knowledge layer's
@@ -121,7 +146,9 @@ struct PddlSolution {
 ///  "notes": [...], "times": {load_s,...}, "task": {...}, "search": {expanded, generated},
 ///  "plan": {"root": id | null, "size": {...}, "nodes": [{"id", "kind": "action", "action",
 ///  "args", "next"} | {"id", "kind": "branch", "atom", "predicate", "args", "if_true",
-///  "if_false"} | {"id", "kind": "goal"}]}, "validation": {...} | null}.
+///  "if_false"} | {"id", "kind": "goal"}]}, "validation": {...} | null,
+///  "incomplete": [...], "stats": {expanded, generated, evaluated, reused,
+///  planner_state_bytes, peak_rss_bytes}}.
 [[nodiscard]] std::string to_json(const PddlSolution& solution);
 
 /// True when `path` names a PDDL file: extension .pddl (any case), or the first token of the

@@ -90,6 +90,9 @@ std::expected<Translation, Error> Translator::run() {
         "{} conditional effects whose condition may be unknown approximated by knowledge loss "
         "(sound, incomplete; first in {})",
         approximated_effects_, first_approximated_));
+    out_.incomplete.push_back(
+        fmt::format("{} conditional effects approximated by knowledge loss (first in {})",
+                    approximated_effects_, first_approximated_));
   }
   auto goal = conjunction(t_.goal, "the goal", error(t_.goal_where, ""));
   if (!goal) return std::unexpected(goal.error());

@@ -104,6 +104,12 @@ struct Translation {
   /// One line per approximation, e.g. "12 conditional effects on possibly unknown conditions
   /// approximated by knowledge loss (first: (switch-on left))".
   std::vector<std::string> notes;
+  /// Why the knowledge-level task may have no plan where the PDDL problem has one: one line
+  /// per approximation that loses information (knowledge-loss effects, dropped clauses,
+  /// clauses kept only as unit propagation, exactly-one sets an action can retire). Empty:
+  /// the translation is exact, so an exhausted knowledge-level search proves that no
+  /// contingent plan exists. Non-empty: it proves nothing (solve_pddl says "no plan found").
+  std::vector<std::string> incomplete;
 };
 
 /// Translates `task`. Fails with a located Error when a construct cannot be expressed under

@@ -46,6 +46,29 @@ void Translator::exactly_one_sets() {
     }
   }
   invalidates_.assign(t_.actions.size(), {});
+  // A Kx set (or a guarded constraint set) over atoms that an action changes is retired by
+  // that action: what it still told about the other atoms is lost.
+  std::size_t changing = 0;
+  for (const auto* set : sets) changing += set->size() >= 2 && !is_static(*set) ? 1 : 0;
+  if (changing > 0) {
+    out_.incomplete.push_back(fmt::format(
+        "{} exactly-one sets over atoms that actions change (a change forgets the set)", changing));
+  }
+  // Kx inference (knowledge/semantics.cc) is unit propagation per set: complete for disjoint
+  // sets, not for sets that share atoms.
+  std::vector<int> sets_of_atom(t_.num_atoms(), 0);
+  std::size_t shared = 0;
+  for (const auto* set : sets) {
+    if (set->size() < 2) continue;
+    for (const GroundLiteral& l : *set) {
+      if (++sets_of_atom[static_cast<std::size_t>(l.atom)] == 2) ++shared;
+    }
+  }
+  if (shared > 0) {
+    out_.incomplete.push_back(fmt::format(
+        "{} atoms in more than one exactly-one set (reasoned about by unit propagation only)",
+        shared));
+  }
   for (std::size_t k = 0; k < sets.size(); ++k) {
     if (convert[k]) {
       kn::AtomId valid = -1;
@@ -210,6 +233,10 @@ void Translator::propagation_actions() {
         "(inference) actions, first clause {} at {}:{}:{}",
         propagated_.size(), made, clause_text(t_.clauses[propagated_[0]]), t_.problem_file, w.line,
         w.column));
+    // Unit propagation is not complete for general clauses, and sensed atoms are never
+    // inferred (see sensed_).
+    out_.incomplete.push_back(fmt::format(
+        "{} general :init clauses reasoned about by unit propagation only", propagated_.size()));
   }
 }
 

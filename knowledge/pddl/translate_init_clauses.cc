@@ -193,6 +193,8 @@ std::expected<void, Error> Translator::clauses() {
         "{} :init clauses over changing atoms dropped (weakened: sound, incomplete), first {} "
         "at {}:{}:{}",
         dropped, clause_text(t_.clauses[first_fluent]), t_.problem_file, w.line, w.column));
+    out_.incomplete.push_back(
+        fmt::format("{} :init clauses over changing atoms dropped (weakened)", dropped));
   }
   return {};
 }

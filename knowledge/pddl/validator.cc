@@ -267,12 +267,17 @@ std::expected<ValidationResult, Error> validate(const GroundTask& task, const Pl
   ValidationResult result;
   Simulator sim(task, plan, options);
   InitialStates states(task);
+  auto cancelled = [&] {
+    result.cancelled = options.cancel != nullptr && options.cancel->load();
+    return result.cancelled;
+  };
   const auto outcome = states.enumerate(options.max_enumerated, [&](const State& s) {
+    if (cancelled()) return false;
     ++result.states_checked;
     result.failure = sim.run(s);
     return !result.failure.has_value();
   });
-  if (result.failure) return result;
+  if (result.failure || result.cancelled) return result;
   if (result.states_checked == 0) {
     result.failure = ValidationFailure{"no initial state is consistent with :init", -1, {}, {}};
     return result;
@@ -281,6 +286,7 @@ std::expected<ValidationResult, Error> validate(const GroundTask& task, const Pl
   if (!outcome.complete) {
     std::mt19937_64 rng(options.seed);
     for (std::size_t k = 0; k < options.samples; ++k) {
+      if (cancelled()) return result;
       auto s = states.sample(rng);
       if (!s) break;
       ++result.states_checked;

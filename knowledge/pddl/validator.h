@@ -21,6 +21,7 @@
 ///   if (result && !result->valid) std::cout << result->failure->to_string() << "\n";
 /// @endcode
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <expected>
@@ -55,6 +56,9 @@ struct ValidationOptions {
   /// taken), as long as `informed` has not changed since. At each such observation the
   /// validator checks that the two atoms really are equal, so a wrong claim is a failure.
   std::vector<BranchSource> branch_sources;
+  /// Not owned; checked between initial states. When it becomes true the validation stops
+  /// with ValidationResult::cancelled (neither valid nor a failure).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// Why the plan fails, on which initial state, along which path.
@@ -73,6 +77,7 @@ struct ValidationResult {
   std::size_t states_checked = 0;
   bool exhaustive = false;                   ///< Every consistent initial state was checked.
   std::optional<ValidationFailure> failure;  ///< The first failure found, when !valid.
+  bool cancelled = false;  ///< Stopped by ValidationOptions::cancel: valid is false, no failure.
 };
 
 /// Validates `plan` on `task`. Fails (Error) only on a malformed plan: a node index out of

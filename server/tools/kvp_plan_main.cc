@@ -1,7 +1,8 @@
 // kvp-plan: plans from files and prints the plan.
 //
-//   kvp-plan DOMAIN PROBLEM [--format text|json|dot] [--time-limit S] [--stats] [--validate]
-//            [--geometry] [--world WORLD.yaml] [--robot URDF] [--gltf OUT.glb]
+//   kvp-plan DOMAIN PROBLEM [--format text|json|dot] [--time-limit S] [--memory-limit MB]
+//            [--stats] [--validate] [--geometry] [--world WORLD.yaml] [--robot URDF]
+//            [--gltf OUT.glb]
 //
 // DOMAIN/PROBLEM in the KVP language (deploy/domains/) or contingent PDDL (CLG dialect: a .pddl
 // file or one starting with "(define"). KVP externs are answered by the problem's `oracle:`
@@ -10,17 +11,22 @@
 // motions for the robot model (--robot, default deploy/models/katana_robotino.urdf), on the
 // generated layout or on the location poses of a world file (a scenario file's `locations:`).
 // The text form then lists each step's motion; --gltf writes the scene and the plan's swept
-// volumes. Exit status: 0 solved (and valid when checked), 1 no plan, 2 bad input.
+// volumes. Exit status: 0 solved (and valid when checked), 1 no plan, 2 bad input; for PDDL
+// (knowledge/pddl/README.md, "kvp-plan on PDDL"): 0 solved, 1 proven unsolvable, 2 bad input,
+// 3 no plan found (incomplete translation, or a time/memory/node limit), 4 rejected or
+// invalid plan.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 
 #include "knowledge/compile.h"
 #include "knowledge/parser.h"
 #include "knowledge/pddl/solve.h"
+#include "knowledge/pddl/watchdog.h"
 #include "knowledge/planner.h"
 #include "knowledge/validator.h"
 #include "server/core/geometric_oracle.h"
@@ -36,6 +42,7 @@ namespace {
 struct Options {
   std::string domain, problem, format = "text";
   double time_limit = 60;
+  std::size_t memory_limit_mb = 4096;  // PDDL only
   bool stats = false, validate = false, geometry = false;
   std::string world, robot = std::string(KVP_MODELS_DIR) + "/katana_robotino.urdf", gltf;
 };
@@ -51,6 +58,27 @@ std::string stats_json(const k::PlannerStats& s) {
       s.extern_cache_hits, s.peak_memory_bytes);
 }
 
+// PDDL exit statuses (knowledge/pddl/README.md).
+constexpr int kPddlSolved = 0, kPddlUnsolvable = 1, kPddlBadInput = 2, kPddlNoPlanFound = 3,
+              kPddlRejected = 4;
+
+int pddl_exit_code(kvp::pddl::PddlStatus s) {
+  using S = kvp::pddl::PddlStatus;
+  switch (s) {
+    case S::kSolved:
+      return kPddlSolved;
+    case S::kUnsolvable:
+      return kPddlUnsolvable;
+    case S::kNoPlanFound:
+    case S::kLimit:
+      return kPddlNoPlanFound;
+    case S::kRejected:
+    case S::kInvalidPlan:
+      break;
+  }
+  return kPddlRejected;
+}
+
 int bad_input(const Options& o, const std::string& message) {
   std::fprintf(stderr, "%s\n", message.c_str());
   if (o.format == "json") {
@@ -59,12 +87,45 @@ int bad_input(const Options& o, const std::string& message) {
   return 2;
 }
 
+// PDDL input errors: the same one-line diagnostic on stderr, and in JSON the documented
+// "input-error" status with the located error.
+int pddl_bad_input(const Options& o, const kvp::pddl::Error& e) {
+  std::fprintf(stderr, "%s\n", e.to_string().c_str());
+  if (o.format == "json") {
+    fmt::print(
+        "{{\"status\": \"input-error\", \"reason\": {}, \"error\": {{\"file\": {}, \"line\": {}, "
+        "\"column\": {}, \"message\": {}}}}}\n",
+        k::json_quote(e.to_string()), k::json_quote(e.file), e.where.line, e.where.column,
+        k::json_quote(e.message));
+  }
+  return kPddlBadInput;
+}
+
 // PDDL: the front end's one call (knowledge/pddl/solve.h) does plan and validation.
 int plan_pddl(const Options& o) {
   kvp::pddl::PddlSolveOptions opt;
   opt.time_limit_s = o.time_limit;
+  opt.memory_limit_mb = o.memory_limit_mb;
+  // A limit reached while solve_pddl cannot return promptly (a phase that cannot be
+  // interrupted, such as a huge grounding, or the planner releasing millions of states): report
+  // it and exit rather than overshoot. Runs on the watchdog thread while solve_pddl is busy, so
+  // nothing else prints concurrently (the main thread prints only after solve_pddl returned,
+  // which joins this thread first).
+  opt.on_unresponsive = [&o](const std::string& reason, std::size_t peak_rss_bytes) {
+    const std::string why = "no plan found (" + reason + "; stopped by the watchdog)";
+    if (o.format == "json") {
+      fmt::print(
+          "{{\"status\": \"limit\", \"reason\": {}, \"stats\": {{\"peak_rss_bytes\": {}}}}}\n",
+          k::json_quote(why), peak_rss_bytes);
+    } else {
+      fmt::print(stderr, "limit: {}\n", why);
+    }
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(kPddlNoPlanFound);
+  };
   auto s = kvp::pddl::solve_pddl(o.domain, o.problem, opt);
-  if (!s) return bad_input(o, s.error().to_string());
+  if (!s) return pddl_bad_input(o, s.error());
   const bool solved = s->status == kvp::pddl::PddlStatus::kSolved;
   if (o.format == "json") {
     fmt::print("{}\n", kvp::pddl::to_json(*s));
@@ -102,12 +163,13 @@ int plan_pddl(const Options& o) {
   if (o.stats && o.format != "json") {
     std::fprintf(stderr,
                  "status %s, total %.3f s (plan %.3f s, validate %.3f s), expanded %ld, plan "
-                 "nodes %zu, branch points %zu, depth %d, ground actions %zu\n",
+                 "nodes %zu, branch points %zu, depth %d, ground actions %zu, peak resident "
+                 "memory %zu bytes\n",
                  std::string(kvp::pddl::to_string(s->status)).c_str(), s->times.total_s,
                  s->times.plan_s, s->times.validate_s, s->expanded, s->size.nodes,
-                 s->size.branch_points, s->size.depth, s->task.actions);
+                 s->size.branch_points, s->size.depth, s->task.actions, s->peak_rss_bytes);
   }
-  return solved ? 0 : 1;
+  return pddl_exit_code(s->status);
 }
 
 // The motions of a plan's steps, in node order: for the text form and --gltf.
@@ -246,6 +308,9 @@ int main(int argc, char** argv) {
   app.add_option("--format", o.format, "output format")
       ->check(CLI::IsMember({"text", "json", "dot"}));
   app.add_option("--time-limit", o.time_limit, "time limit in seconds")->check(CLI::PositiveNumber);
+  app.add_option("--memory-limit", o.memory_limit_mb,
+                 "PDDL: stop when the resident memory exceeds this many MB (default 4096, 0: no "
+                 "limit)");
   app.add_flag("--stats", o.stats, "print search statistics (text: on stderr)");
   app.add_flag("--validate", o.validate, "validate the plan over all branches");
   app.add_flag("--geometry", o.geometry,
@@ -262,7 +327,9 @@ int main(int argc, char** argv) {
   }
   const bool pddl = kvp::pddl::looks_like_pddl(o.domain);
   if (pddl && (o.geometry || !o.world.empty() || !o.gltf.empty())) {
-    return bad_input(o, "--geometry, --world and --gltf apply to KVP domains, not to PDDL");
+    return pddl_bad_input(
+        o, kvp::pddl::make_error(
+               o.domain, {}, "--geometry, --world and --gltf apply to KVP domains, not to PDDL"));
   }
   if (!o.gltf.empty() && !o.geometry && o.world.empty()) {
     return bad_input(o, "--gltf needs --geometry or --world (the motions come from geometry)");

@@ -148,10 +148,13 @@ TEST(SolvePddlTest, GeneralClausesPropagatedAsFactsBecomeKnown) {
   EXPECT_EQ(r.rejection->where.line, 9);
 }
 
-TEST(SolvePddlTest, UnsolvableInstance) {
+// trap has no plan, but its conditional effects on the unknown lever are approximated, so
+// the exhausted search proves nothing and the answer says so.
+TEST(SolvePddlTest, UnsolvableButApproximatedIsNoPlanFound) {
   const PddlSolution s = solve_ok("trap_domain.pddl", "trap_problem.pddl");
-  EXPECT_EQ(s.status, PddlStatus::kUnsolvable) << s.reason;
-  EXPECT_FALSE(s.reason.empty());
+  EXPECT_EQ(s.status, PddlStatus::kNoPlanFound) << s.reason;
+  EXPECT_EQ(s.reason.rfind("no plan found (incomplete: ", 0), 0u) << s.reason;
+  EXPECT_FALSE(s.incomplete.empty());
   EXPECT_FALSE(s.validation.has_value());
   const json j = check_json(s);
   EXPECT_TRUE(j["plan"].is_null());

@@ -36,8 +36,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct Outcome {
-  std::string status;  // solved / invalid-plan / unsolvable / limit / rejected / input error /
-                       // killed / crashed
+  // solved / invalid-plan / unsolvable / no-plan-found / limit / rejected / input error /
+  // killed / crashed
+  std::string status;
   double total_s = 0, plan_s = 0;
   long nodes = 0, branch_points = 0, depth = 0;
   double tree_steps = 0;
@@ -62,12 +63,15 @@ kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
 [[noreturn]] void run_child(int fd, const std::string& domain, const std::string& problem,
                             double limit, long memory_mb) {
   if (memory_mb > 0) {
-    const rlim_t bytes = static_cast<rlim_t>(memory_mb) * 1024 * 1024;
+    // solve_pddl's own watchdog stops cleanly at the limit; the address-space limit (twice as
+    // large: virtual memory exceeds the resident set) only catches what it cannot stop.
+    const rlim_t bytes = static_cast<rlim_t>(memory_mb) * 2 * 1024 * 1024;
     const rlimit rl{bytes, bytes};
     setrlimit(RLIMIT_AS, &rl);
   }
   kvp::pddl::PddlSolveOptions opt;
   opt.time_limit_s = limit;
+  opt.memory_limit_mb = memory_mb > 0 ? static_cast<std::size_t>(memory_mb) : 0;
   opt.translate.exactly_one = g_exactly_one;
   opt.translate.ex_falso = g_ex_falso;
   std::string record;
@@ -176,7 +180,8 @@ Outcome run_one(const std::string& domain, const std::string& problem, double li
 }
 
 struct Family {
-  int instances = 0, solved = 0, rejected = 0, limit = 0, unsolvable = 0, other = 0;
+  int instances = 0, solved = 0, rejected = 0, limit = 0, unsolvable = 0, no_plan_found = 0,
+      other = 0;
   std::string largest;
   double largest_s = 0, largest_rss = 0;
   long largest_bytes = -1;
@@ -258,6 +263,8 @@ int main(int argc, char** argv) {
       ++fam.limit;
     } else if (o.status == "unsolvable") {
       ++fam.unsolvable;
+    } else if (o.status == "no-plan-found") {
+      ++fam.no_plan_found;
     } else {
       ++fam.other;
       if (o.status == "invalid-plan") ++invalid;
@@ -276,15 +283,17 @@ int main(int argc, char** argv) {
   }
   fmt::print(
       "\n| family | instances | solved + validated | coverage | rejected | limit | unsolvable | "
-      "largest solved (by file size) | its time s | its peak RSS MB | max peak RSS MB |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "no plan found (incomplete) | largest solved (by file size) | its time s | its peak RSS MB "
+      "| max peak RSS MB |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   int total = 0, total_solved = 0;
   for (const auto& [name, fam] : families) {
     total += fam.instances;
     total_solved += fam.solved;
-    fmt::print("| {} | {} | {} | {:.0f}% | {} | {} | {} | {} | {} | {} | {:.0f} |\n", name,
+    fmt::print("| {} | {} | {} | {:.0f}% | {} | {} | {} | {} | {} | {} | {} | {:.0f} |\n", name,
                fam.instances, fam.solved, 100.0 * fam.solved / fam.instances, fam.rejected,
-               fam.limit, fam.unsolvable, fam.largest.empty() ? "-" : fam.largest,
+               fam.limit, fam.unsolvable, fam.no_plan_found,
+               fam.largest.empty() ? "-" : fam.largest,
                fam.largest.empty() ? "-" : fmt::format("{:.2f}", fam.largest_s),
                fam.largest.empty() ? "-" : fmt::format("{:.0f}", fam.largest_rss), fam.max_rss);
   }

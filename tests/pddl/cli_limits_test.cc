@@ -1,0 +1,115 @@
+// kvp-plan on PDDL (runs the built binary): the time and memory limits stop the run within
+// their bounds, with the documented status and exit code; input errors in JSON carry the
+// documented "input-error" status; stats are in the JSON. Wall time and peak resident memory
+// are measured from outside (wait4), not taken from the tool's own report.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct CliRun {
+  int exit_code = -1;
+  double wall_s = 0;
+  double peak_rss_mb = 0;
+  std::string out;  // stdout
+};
+
+CliRun run_plan(const std::vector<std::string>& args) {
+  CliRun r;
+  int fds[2];
+  if (pipe(fds) != 0) return r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fds[1], 1);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 2);
+    close(fds[0]);
+    std::vector<char*> argv{const_cast<char*>(KVP_PLAN_BIN)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(KVP_PLAN_BIN, argv.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  char buf[4096];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) r.out.append(buf, n);
+  close(fds[0]);
+  int status = 0;
+  rusage ru{};
+  wait4(pid, &status, 0, &ru);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.peak_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // KiB on Linux
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+std::string clg(const std::string& instance, const std::string& file) {
+  const std::string family = instance.rfind("clog", 0) == 0
+                                 ? "clog"
+                                 : instance.substr(0, instance.find_first_of("0123456789-"));
+  return std::string(KVP_SHARED_DATA) + "/contingent-clg/" + family + "/" + instance + "/" + file;
+}
+
+// The hardest instances of the suite (issue 16: wumpus 10 to 25 time out at 60 s).
+TEST(KvpPlanPddlLimits, TimeLimitStopsWithinHalfASecond) {
+  for (const char* instance : {"wumpus20", "wumpus25"}) {
+    for (const double limit : {0.5, 2.0}) {
+      const CliRun r = run_plan({clg(instance, "d.pddl"), clg(instance, "p.pddl"), "--format",
+                                 "json", "--time-limit", std::to_string(limit)});
+      EXPECT_EQ(r.exit_code, 3) << instance << " " << r.out;
+      EXPECT_LE(r.wall_s, limit + 0.5) << instance << " limit " << limit;
+      const auto j = nlohmann::json::parse(r.out);
+      EXPECT_EQ(j["status"], "limit");
+      EXPECT_NE(j["reason"].get<std::string>().find("time limit"), std::string::npos) << r.out;
+      EXPECT_TRUE(j["plan"].is_null());
+    }
+  }
+}
+
+// cloghuge grows past 1 GB at 60 s. The watchdog samples every 10 ms, so the bound allows
+// what can be allocated in a few samples.
+TEST(KvpPlanPddlLimits, MemoryLimitStopsCleanlyNearTheBound) {
+  const int limit_mb = 160;
+  const CliRun r =
+      run_plan({clg("cloghuge", "d.pddl"), clg("cloghuge", "p.pddl"), "--format", "json",
+                "--time-limit", "120", "--memory-limit", std::to_string(limit_mb)});
+  EXPECT_EQ(r.exit_code, 3) << r.out;
+  EXPECT_LE(r.peak_rss_mb, limit_mb * 1.25) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "limit");
+  EXPECT_NE(j["reason"].get<std::string>().find("memory limit of 160 MB"), std::string::npos)
+      << r.out;
+  EXPECT_GT(j["stats"]["peak_rss_bytes"].get<double>(), limit_mb * 1048576.0) << r.out;
+}
+
+TEST(KvpPlanPddlLimits, JsonHasStatsAndDocumentedStatuses) {
+  const CliRun solved = run_plan(
+      {clg("ebtcs-10", "d.pddl"), clg("ebtcs-10", "p.pddl"), "--format", "json", "--stats"});
+  ASSERT_EQ(solved.exit_code, 0) << solved.out;
+  const auto j = nlohmann::json::parse(solved.out);
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_GT(j["stats"]["peak_rss_bytes"].get<double>(), 0);
+  EXPECT_GT(j["stats"]["expanded"].get<double>(), 0);
+  EXPECT_TRUE(j["stats"].contains("planner_state_bytes"));
+
+  // An input error: exit 2 and the documented "input-error" status with the location.
+  const CliRun bad = run_plan({std::string(KVP_PDDL_TEST_DATA) + "/bad_unclosed.pddl",
+                               clg("ebtcs-10", "p.pddl"), "--format", "json"});
+  EXPECT_EQ(bad.exit_code, 2);
+  const auto e = nlohmann::json::parse(bad.out);
+  EXPECT_EQ(e["status"], "input-error");
+  EXPECT_EQ(e["error"]["line"], 7);
+  EXPECT_EQ(e["error"]["column"], 1);
+}
+
+}  // namespace
