@@ -293,11 +293,13 @@ std::expected<Effect, Error> Parser::effect() {
   }
   if (head == "forall") return std::unexpected(error_here("'forall' effects are not supported"));
   if (head == "oneof" || head == "probabilistic") {
-    return std::unexpected(error_here(fmt::format(
-        "'{}' in an effect makes actions non-deterministic (FOND / probabilistic planning), "
-        "which is out of scope: kvp-plan plans for deterministic actions with an uncertain "
-        "initial state and sensing (contingent planning)",
-        head)));
+    return std::unexpected(error_at(
+        peek().where,
+        fmt::format(
+            "'{}' in an effect makes actions non-deterministic (FOND / probabilistic planning), "
+            "which is out of scope: kvp-plan plans for deterministic actions with an uncertain "
+            "initial state and sensing (contingent planning)",
+            head)));
   }
   if (is_operator(head)) {
     return std::unexpected(error_here(fmt::format("'{}' is not allowed in an effect", head)));

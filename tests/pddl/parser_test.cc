@@ -83,5 +83,20 @@ TEST(ParserTest, ClassicalStripsWithTypingAndConstants) {
   EXPECT_EQ(input->domain.actions[0].params[1].type, "object");
 }
 
+// Non-deterministic effects are FOND (or probabilistic) planning: the error says that this is
+// out of scope, at the operator, instead of a bare "not allowed".
+TEST(ParserTest, NonDeterministicEffectsAreOutOfScope) {
+  for (const char* op : {"oneof", "probabilistic"}) {
+    const std::string domain = std::string("(define (domain f) (:predicates (p) (q))\n") +
+                               " (:action a :effect (and (p) (" + op + " (p) (q)))))\n";
+    auto d = load_domain_text(domain, "d.pddl");
+    ASSERT_FALSE(d.has_value()) << op;
+    EXPECT_EQ(d.error().where.line, 2) << d.error().to_string();
+    EXPECT_EQ(d.error().where.column, 31) << d.error().to_string();
+    EXPECT_NE(d.error().message.find("FOND"), std::string::npos) << d.error().to_string();
+    EXPECT_NE(d.error().message.find("out of scope"), std::string::npos) << d.error().to_string();
+  }
+}
+
 }  // namespace
 }  // namespace kvp::pddl
