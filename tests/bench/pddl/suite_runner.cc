@@ -60,6 +60,16 @@ bool g_ex_falso = true;
 kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
     kvp::pddl::TranslateOptions::ExactlyOne::kKx;
 
+// One result line to the parent: status, times, plan size, validation, detail (tab-separated).
+void write_record(int fd, std::string record) {
+  record += "\n";
+  for (std::size_t off = 0; off < record.size();) {
+    const ssize_t n = write(fd, record.data() + off, record.size() - off);
+    if (n <= 0) break;
+    off += static_cast<std::size_t>(n);
+  }
+}
+
 [[noreturn]] void run_child(int fd, const std::string& domain, const std::string& problem,
                             double limit, long memory_mb) {
   if (memory_mb > 0) {
@@ -74,6 +84,14 @@ kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
   opt.memory_limit_mb = memory_mb > 0 ? static_cast<std::size_t>(memory_mb) : 0;
   opt.translate.exactly_one = g_exactly_one;
   opt.translate.ex_falso = g_ex_falso;
+  // As kvp-plan: when solve_pddl cannot return 0.3 s after a limit (releasing a large search
+  // space, a phase that cannot be interrupted), the child reports the limit and exits.
+  opt.on_unresponsive = [fd](const std::string& reason, std::size_t) {
+    write_record(fd, fmt::format("limit\t0\t0\t0\t0\t0\t0\t0\t0\tno plan found ({}; stopped by "
+                                 "the watchdog)",
+                                 one_line(reason)));
+    _exit(0);
+  };
   std::string record;
   auto s = kvp::pddl::solve_pddl(domain, problem, opt);
   if (!s) {
@@ -94,12 +112,7 @@ kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
                          s->validation ? s->validation->states_checked : 0,
                          s->validation && s->validation->exhaustive ? 1 : 0, one_line(detail, 400));
   }
-  record += "\n";
-  for (std::size_t off = 0; off < record.size();) {
-    const ssize_t n = write(fd, record.data() + off, record.size() - off);
-    if (n <= 0) break;
-    off += static_cast<std::size_t>(n);
-  }
+  write_record(fd, record);
   _exit(0);
 }
 
