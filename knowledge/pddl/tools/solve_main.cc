@@ -12,7 +12,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: kvp-pddl-solve DOMAIN.pddl PROBLEM.pddl [--time-limit S] [--json | --dot]\n";
+    "usage: kvp-pddl-solve DOMAIN.pddl PROBLEM.pddl [--time-limit S] [--memory-limit MB] "
+    "[--json | --dot]\n";
 
 }  // namespace
 
@@ -29,6 +30,14 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "bad --time-limit '{}'\n{}", argv[i], kUsage);
         return 2;
       }
+    } else if (a == "--memory-limit" && i + 1 < argc) {
+      char* end = nullptr;
+      const long mb = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || mb < 0) {
+        fmt::print(stderr, "bad --memory-limit '{}'\n{}", argv[i], kUsage);
+        return 2;
+      }
+      options.memory_limit_mb = static_cast<std::size_t>(mb);
     } else if (a == "--json" || a == "--dot") {
       format = a.substr(2);
     } else if (!a.empty() && a[0] == '-') {
