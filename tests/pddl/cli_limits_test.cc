@@ -60,7 +60,8 @@ std::string clg(const std::string& instance, const std::string& file) {
   return std::string(KVP_SHARED_DATA) + "/contingent-clg/" + family + "/" + instance + "/" + file;
 }
 
-// The hardest instances of the suite (issue 16: wumpus 10 to 25 time out at 60 s).
+// The hardest instances of the suite (issue 16: wumpus 10 to 25 time out at 60 s), so the
+// limit, not a plan, ends the run; should a planner ever solve them in 2 s, pick harder ones.
 TEST(KvpPlanPddlLimits, TimeLimitStopsWithinHalfASecond) {
   for (const char* instance : {"wumpus20", "wumpus25"}) {
     for (const double limit : {0.5, 2.0}) {
