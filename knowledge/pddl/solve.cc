@@ -37,51 +37,83 @@ std::expected<PlanTree, std::string> to_pddl_plan(const GroundTask& task, const 
   const auto& nodes = kplan.nodes();
   std::vector<int> memo(nodes.size(), -2);  // -2: not converted yet
   std::string failure;
-  // Pre-order: a node is added before its children, so the root comes first.
-  std::function<int(int)> convert = [&](int k) -> int {
-    if (k < 0) return -1;
-    if (memo[static_cast<std::size_t>(k)] != -2) return memo[static_cast<std::size_t>(k)];
-    const kn::PlanNode& n = nodes[static_cast<std::size_t>(k)];
-    int result = -1;
-    switch (n.kind) {
-      case kn::PlanNode::Kind::kGoal:
-        result = out.add_goal();
-        memo[static_cast<std::size_t>(k)] = result;
-        break;
-      case kn::PlanNode::Kind::kStep: {
-        const std::size_t src = tr.source_action[static_cast<std::size_t>(n.action)];
-        if (src == Translation::kNoSource) {  // a knowledge-only inference step
-          result = convert(n.next);
-          memo[static_cast<std::size_t>(k)] = result;
-          break;
-        }
-        const GroundAction& g = task.actions[src];
-        result = out.add_action(g.name, g.args);
-        memo[static_cast<std::size_t>(k)] = result;
-        const int next = convert(n.next);
-        out.nodes[static_cast<std::size_t>(result)].next = next;
-        break;
+  // Pre-order (a node is added before its children, so the root comes first), with an
+  // explicit stack: a plan may have more steps on one path than the call stack has frames.
+  // Each frame is the recursive "convert(k)"; `ret` is what the last finished frame returned.
+  struct Frame {
+    int k;
+    int stage;   // 0: enter; 1: after an inference step's next; 2: after next; 3/4: branches
+    int result;  // the node made for k
+  };
+  std::vector<Frame> stack;
+  int ret = -1;
+  stack.push_back({kplan.root(), 0, -1});
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    const int k = f.k;
+    if (f.stage == 0) {
+      if (k < 0 || memo[static_cast<std::size_t>(k)] != -2) {
+        ret = k < 0 ? -1 : memo[static_cast<std::size_t>(k)];
+        stack.pop_back();
+        continue;
       }
-      case kn::PlanNode::Kind::kBranch: {
-        const int atom = ground_atom[static_cast<std::size_t>(n.atom)];
-        if (atom < 0) {
-          failure = "the plan branches on the auxiliary atom " + tr.task.atom_name(n.atom);
-          memo[static_cast<std::size_t>(k)] = -1;
-          break;
+      const kn::PlanNode& n = nodes[static_cast<std::size_t>(k)];
+      switch (n.kind) {
+        case kn::PlanNode::Kind::kGoal:
+          ret = out.add_goal();
+          memo[static_cast<std::size_t>(k)] = ret;
+          stack.pop_back();
+          continue;
+        case kn::PlanNode::Kind::kStep: {
+          const std::size_t src = tr.source_action[static_cast<std::size_t>(n.action)];
+          if (src == Translation::kNoSource) {  // a knowledge-only inference step
+            f.stage = 1;
+          } else {
+            const GroundAction& g = task.actions[src];
+            f.result = out.add_action(g.name, g.args);
+            memo[static_cast<std::size_t>(k)] = f.result;
+            f.stage = 2;
+          }
+          stack.push_back({n.next, 0, -1});  // invalidates f
+          continue;
         }
-        const GroundAtomParts& parts = task.atoms[static_cast<std::size_t>(atom)];
-        result = out.add_observe(parts.predicate, parts.args, -1, -1);
-        memo[static_cast<std::size_t>(k)] = result;
-        const int t = convert(n.if_true);
-        const int f = convert(n.if_false);
-        out.nodes[static_cast<std::size_t>(result)].if_true = t;
-        out.nodes[static_cast<std::size_t>(result)].if_false = f;
-        break;
+        case kn::PlanNode::Kind::kBranch: {
+          const int atom = ground_atom[static_cast<std::size_t>(n.atom)];
+          if (atom < 0) {
+            failure = "the plan branches on the auxiliary atom " + tr.task.atom_name(n.atom);
+            memo[static_cast<std::size_t>(k)] = -1;
+            ret = -1;
+            stack.pop_back();
+            continue;
+          }
+          const GroundAtomParts& parts = task.atoms[static_cast<std::size_t>(atom)];
+          f.result = out.add_observe(parts.predicate, parts.args, -1, -1);
+          memo[static_cast<std::size_t>(k)] = f.result;
+          f.stage = 3;
+          stack.push_back({n.if_true, 0, -1});  // invalidates f
+          continue;
+        }
       }
     }
-    return result;
-  };
-  out.root = convert(kplan.root());
+    const kn::PlanNode& n = nodes[static_cast<std::size_t>(k)];
+    if (f.stage == 1) {
+      memo[static_cast<std::size_t>(k)] = ret;  // ret passes through unchanged
+      stack.pop_back();
+    } else if (f.stage == 2) {
+      out.nodes[static_cast<std::size_t>(f.result)].next = ret;
+      ret = f.result;
+      stack.pop_back();
+    } else if (f.stage == 3) {
+      out.nodes[static_cast<std::size_t>(f.result)].if_true = ret;
+      f.stage = 4;
+      stack.push_back({n.if_false, 0, -1});  // invalidates f
+    } else {
+      out.nodes[static_cast<std::size_t>(f.result)].if_false = ret;
+      ret = f.result;
+      stack.pop_back();
+    }
+  }
+  out.root = ret;
   if (!failure.empty()) return std::unexpected(failure);
   return out;
 }
@@ -133,27 +165,60 @@ PlanSize plan_size(const PlanTree& plan) {
     bool done = false;
   };
   std::vector<Agg> memo(plan.nodes.size());
-  std::function<Agg(int)> go = [&](int i) -> Agg {
-    if (i < 0) return {};
-    Agg& m = memo[static_cast<std::size_t>(i)];
-    if (m.done) return m;
-    const PlanNode& n = plan.nodes[static_cast<std::size_t>(i)];
-    Agg r;
-    if (n.kind == PlanNode::Kind::kAction) {
-      r = go(n.next);
-      r.steps += 1;
-      r.depth += 1;
-    } else if (n.kind == PlanNode::Kind::kObserve) {
-      const Agg t = go(n.if_true), f = go(n.if_false);
-      r.steps = t.steps + f.steps;
-      r.branches = t.branches + f.branches + 1;
-      r.depth = std::max(t.depth, f.depth);
-    }
-    r.done = true;
-    memo[static_cast<std::size_t>(i)] = r;
-    return r;
+  // Post-order with an explicit stack (deep plans must not overflow the call stack).
+  struct Frame {
+    int i;
+    int stage;  // 0: enter; 1: after next; 2: after if_true; 3: after if_false
+    Agg t;      // the if_true result while the if_false one is computed
   };
-  const Agg a = go(plan.root);
+  std::vector<Frame> stack{{plan.root, 0, {}}};
+  Agg ret;
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    if (f.stage == 0) {
+      if (f.i < 0 || memo[static_cast<std::size_t>(f.i)].done) {
+        ret = f.i < 0 ? Agg{} : memo[static_cast<std::size_t>(f.i)];
+        stack.pop_back();
+        continue;
+      }
+      const PlanNode& n = plan.nodes[static_cast<std::size_t>(f.i)];
+      if (n.kind == PlanNode::Kind::kAction) {
+        f.stage = 1;
+        stack.push_back({n.next, 0, {}});  // invalidates f
+        continue;
+      }
+      if (n.kind == PlanNode::Kind::kObserve) {
+        f.stage = 2;
+        stack.push_back({n.if_true, 0, {}});  // invalidates f
+        continue;
+      }
+      ret = Agg{0, 0, 0, true};  // a goal leaf
+      memo[static_cast<std::size_t>(f.i)] = ret;
+      stack.pop_back();
+      continue;
+    }
+    const PlanNode& n = plan.nodes[static_cast<std::size_t>(f.i)];
+    if (f.stage == 1) {
+      ret.steps += 1;
+      ret.depth += 1;
+    } else if (f.stage == 2) {
+      f.t = ret;
+      f.stage = 3;
+      stack.push_back({n.if_false, 0, {}});  // invalidates f
+      continue;
+    } else {
+      Agg r;
+      r.steps = f.t.steps + ret.steps;
+      r.branches = f.t.branches + ret.branches + 1;
+      r.depth = std::max(f.t.depth, ret.depth);
+      ret = r;
+    }
+    ret.done = true;
+    memo[static_cast<std::size_t>(f.i)] = ret;
+    stack.pop_back();
+  }
+  const Agg a = ret;
+
   s.tree_steps = a.steps;
   s.tree_branches = a.branches;
   s.depth = a.depth;

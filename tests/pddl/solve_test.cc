@@ -226,6 +226,23 @@ TEST(SolvePddlTest, RejectionIsAStatusWithTheSourcePosition) {
   EXPECT_EQ(j["rejection"]["file"], p);
 }
 
+// plan_size walks the plan with an explicit stack: a path of 300000 steps (more frames than
+// the call stack holds with the recursive walk) is measured, shared sub-plans once.
+TEST(SolvePddlTest, PlanSizeOfAVeryDeepPlan) {
+  PlanTree plan;
+  const int goal = plan.add_goal();
+  int next = goal;
+  const int steps = 300'000;
+  for (int i = 0; i < steps; ++i) next = plan.add_action("a", {}, next);
+  const int branch = plan.add_observe("p", {}, next, next);  // both outcomes share the path
+  plan.root = branch;
+  const PlanSize size = plan_size(plan);
+  EXPECT_EQ(size.depth, steps);
+  EXPECT_EQ(size.tree_steps, 2.0 * steps);
+  EXPECT_EQ(size.tree_branches, 1.0);
+  EXPECT_EQ(size.branch_points, 1u);
+}
+
 TEST(SolvePddlTest, LooksLikePddl) {
   TempDir dir;
   EXPECT_TRUE(looks_like_pddl(data("sense_domain.pddl")));  // by extension
