@@ -40,7 +40,8 @@ struct PddlSolveOptions {
   /// interrupted (parsing, grounding, translation) are followed by a check.
   double time_limit_s = 60.0;
   /// Bound on the process's resident memory, MB (0: none), watched like the time limit
-  /// (sampled every 10 ms, so a run may exceed it by what it allocates in that time).
+  /// (sampled every 10 ms, so a run may exceed it by what it allocates in that time). It is
+  /// the whole process's resident set: with concurrent calls it counts all of them.
   std::size_t memory_limit_mb = 0;
   /// Called (from the watchdog thread) when a limit was reached and the call is still busy
   /// `unresponsive_grace_s` later: inside a phase that cannot be interrupted, or releasing a
