@@ -11,6 +11,7 @@
 #include "knowledge/extern_oracle.h"
 #include "knowledge/pddl/grounder.h"
 #include "knowledge/pddl/load.h"
+#include "knowledge/pddl/watchdog.h"
 #include "knowledge/plan_tree.h"
 #include "knowledge/planner.h"
 
@@ -36,51 +37,83 @@ std::expected<PlanTree, std::string> to_pddl_plan(const GroundTask& task, const 
   const auto& nodes = kplan.nodes();
   std::vector<int> memo(nodes.size(), -2);  // -2: not converted yet
   std::string failure;
-  // Pre-order: a node is added before its children, so the root comes first.
-  std::function<int(int)> convert = [&](int k) -> int {
-    if (k < 0) return -1;
-    if (memo[static_cast<std::size_t>(k)] != -2) return memo[static_cast<std::size_t>(k)];
-    const kn::PlanNode& n = nodes[static_cast<std::size_t>(k)];
-    int result = -1;
-    switch (n.kind) {
-      case kn::PlanNode::Kind::kGoal:
-        result = out.add_goal();
-        memo[static_cast<std::size_t>(k)] = result;
-        break;
-      case kn::PlanNode::Kind::kStep: {
-        const std::size_t src = tr.source_action[static_cast<std::size_t>(n.action)];
-        if (src == Translation::kNoSource) {  // a knowledge-only inference step
-          result = convert(n.next);
-          memo[static_cast<std::size_t>(k)] = result;
-          break;
-        }
-        const GroundAction& g = task.actions[src];
-        result = out.add_action(g.name, g.args);
-        memo[static_cast<std::size_t>(k)] = result;
-        const int next = convert(n.next);
-        out.nodes[static_cast<std::size_t>(result)].next = next;
-        break;
+  // Pre-order (a node is added before its children, so the root comes first), with an
+  // explicit stack: a plan may have more steps on one path than the call stack has frames.
+  // Each frame is the recursive "convert(k)"; `ret` is what the last finished frame returned.
+  struct Frame {
+    int k;
+    int stage;   // 0: enter; 1: after an inference step's next; 2: after next; 3/4: branches
+    int result;  // the node made for k
+  };
+  std::vector<Frame> stack;
+  int ret = -1;
+  stack.push_back({kplan.root(), 0, -1});
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    const int k = f.k;
+    if (f.stage == 0) {
+      if (k < 0 || memo[static_cast<std::size_t>(k)] != -2) {
+        ret = k < 0 ? -1 : memo[static_cast<std::size_t>(k)];
+        stack.pop_back();
+        continue;
       }
-      case kn::PlanNode::Kind::kBranch: {
-        const int atom = ground_atom[static_cast<std::size_t>(n.atom)];
-        if (atom < 0) {
-          failure = "the plan branches on the auxiliary atom " + tr.task.atom_name(n.atom);
-          memo[static_cast<std::size_t>(k)] = -1;
-          break;
+      const kn::PlanNode& n = nodes[static_cast<std::size_t>(k)];
+      switch (n.kind) {
+        case kn::PlanNode::Kind::kGoal:
+          ret = out.add_goal();
+          memo[static_cast<std::size_t>(k)] = ret;
+          stack.pop_back();
+          continue;
+        case kn::PlanNode::Kind::kStep: {
+          const std::size_t src = tr.source_action[static_cast<std::size_t>(n.action)];
+          if (src == Translation::kNoSource) {  // a knowledge-only inference step
+            f.stage = 1;
+          } else {
+            const GroundAction& g = task.actions[src];
+            f.result = out.add_action(g.name, g.args);
+            memo[static_cast<std::size_t>(k)] = f.result;
+            f.stage = 2;
+          }
+          stack.push_back({n.next, 0, -1});  // invalidates f
+          continue;
         }
-        const GroundAtomParts& parts = task.atoms[static_cast<std::size_t>(atom)];
-        result = out.add_observe(parts.predicate, parts.args, -1, -1);
-        memo[static_cast<std::size_t>(k)] = result;
-        const int t = convert(n.if_true);
-        const int f = convert(n.if_false);
-        out.nodes[static_cast<std::size_t>(result)].if_true = t;
-        out.nodes[static_cast<std::size_t>(result)].if_false = f;
-        break;
+        case kn::PlanNode::Kind::kBranch: {
+          const int atom = ground_atom[static_cast<std::size_t>(n.atom)];
+          if (atom < 0) {
+            failure = "the plan branches on the auxiliary atom " + tr.task.atom_name(n.atom);
+            memo[static_cast<std::size_t>(k)] = -1;
+            ret = -1;
+            stack.pop_back();
+            continue;
+          }
+          const GroundAtomParts& parts = task.atoms[static_cast<std::size_t>(atom)];
+          f.result = out.add_observe(parts.predicate, parts.args, -1, -1);
+          memo[static_cast<std::size_t>(k)] = f.result;
+          f.stage = 3;
+          stack.push_back({n.if_true, 0, -1});  // invalidates f
+          continue;
+        }
       }
     }
-    return result;
-  };
-  out.root = convert(kplan.root());
+    const kn::PlanNode& n = nodes[static_cast<std::size_t>(k)];
+    if (f.stage == 1) {
+      memo[static_cast<std::size_t>(k)] = ret;  // ret passes through unchanged
+      stack.pop_back();
+    } else if (f.stage == 2) {
+      out.nodes[static_cast<std::size_t>(f.result)].next = ret;
+      ret = f.result;
+      stack.pop_back();
+    } else if (f.stage == 3) {
+      out.nodes[static_cast<std::size_t>(f.result)].if_true = ret;
+      f.stage = 4;
+      stack.push_back({n.if_false, 0, -1});  // invalidates f
+    } else {
+      out.nodes[static_cast<std::size_t>(f.result)].if_false = ret;
+      ret = f.result;
+      stack.pop_back();
+    }
+  }
+  out.root = ret;
   if (!failure.empty()) return std::unexpected(failure);
   return out;
 }
@@ -110,6 +143,8 @@ std::string_view to_string(PddlStatus s) {
       return "invalid-plan";
     case PddlStatus::kUnsolvable:
       return "unsolvable";
+    case PddlStatus::kNoPlanFound:
+      return "no-plan-found";
     case PddlStatus::kLimit:
       return "limit";
     case PddlStatus::kRejected:
@@ -130,27 +165,60 @@ PlanSize plan_size(const PlanTree& plan) {
     bool done = false;
   };
   std::vector<Agg> memo(plan.nodes.size());
-  std::function<Agg(int)> go = [&](int i) -> Agg {
-    if (i < 0) return {};
-    Agg& m = memo[static_cast<std::size_t>(i)];
-    if (m.done) return m;
-    const PlanNode& n = plan.nodes[static_cast<std::size_t>(i)];
-    Agg r;
-    if (n.kind == PlanNode::Kind::kAction) {
-      r = go(n.next);
-      r.steps += 1;
-      r.depth += 1;
-    } else if (n.kind == PlanNode::Kind::kObserve) {
-      const Agg t = go(n.if_true), f = go(n.if_false);
-      r.steps = t.steps + f.steps;
-      r.branches = t.branches + f.branches + 1;
-      r.depth = std::max(t.depth, f.depth);
-    }
-    r.done = true;
-    memo[static_cast<std::size_t>(i)] = r;
-    return r;
+  // Post-order with an explicit stack (deep plans must not overflow the call stack).
+  struct Frame {
+    int i;
+    int stage;  // 0: enter; 1: after next; 2: after if_true; 3: after if_false
+    Agg t;      // the if_true result while the if_false one is computed
   };
-  const Agg a = go(plan.root);
+  std::vector<Frame> stack{{plan.root, 0, {}}};
+  Agg ret;
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    if (f.stage == 0) {
+      if (f.i < 0 || memo[static_cast<std::size_t>(f.i)].done) {
+        ret = f.i < 0 ? Agg{} : memo[static_cast<std::size_t>(f.i)];
+        stack.pop_back();
+        continue;
+      }
+      const PlanNode& n = plan.nodes[static_cast<std::size_t>(f.i)];
+      if (n.kind == PlanNode::Kind::kAction) {
+        f.stage = 1;
+        stack.push_back({n.next, 0, {}});  // invalidates f
+        continue;
+      }
+      if (n.kind == PlanNode::Kind::kObserve) {
+        f.stage = 2;
+        stack.push_back({n.if_true, 0, {}});  // invalidates f
+        continue;
+      }
+      ret = Agg{0, 0, 0, true};  // a goal leaf
+      memo[static_cast<std::size_t>(f.i)] = ret;
+      stack.pop_back();
+      continue;
+    }
+    const PlanNode& n = plan.nodes[static_cast<std::size_t>(f.i)];
+    if (f.stage == 1) {
+      ret.steps += 1;
+      ret.depth += 1;
+    } else if (f.stage == 2) {
+      f.t = ret;
+      f.stage = 3;
+      stack.push_back({n.if_false, 0, {}});  // invalidates f
+      continue;
+    } else {
+      Agg r;
+      r.steps = f.t.steps + ret.steps;
+      r.branches = f.t.branches + ret.branches + 1;
+      r.depth = std::max(f.t.depth, ret.depth);
+      ret = r;
+    }
+    ret.done = true;
+    memo[static_cast<std::size_t>(f.i)] = ret;
+    stack.pop_back();
+  }
+  const Agg a = ret;
+
   s.tree_steps = a.steps;
   s.tree_branches = a.branches;
   s.depth = a.depth;
@@ -164,9 +232,30 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   PddlSolution sol;
   sol.domain_file = domain_path;
   sol.problem_file = problem_path;
+  const auto limit = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(std::max(0.0, options.time_limit_s)));
+  Watchdog watchdog(start + limit, options.memory_limit_mb << 20, options.cancel,
+                    std::chrono::milliseconds(
+                        static_cast<long>(std::max(0.0, options.unresponsive_grace_s) * 1000)),
+                    options.on_unresponsive);
   auto finish = [&]() -> std::expected<PddlSolution, Error> {
     sol.times.total_s = since(start);
+    sol.peak_rss_bytes = std::max(watchdog.peak_rss_bytes(), resident_bytes());
     return std::move(sol);
+  };
+  // A limit reached by the watchdog: "no plan found (time limit of 60 s reached in grounding)".
+  auto limit_reason = [&](const char* phase) {
+    std::string why = watchdog.reason();
+    if (why == "time limit reached") {
+      why = fmt::format("time limit of {} s reached", options.time_limit_s);
+    }
+    return fmt::format("no plan found ({} {})", why, phase);
+  };
+  auto stopped = [&](const char* phase) -> std::optional<std::expected<PddlSolution, Error>> {
+    if (!watchdog.stop().load()) return std::nullopt;
+    sol.status = PddlStatus::kLimit;
+    sol.reason = limit_reason(phase);
+    return finish();
   };
   auto reject = [&](const Error& e) {
     sol.status = PddlStatus::kRejected;
@@ -182,6 +271,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   sol.domain_name = input->domain.name;
   sol.problem_name = input->problem.name;
   for (const Error& w : input->warnings) sol.notes.push_back(w.to_string("warning"));
+  if (auto s = stopped("while loading")) return std::move(*s);
 
   t0 = Clock::now();
   auto task = ground(*input);
@@ -192,6 +282,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   for (const GroundAction& a : task->actions) sol.task.sensing_actions += a.observe ? 1 : 0;
   sol.task.oneofs = task->oneof.size();
   sol.task.clauses = task->clauses.size();
+  if (auto s = stopped("while grounding")) return std::move(*s);
 
   t0 = Clock::now();
   auto tr = to_knowledge_task(*task, options.translate);
@@ -199,27 +290,43 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   if (!tr) return reject(tr.error());
   sol.notes.insert(sol.notes.end(), tr->notes.begin(), tr->notes.end());
   sol.task.knowledge_actions = tr->task.actions().size();
+  sol.incomplete = tr->incomplete;
+  if (auto s = stopped("while translating")) return std::move(*s);
 
   kn::SymbolicOracle oracle(kn::SymbolicRules{});
   kn::PlannerOptions popt;
-  popt.time_limit_s = options.time_limit_s;
+  // The planner's own clock is a second line: the watchdog's stop flag is the limit.
+  popt.time_limit_s = std::max(0.0, options.time_limit_s - since(start));
   popt.node_limit = options.node_limit;
-  popt.cancel = options.cancel;
+  popt.cancel = &watchdog.stop();
   t0 = Clock::now();
   const kn::PlanResult r = kn::plan(tr->task, oracle, popt);
   sol.times.plan_s = since(t0);
   sol.expanded = r.stats.expanded;
   sol.generated = r.stats.generated;
+  sol.evaluated = r.stats.evaluated;
+  sol.reused = r.stats.reused;
+  sol.planner_state_bytes = r.stats.peak_memory_bytes;
   switch (r.status) {
     case kn::PlanStatus::kSolved:
       break;
     case kn::PlanStatus::kUnsolvable:
+      // Exhausting the knowledge-level search proves nothing about the PDDL problem when the
+      // translation lost information on the way.
+      if (!sol.incomplete.empty()) {
+        sol.status = PddlStatus::kNoPlanFound;
+        std::string why;
+        for (const std::string& i : sol.incomplete) why += (why.empty() ? "" : "; ") + i;
+        sol.reason = "no plan found (incomplete: " + why + ")";
+        return finish();
+      }
       sol.status = PddlStatus::kUnsolvable;
       sol.reason = r.reason.empty() ? "no plan exists at the knowledge level" : r.reason;
       return finish();
     case kn::PlanStatus::kLimitReached:
       sol.status = PddlStatus::kLimit;
-      sol.reason = r.reason;
+      sol.reason = watchdog.stop().load() ? limit_reason("while planning")
+                                          : "no plan found (" + r.reason + ")";
       return finish();
     case kn::PlanStatus::kInvalidInput:
       return reject(make_error(problem_path, {}, "inconsistent initial knowledge: " + r.reason));
@@ -237,6 +344,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   if (!options.validate) return finish();
 
   ValidationOptions vopt = options.validation;
+  vopt.cancel = &watchdog.stop();
   vopt.branch_sources.clear();
   for (const ObservationLink& l : tr->links) {
     vopt.branch_sources.push_back({l.observed, l.informed, l.establishers, l.assigners});
@@ -250,6 +358,12 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
     return finish();
   }
   sol.validation = *v;
+  if (v->cancelled) {
+    // A plan that was not validated is not reported as solved.
+    sol.status = PddlStatus::kLimit;
+    sol.reason = limit_reason("while validating the plan found");
+    return finish();
+  }
   if (!v->valid) {
     sol.status = PddlStatus::kInvalidPlan;
     sol.reason = v->failure ? v->failure->to_string() : "the validator rejects the plan";
@@ -289,6 +403,11 @@ std::string to_json(const PddlSolution& s) {
       s.task.knowledge_actions);
   o += fmt::format("  \"search\": {{\"expanded\": {}, \"generated\": {}}},\n", s.expanded,
                    s.generated);
+  o += fmt::format("  \"incomplete\": {},\n", json_strings(s.incomplete));
+  o += fmt::format(
+      "  \"stats\": {{\"expanded\": {}, \"generated\": {}, \"evaluated\": {}, \"reused\": {}, "
+      "\"planner_state_bytes\": {}, \"peak_rss_bytes\": {}}},\n",
+      s.expanded, s.generated, s.evaluated, s.reused, s.planner_state_bytes, s.peak_rss_bytes);
   const bool has_plan = s.status == PddlStatus::kSolved || s.status == PddlStatus::kInvalidPlan;
   if (has_plan) {
     o += fmt::format(

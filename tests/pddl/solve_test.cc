@@ -148,10 +148,13 @@ TEST(SolvePddlTest, GeneralClausesPropagatedAsFactsBecomeKnown) {
   EXPECT_EQ(r.rejection->where.line, 9);
 }
 
-TEST(SolvePddlTest, UnsolvableInstance) {
+// trap has no plan, but its conditional effects on the unknown lever are approximated, so
+// the exhausted search proves nothing and the answer says so.
+TEST(SolvePddlTest, UnsolvableButApproximatedIsNoPlanFound) {
   const PddlSolution s = solve_ok("trap_domain.pddl", "trap_problem.pddl");
-  EXPECT_EQ(s.status, PddlStatus::kUnsolvable) << s.reason;
-  EXPECT_FALSE(s.reason.empty());
+  EXPECT_EQ(s.status, PddlStatus::kNoPlanFound) << s.reason;
+  EXPECT_EQ(s.reason.rfind("no plan found (incomplete: ", 0), 0u) << s.reason;
+  EXPECT_FALSE(s.incomplete.empty());
   EXPECT_FALSE(s.validation.has_value());
   const json j = check_json(s);
   EXPECT_TRUE(j["plan"].is_null());
@@ -221,6 +224,23 @@ TEST(SolvePddlTest, RejectionIsAStatusWithTheSourcePosition) {
   EXPECT_EQ(j["rejection"]["line"], 2);
   EXPECT_EQ(j["rejection"]["column"], 10);
   EXPECT_EQ(j["rejection"]["file"], p);
+}
+
+// plan_size walks the plan with an explicit stack: a path of 300000 steps (more frames than
+// the call stack holds with the recursive walk) is measured, shared sub-plans once.
+TEST(SolvePddlTest, PlanSizeOfAVeryDeepPlan) {
+  PlanTree plan;
+  const int goal = plan.add_goal();
+  int next = goal;
+  const int steps = 300'000;
+  for (int i = 0; i < steps; ++i) next = plan.add_action("a", {}, next);
+  const int branch = plan.add_observe("p", {}, next, next);  // both outcomes share the path
+  plan.root = branch;
+  const PlanSize size = plan_size(plan);
+  EXPECT_EQ(size.depth, steps);
+  EXPECT_EQ(size.tree_steps, 2.0 * steps);
+  EXPECT_EQ(size.tree_branches, 1.0);
+  EXPECT_EQ(size.branch_points, 1u);
 }
 
 TEST(SolvePddlTest, LooksLikePddl) {

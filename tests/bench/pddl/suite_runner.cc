@@ -36,8 +36,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct Outcome {
-  std::string status;  // solved / invalid-plan / unsolvable / limit / rejected / input error /
-                       // killed / crashed
+  // solved / invalid-plan / unsolvable / no-plan-found / limit / rejected / input error /
+  // killed / crashed
+  std::string status;
   double total_s = 0, plan_s = 0;
   long nodes = 0, branch_points = 0, depth = 0;
   double tree_steps = 0;
@@ -59,17 +60,38 @@ bool g_ex_falso = true;
 kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
     kvp::pddl::TranslateOptions::ExactlyOne::kKx;
 
+// One result line to the parent: status, times, plan size, validation, detail (tab-separated).
+void write_record(int fd, std::string record) {
+  record += "\n";
+  for (std::size_t off = 0; off < record.size();) {
+    const ssize_t n = write(fd, record.data() + off, record.size() - off);
+    if (n <= 0) break;
+    off += static_cast<std::size_t>(n);
+  }
+}
+
 [[noreturn]] void run_child(int fd, const std::string& domain, const std::string& problem,
                             double limit, long memory_mb) {
   if (memory_mb > 0) {
-    const rlim_t bytes = static_cast<rlim_t>(memory_mb) * 1024 * 1024;
+    // solve_pddl's own watchdog stops cleanly at the limit; the address-space limit (twice as
+    // large: virtual memory exceeds the resident set) only catches what it cannot stop.
+    const rlim_t bytes = static_cast<rlim_t>(memory_mb) * 2 * 1024 * 1024;
     const rlimit rl{bytes, bytes};
     setrlimit(RLIMIT_AS, &rl);
   }
   kvp::pddl::PddlSolveOptions opt;
   opt.time_limit_s = limit;
+  opt.memory_limit_mb = memory_mb > 0 ? static_cast<std::size_t>(memory_mb) : 0;
   opt.translate.exactly_one = g_exactly_one;
   opt.translate.ex_falso = g_ex_falso;
+  // As kvp-plan: when solve_pddl cannot return 0.3 s after a limit (releasing a large search
+  // space, a phase that cannot be interrupted), the child reports the limit and exits.
+  opt.on_unresponsive = [fd](const std::string& reason, std::size_t) {
+    write_record(fd, fmt::format("limit\t0\t0\t0\t0\t0\t0\t0\t0\tno plan found ({}; stopped by "
+                                 "the watchdog)",
+                                 one_line(reason)));
+    _exit(0);
+  };
   std::string record;
   auto s = kvp::pddl::solve_pddl(domain, problem, opt);
   if (!s) {
@@ -90,12 +112,7 @@ kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
                          s->validation ? s->validation->states_checked : 0,
                          s->validation && s->validation->exhaustive ? 1 : 0, one_line(detail, 400));
   }
-  record += "\n";
-  for (std::size_t off = 0; off < record.size();) {
-    const ssize_t n = write(fd, record.data() + off, record.size() - off);
-    if (n <= 0) break;
-    off += static_cast<std::size_t>(n);
-  }
+  write_record(fd, record);
   _exit(0);
 }
 
@@ -176,7 +193,8 @@ Outcome run_one(const std::string& domain, const std::string& problem, double li
 }
 
 struct Family {
-  int instances = 0, solved = 0, rejected = 0, limit = 0, unsolvable = 0, other = 0;
+  int instances = 0, solved = 0, rejected = 0, limit = 0, unsolvable = 0, no_plan_found = 0,
+      other = 0;
   std::string largest;
   double largest_s = 0, largest_rss = 0;
   long largest_bytes = -1;
@@ -258,6 +276,8 @@ int main(int argc, char** argv) {
       ++fam.limit;
     } else if (o.status == "unsolvable") {
       ++fam.unsolvable;
+    } else if (o.status == "no-plan-found") {
+      ++fam.no_plan_found;
     } else {
       ++fam.other;
       if (o.status == "invalid-plan") ++invalid;
@@ -276,15 +296,17 @@ int main(int argc, char** argv) {
   }
   fmt::print(
       "\n| family | instances | solved + validated | coverage | rejected | limit | unsolvable | "
-      "largest solved (by file size) | its time s | its peak RSS MB | max peak RSS MB |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "no plan found (incomplete) | largest solved (by file size) | its time s | its peak RSS MB "
+      "| max peak RSS MB |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   int total = 0, total_solved = 0;
   for (const auto& [name, fam] : families) {
     total += fam.instances;
     total_solved += fam.solved;
-    fmt::print("| {} | {} | {} | {:.0f}% | {} | {} | {} | {} | {} | {} | {:.0f} |\n", name,
+    fmt::print("| {} | {} | {} | {:.0f}% | {} | {} | {} | {} | {} | {} | {} | {:.0f} |\n", name,
                fam.instances, fam.solved, 100.0 * fam.solved / fam.instances, fam.rejected,
-               fam.limit, fam.unsolvable, fam.largest.empty() ? "-" : fam.largest,
+               fam.limit, fam.unsolvable, fam.no_plan_found,
+               fam.largest.empty() ? "-" : fam.largest,
                fam.largest.empty() ? "-" : fmt::format("{:.2f}", fam.largest_s),
                fam.largest.empty() ? "-" : fmt::format("{:.0f}", fam.largest_rss), fam.max_rss);
   }
