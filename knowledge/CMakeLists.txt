@@ -22,6 +22,7 @@ add_library(kvp_knowledge
   planner_and_or.cc
   plan_tree.cc
   validator.cc
+  explain.cc
 )
 target_link_libraries(kvp_knowledge PUBLIC fmt::fmt)
 kvp_warnings(kvp_knowledge)

@@ -55,8 +55,12 @@ void Compiler::ground_effects(const std::vector<ast::Effect>& effects, Binding& 
         break;
       }
       case K::kForall: {
-        std::vector<const ast::Formula*> none;
-        enumerate(e.vars, none, b, 0, false,
+        // `forall(?g) (K(static(?g, ..)) => ...)`: only the instances whose static condition
+        // holds produce effects, so the static relation enumerates them.
+        std::vector<const ast::Formula*> gens;
+        if (e.body.size() == 1 && e.body[0].kind == K::kWhen)
+          collect_generators(e.body[0].cond, gens, false);
+        enumerate(e.vars, gens, b, 0, false,
                   [&](Binding& inner) { ground_effects(e.body, inner, cond, ga); });
         for (const auto& v : e.vars) b.erase(v.var);
         break;
@@ -88,6 +92,7 @@ bool Compiler::contradictory(const std::vector<Condition>& cs) {
 std::vector<GroundAction> Compiler::ground_actions() {
   std::vector<GroundAction> out;
   bool runtime = !rt_objects_.empty();
+  compute_possible_values();
   for (const auto& a : d_.actions) {
     file_ = d_.file;
     grounding_loc_ = a.loc;

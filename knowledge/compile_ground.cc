@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace kvp::knowledge::compile_internal {
 
 // ---- grounding ----------------------------------------------------------------------
@@ -162,20 +164,74 @@ void Compiler::ground_formula(const ast::Formula& f, Binding& b, GroundConj& out
   }
 }
 
-// Positive static K(...) conjuncts can enumerate variable bindings from the static database.
-void Compiler::collect_generators(const ast::Formula& f,
-                                  std::vector<const ast::Formula*>& out) const {
+// Positive static K(...) conjuncts (and possible fluent values) enumerate variable bindings.
+void Compiler::collect_generators(const ast::Formula& f, std::vector<const ast::Formula*>& out,
+                                  bool fluent_ok) const {
+  size_t first = out.size();
+  collect_generators_rec(f, out, fluent_ok);
+  // Static relations first: they usually bind the most selective variables.
+  std::stable_partition(out.begin() + static_cast<long>(first), out.end(),
+                        [&](const ast::Formula* g) {
+                          return g->lit.value ? !funcs_.at(g->lit.atom.name).fluent
+                                              : !preds_.at(g->lit.atom.name).fluent;
+                        });
+}
+
+void Compiler::collect_generators_rec(const ast::Formula& f, std::vector<const ast::Formula*>& out,
+                                      bool fluent_ok) const {
   using K = ast::Formula::Kind;
   if (f.kind == K::kAnd) {
-    for (const auto& c : f.children) collect_generators(c, out);
+    for (const auto& c : f.children) collect_generators_rec(c, out, fluent_ok);
     return;
   }
   if (f.kind != K::kK) return;
   if (f.lit.value) {
-    if (!funcs_.at(f.lit.atom.name).fluent) out.push_back(&f);
+    const auto& fi = funcs_.at(f.lit.atom.name);
+    if (!fi.fluent || (fluent_ok && use_possible_ && possible_value_.count(f.lit.atom.name)))
+      out.push_back(&f);
   } else if (!preds_.at(f.lit.atom.name).fluent) {
     out.push_back(&f);
   }
+}
+
+const std::vector<std::vector<ObjectId>>* Compiler::generator_tuples(
+    const ast::Literal& l, uint32_t mask, const std::vector<ObjectId>& key) {
+  std::string name;
+  bool fluent_fn = l.value && funcs_.at(l.atom.name).fluent;
+  if (l.value)
+    name = (fluent_fn ? "P:" : "V:") + l.atom.name;
+  else
+    name = (l.negated ? "F:" : "T:") + l.atom.name;
+  auto [it, fresh] = relations_.try_emplace(name);
+  Relation& r = it->second;
+  if (fresh) {
+    if (fluent_fn) {
+      auto pv = possible_value_.find(l.atom.name);
+      if (pv != possible_value_.end()) r.tuples.assign(pv->second.begin(), pv->second.end());
+    } else if (l.value) {
+      auto sv = static_value_.find(l.atom.name);
+      if (sv != static_value_.end())
+        for (const auto& [args, v] : sv->second) {
+          r.tuples.push_back(args);
+          r.tuples.back().push_back(v);
+        }
+    } else {
+      auto& m = l.negated ? static_false_ : static_true_;
+      auto st = m.find(l.atom.name);
+      if (st != m.end()) r.tuples.assign(st->second.begin(), st->second.end());
+    }
+  }
+  if (mask == 0) return &r.tuples;
+  if (r.indexed.insert(mask).second)
+    for (const auto& t : r.tuples) {
+      std::vector<ObjectId> k;
+      for (size_t i = 0; i < t.size(); ++i)
+        if (mask & (1u << i)) k.push_back(t[i]);
+      r.index[{mask, std::move(k)}].push_back(t);
+    }
+  auto jt = r.index.find({mask, key});
+  static const std::vector<std::vector<ObjectId>> kNone;
+  return jt == r.index.end() ? &kNone : &jt->second;
 }
 
 bool Compiler::bind(const ast::Term& t, ObjectId v, Binding& b, std::vector<std::string>& bound,
@@ -205,24 +261,30 @@ void Compiler::enumerate(const std::vector<ast::Param>& vars,
   }
   if (gi < gens.size()) {
     const ast::Literal& l = gens[gi]->lit;
-    auto try_tuple = [&](const std::vector<ObjectId>& args, ObjectId value) {
+    // Positions already determined (constants, bound variables) select the tuples through an
+    // index: the product is never formed over tuples that cannot match.
+    std::vector<const ast::Term*> pos;
+    for (const auto& a : l.atom.args) pos.push_back(&a);
+    if (l.value) pos.push_back(&*l.value);
+    uint32_t mask = 0;
+    std::vector<ObjectId> key;
+    for (size_t i = 0; i < pos.size() && i < 32; ++i) {
+      const ast::Term& t = *pos[i];
+      if (!t.is_var) {
+        mask |= 1u << i;
+        key.push_back(*b_.find_object(t.name));
+      } else if (auto it = b.find(t.name); it != b.end()) {
+        mask |= 1u << i;
+        key.push_back(it->second);
+      }
+    }
+    const auto* tuples = generator_tuples(l, mask, key);
+    for (const auto& tup : *tuples) {
       std::vector<std::string> bound;
-      bool ok = true;
-      for (size_t i = 0; ok && i < args.size(); ++i)
-        ok = bind(l.atom.args[i], args[i], b, bound, open);
-      if (ok && l.value) ok = bind(*l.value, value, b, bound, open);
+      bool ok = tup.size() == pos.size();
+      for (size_t i = 0; ok && i < pos.size(); ++i) ok = bind(*pos[i], tup[i], b, bound, open);
       if (ok) enumerate(vars, gens, b, gi + 1, runtime, cb);
       for (const auto& n : bound) b.erase(n);
-    };
-    if (l.value) {
-      auto it = static_value_.find(l.atom.name);
-      if (it == static_value_.end()) return;
-      for (const auto& [args, v] : it->second) try_tuple(args, v);
-    } else {
-      auto& m = l.negated ? static_false_ : static_true_;
-      auto it = m.find(l.atom.name);
-      if (it == m.end()) return;
-      for (const auto& args : it->second) try_tuple(args, kNoObject);
     }
     return;
   }
@@ -239,6 +301,68 @@ void Compiler::enumerate(const std::vector<ast::Param>& vars,
     if (runtime && runtime_vars_.count(v.var) && t < static_cast<TypeId>(rt_objects_.size()))
       for (ObjectId o : rt_objects_[t]) each(o);
     return;
+  }
+}
+
+namespace {
+bool sets_value(const std::vector<ast::Effect>& effects) {
+  for (const auto& e : effects)
+    if ((e.kind == ast::Effect::Kind::kAdd && e.db == "Kf" && e.lit.value) || sets_value(e.body))
+      return true;
+  return false;
+}
+}  // namespace
+
+void Compiler::compute_possible_values() {
+  possible_value_.clear();
+  relations_.clear();
+  use_possible_ = false;
+  // Run-time variables can be values (K(t = [t]) through Kv): no approximation then.
+  if (!rt_objects_.empty()) return;
+  for (const auto& [name, fi] : funcs_)
+    if (fi.fluent && !fi.kv_capable) possible_value_[name];
+  const Task& t = b_.peek();
+  for (auto [term, v] : t.initial().kf_values) {
+    const GroundTerm& gt = t.terms()[term];
+    auto it = possible_value_.find(gt.function);
+    if (it == possible_value_.end()) continue;
+    auto tup = gt.args;
+    tup.push_back(v);
+    it->second.insert(std::move(tup));
+  }
+  for (const auto& a : d_.actions) {
+    if (!sets_value(a.effects)) continue;
+    grounding_loc_ = a.loc;
+    std::vector<const ast::Formula*> gens;
+    collect_generators(a.pre, gens, false);
+    Binding b;
+    // Only the static generators filter (a superset; nothing is interned here).
+    enumerate(a.params, gens, b, 0, false,
+              [&](Binding& full) { collect_set_values(a.effects, full); });
+  }
+  relations_.clear();
+  use_possible_ = true;
+}
+
+void Compiler::collect_set_values(const std::vector<ast::Effect>& effects, Binding& b) {
+  using K = ast::Effect::Kind;
+  for (const auto& e : effects) {
+    if (e.kind == K::kAdd && e.db == "Kf" && e.lit.value) {
+      auto it = possible_value_.find(e.lit.atom.name);
+      if (it == possible_value_.end()) continue;
+      auto tup = ground_args(e.lit.atom, b);
+      tup.push_back(ground_arg(*e.lit.value, b));
+      it->second.insert(std::move(tup));
+    } else if (e.kind == K::kWhen) {
+      collect_set_values(e.body, b);
+    } else if (e.kind == K::kForall && sets_value(e.body)) {
+      std::vector<const ast::Formula*> gens;
+      if (e.body.size() == 1 && e.body[0].kind == K::kWhen)
+        collect_generators(e.body[0].cond, gens, false);
+      enumerate(e.vars, gens, b, 0, false,
+                [&](Binding& inner) { collect_set_values(e.body, inner); });
+      for (const auto& v : e.vars) b.erase(v.var);
+    }
   }
 }
 

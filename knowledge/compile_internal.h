@@ -89,7 +89,23 @@ class Compiler {
   bool static_known(const std::string& pred, const std::vector<ObjectId>& args, bool value);
   ObjectId static_value(const std::string& f, const std::vector<ObjectId>& args);
   void ground_formula(const ast::Formula& f, Binding& b, GroundConj& out);
-  void collect_generators(const ast::Formula& f, std::vector<const ast::Formula*>& out) const;
+  /// Positive K(...) conjuncts of `f` that can enumerate bindings: static predicates and
+  /// functions, and (when `fluent_ok` and possible values are known) fluent function values.
+  /// Static generators come first.
+  void collect_generators(const ast::Formula& f, std::vector<const ast::Formula*>& out,
+                          bool fluent_ok = true) const;
+  void collect_generators_rec(const ast::Formula& f, std::vector<const ast::Formula*>& out,
+                              bool fluent_ok) const;
+  /// Tuples (args, then the value for a function) of a generator literal, indexed by the
+  /// positions `mask` binds (bit i: position i is known, with the values in `key`).
+  const std::vector<std::vector<ObjectId>>* generator_tuples(const ast::Literal& l, uint32_t mask,
+                                                             const std::vector<ObjectId>& key);
+  /// Over-approximates, per fluent function without Kv, the (args, value) pairs that can ever
+  /// be known: the initial values plus every add(Kf, f(..) = v) of an action instance whose
+  /// static preconditions hold. K(f(..) = v) outside that set never holds, so such literals
+  /// generate bindings like static ones (grounding follows what is reachable).
+  void compute_possible_values();
+  void collect_set_values(const std::vector<ast::Effect>& effects, Binding& b);
   bool bind(const ast::Term& t, ObjectId v, Binding& b, std::vector<std::string>& bound,
             const std::set<std::string>& open) const;
   void enumerate(const std::vector<ast::Param>& vars, const std::vector<const ast::Formula*>& gens,
@@ -123,6 +139,17 @@ class Compiler {
   std::set<std::string> runtime_vars_;
   std::unordered_map<std::string, std::set<std::vector<ObjectId>>> static_true_, static_false_;
   std::unordered_map<std::string, std::map<std::vector<ObjectId>, ObjectId>> static_value_;
+  /// Fluent function -> possible (args..., value) tuples (compute_possible_values).
+  std::unordered_map<std::string, std::set<std::vector<ObjectId>>> possible_value_;
+  bool use_possible_ = false;
+  /// Generator relations and their indexes, built lazily ("T:" / "F:" static predicate true /
+  /// false, "V:" static function, "P:" possible fluent values).
+  struct Relation {
+    std::vector<std::vector<ObjectId>> tuples;
+    std::map<std::pair<uint32_t, std::vector<ObjectId>>, std::vector<std::vector<ObjectId>>> index;
+    std::set<uint32_t> indexed;
+  };
+  std::unordered_map<std::string, Relation> relations_;
 };
 
 }  // namespace kvp::knowledge::compile_internal

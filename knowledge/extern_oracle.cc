@@ -38,6 +38,7 @@ const ExternResult& ExternCache::evaluate(ExternAtomId e, const KnowledgeState& 
   }
   ++misses_;
   auto r = std::make_unique<ExternResult>(oracle_.evaluate(task_, e, s));
+  if (r->value) holds_somewhere_.insert(e);
   return *results_.emplace(std::move(k), std::move(r)).first->second;
 }
 

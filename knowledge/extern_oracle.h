@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "knowledge/semantics.h"
@@ -58,6 +59,9 @@ class ExternCache : public ExternEvaluator {
   bool holds(ExternAtomId e, const KnowledgeState& s) override { return evaluate(e, s).value; }
   const std::optional<StateFootprint>& footprint(ExternAtomId e);
   long hits() const { return hits_; }
+  /// True once some evaluation of `e` (in any state) held: a failure explanation names only
+  /// the checks that never held, not those that merely fail in one state.
+  bool ever_held(ExternAtomId e) const { return holds_somewhere_.count(e) != 0; }
   long misses() const { return misses_; }
 
  private:
@@ -66,6 +70,7 @@ class ExternCache : public ExternEvaluator {
   ExternOracle& oracle_;
   std::unordered_map<ExternAtomId, std::optional<StateFootprint>> footprints_;
   std::unordered_map<std::string, std::unique_ptr<ExternResult>> results_;
+  std::unordered_set<ExternAtomId> holds_somewhere_;
   long hits_ = 0;
   long misses_ = 0;
 };

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <optional>
 
+#include "knowledge/explain.h"
 #include "knowledge/goal_agenda.h"
 #include "knowledge/planner_internal.h"
 #include "knowledge/relaxation.h"
@@ -44,7 +45,11 @@ PlanResult Planner::run() {
     if (relaxed_.goal_facts()[g] == RelaxedTask::kImpossible &&
         !holds(task_, task_.goal()[g], *init, &cache_)) {
       result.status = PlanStatus::kUnsolvable;
-      result.reason = "goal " + task_.condition_name(task_.goal()[g]) + " can never hold";
+      result.explanation = explain_failure(relaxed_, *init, cache_);
+      result.explanation.search_complete = true;  // proven without search
+      result.reason = "goal " + task_.condition_name(task_.goal()[g]) +
+                      " can never hold (no effect or initial knowledge gives it; no search " +
+                      "needed); " + result.explanation.to_string();
       return result;
     }
   goal_node_ = add_node(PlanNode{}, goal_w());
@@ -67,10 +72,21 @@ PlanResult Planner::run() {
     result.plan = std::move(tree_);
   } else if (limit_hit_) {
     result.status = PlanStatus::kLimitReached;
-    result.reason = limit_reason_;
+    result.reason = limit_reason_ + " (search incomplete)";
   } else {
     result.status = PlanStatus::kUnsolvable;
-    result.reason = "search space exhausted: no contingent plan exists";
+    result.reason = "search space exhausted (complete search): no contingent plan exists";
+  }
+  if (!root) {
+    // Say why, as far as the relaxation can tell: unreachable goals, the missing knowledge,
+    // the extern checks that block their achievers.
+    result.explanation = explain_failure(relaxed_, *init, cache_);
+    result.explanation.search_complete = result.status == PlanStatus::kUnsolvable;
+    // After a limit, "the actions interfere" would claim more than is known: say only what
+    // the relaxation proves.
+    const auto& e = result.explanation;
+    if (e.search_complete || !e.unreachable_goals.empty() || !e.blocked_goals.empty())
+      result.reason += "; " + e.to_string();
   }
   return result;
 }

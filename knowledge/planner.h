@@ -19,6 +19,7 @@
 #include <string>
 #include <string_view>
 
+#include "knowledge/explain.h"
 #include "knowledge/extern_oracle.h"
 #include "knowledge/plan_tree.h"
 #include "knowledge/task.h"
@@ -70,7 +71,11 @@ struct PlannerStats {
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kUnsolvable;
-  std::string reason;  ///< for kLimitReached / kInvalidInput / kUnsolvable
+  /// For kLimitReached / kInvalidInput / kUnsolvable: one line saying whether the search was
+  /// complete, then the explanation's summary.
+  std::string reason;
+  /// For kLimitReached / kUnsolvable after a search: the structured form (knowledge/explain.h).
+  FailureExplanation explanation;
   PlanTree plan;
   PlannerStats stats;
 };

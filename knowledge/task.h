@@ -217,6 +217,10 @@ class Task {
   const InitialKnowledge& initial() const { return init_; }
   const std::vector<Condition>& goal() const { return goal_; }
   const std::vector<Implication>& goal_foralls() const { return goal_foralls_; }
+  /// Set by a front end that drops unreachable actions while grounding: queries each of which,
+  /// known initially, would make every goal reachable (e.g. a forgotten `K(handEmpty)`), in
+  /// condition_name form. Used by failure explanations (explain.h); empty if unknown.
+  const std::vector<std::string>& missing_knowledge() const { return missing_knowledge_; }
 
   int num_atoms() const { return static_cast<int>(atoms_.size()); }
   int num_terms() const { return static_cast<int>(terms_.size()); }
@@ -251,6 +255,7 @@ class Task {
   InitialKnowledge init_;
   std::vector<Condition> goal_;
   std::vector<Implication> goal_foralls_;
+  std::vector<std::string> missing_knowledge_;
 };
 
 /// Builds a Task. Interning functions return the existing id for an already known name.
@@ -283,6 +288,7 @@ class TaskBuilder {
   void add_kx(KxSet set) { task_.kx_.push_back(std::move(set)); }
   void add_goal(Condition c) { task_.goal_.push_back(c); }
   void add_goal_forall(Implication i) { task_.goal_foralls_.push_back(std::move(i)); }
+  void add_missing_knowledge(std::string q) { task_.missing_knowledge_.push_back(std::move(q)); }
 
   const Task& peek() const { return task_; }
   Task build() &&;

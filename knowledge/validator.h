@@ -2,6 +2,15 @@
 /// @file
 /// Plan validation, independent of the search: executes a plan tree at the knowledge level
 /// over every branch (semantics.h only) and reports the first failing step with the reason.
+///
+/// The plan is walked as the DAG it is stored as: a node with several parents is validated once
+/// per distinct projection of the knowledge state onto what its sub-plan reads (preconditions,
+/// forallK instances, effect conditions, branch atoms, the goal, extern footprints; all Kx
+/// atoms when the task has Kx sets; the whole state for an extern without a footprint). The
+/// verdict of a sub-plan depends only on that projection, so the cost is proportional to the
+/// stored nodes times the distinct projections reaching them (FORCE SENSING n = 20: 2^20
+/// leaves, about 5n visits). Not thread safe per call; calls on different plans may run in
+/// parallel (they share nothing but the task, read-only, and the oracle, which must then be).
 
 #include <string>
 #include <vector>
@@ -18,8 +27,8 @@ struct ValidationResult {
   /// hold" (the bracket lists the branch outcomes on the way).
   std::string message;
   int failing_node = -1;
-  long paths = 0;  ///< goal leaves reached (over the unfolded tree, up to memoization)
-  long steps = 0;  ///< steps executed
+  long paths = 0;  ///< goal leaves of the unfolded tree (exact; saturates near 2^60)
+  long steps = 0;  ///< nodes executed (once per distinct projection at a shared node)
 };
 
 struct ValidatorOptions {

@@ -236,12 +236,14 @@ k::ExternResult GeometricOracle::reachable(k::ObjectId l, const k::KnowledgeStat
       for (int seed = 0; seed < std::max(1, options_.ik_seeds) && !r.value; ++seed) {
         const IkKey key{l, static_cast<int>(bi), static_cast<int>(pi), holding};
         const auto& q = kinematic_solution(key, seed, target);
+        // The reason names the reach asked for (target to base origin), for explanations.
+        const double reach = (target_w - X_WB.translation()).norm();
         if (!q) {
-          last_failure = "no IK solution";
+          last_failure = fmt::format("no IK solution at {:.2f} m", reach);
           continue;
         }
         if (!checker.is_valid(*q)) {
-          last_failure = "IK solutions in collision";
+          last_failure = fmt::format("no collision-free IK at {:.2f} m", reach);
           continue;
         }
         MotionPayload motion;

@@ -1,7 +1,7 @@
 // kvp-plan: plans from files and prints the plan.
 //
 //   kvp-plan DOMAIN PROBLEM [--format text|json|dot] [--time-limit S] [--stats] [--validate]
-//            [--geometry] [--world WORLD.yaml] [--robot URDF] [--gltf OUT.glb]
+//            [--explain] [--geometry] [--world WORLD.yaml] [--robot URDF] [--gltf OUT.glb]
 //
 // DOMAIN/PROBLEM in the KVP language (deploy/domains/) or contingent PDDL (CLG dialect: a .pddl
 // file or one starting with "(define"). KVP externs are answered by the problem's `oracle:`
@@ -36,7 +36,7 @@ namespace {
 struct Options {
   std::string domain, problem, format = "text";
   double time_limit = 60;
-  bool stats = false, validate = false, geometry = false;
+  bool stats = false, validate = false, geometry = false, explain = false;
   std::string world, robot = std::string(KVP_MODELS_DIR) + "/katana_robotino.urdf", gltf;
 };
 
@@ -135,6 +135,37 @@ std::string summary(const core::MotionPayload& m) {
   return s;
 }
 
+// --explain: every item of the failure explanation, one list per line.
+std::string explanation_text(const k::FailureExplanation& e) {
+  auto line = [](const char* what, const std::vector<std::string>& v) {
+    std::string s = fmt::format("  {}:", what);
+    if (v.empty()) s += " none";
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : " ") + v[i];
+    return s + "\n";
+  };
+  std::string out = "explanation:\n";
+  out += e.search_complete ? "  search: complete (every reachable knowledge state was searched)\n"
+                           : "  search: incomplete (stopped by a limit)\n";
+  out += line("goals no relaxed plan reaches", e.unreachable_goals);
+  out += line("initial knowledge that would make them reachable", e.missing);
+  out += line("goals blocked by extern checks in the start state", e.blocked_goals);
+  out += line("failed extern checks", e.failed_externs);
+  return out;
+}
+
+std::string explanation_json(const k::FailureExplanation& e) {
+  auto list = [](const std::vector<std::string>& v) {
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + k::json_quote(v[i]);
+    return s + "]";
+  };
+  return fmt::format(
+      "{{\"search_complete\": {}, \"unreachable_goals\": {}, \"missing\": {}, "
+      "\"blocked_goals\": {}, \"failed_externs\": {}}}",
+      e.search_complete ? "true" : "false", list(e.unreachable_goals), list(e.missing),
+      list(e.blocked_goals), list(e.failed_externs));
+}
+
 int plan_kvp(const Options& o) {
   auto domain_text = k::read_text_file(o.domain);
   if (!domain_text) return bad_input(o, domain_text.error().to_string());
@@ -202,6 +233,8 @@ int plan_kvp(const Options& o) {
     if (!r.reason.empty()) fmt::print(", \"reason\": {}", k::json_quote(r.reason));
     fmt::print(", \"plan\": {}", solved ? k::to_json(task, r.plan) : "null");
     if (!validation.empty()) fmt::print(", \"validation\": {}", k::json_quote(validation));
+    if (o.explain && !solved && r.status != k::PlanStatus::kInvalidInput)
+      fmt::print(", \"explanation\": {}", explanation_json(r.explanation));
     fmt::print(", \"stats\": {}}}\n", stats_json(r.stats));
     return rc;
   }
@@ -213,6 +246,8 @@ int plan_kvp(const Options& o) {
     }
   } else {
     std::fprintf(stderr, "%s: %s\n", std::string(k::to_string(r.status)).c_str(), r.reason.c_str());
+    if (o.explain && r.status != k::PlanStatus::kInvalidInput)
+      std::fprintf(stderr, "%s", explanation_text(r.explanation).c_str());
   }
   if (!validation.empty()) std::fprintf(stderr, "validation: %s\n", validation.c_str());
   if (o.stats) {
@@ -248,6 +283,9 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", o.time_limit, "time limit in seconds")->check(CLI::PositiveNumber);
   app.add_flag("--stats", o.stats, "print search statistics (text: on stderr)");
   app.add_flag("--validate", o.validate, "validate the plan over all branches");
+  app.add_flag("--explain", o.explain,
+               "when no plan is found, say why (search complete or not, goals no relaxed plan "
+               "reaches, missing initial knowledge, failing extern checks)");
   app.add_flag("--geometry", o.geometry,
                "answer the externs with the geometric oracle on the generated world layout");
   app.add_option("--world", o.world,

@@ -6,6 +6,8 @@ add_executable(kvp_knowledge_tests
   task_api_test.cc
   cli_test.cc
   kx_reuse_test.cc
+  validator_dag_test.cc
+  explain_test.cc
 )
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(kvp_knowledge_tests PRIVATE kvp_knowledge kvp_test_support

@@ -200,7 +200,7 @@ TEST(Planner, LimitsAndCancel) {
   opt2.cancel = &cancel;
   PlanResult r2 = plan_and_validate(c, opt2);
   EXPECT_EQ(r2.status, PlanStatus::kLimitReached);
-  EXPECT_EQ(r2.reason, "cancelled");
+  EXPECT_EQ(r2.reason, "cancelled (search incomplete)");
   PlannerOptions opt3;
   opt3.time_limit_s = 1e-9;
   PlanResult r3 = plan_and_validate(c, opt3);

@@ -163,7 +163,8 @@ TEST_F(GeometricOracleTest, ReachableFromTheStandoffWithASweptCheckedMotion) {
   GeometricOracle far_oracle(robot(), *world_, far);
   auto r = far_oracle.evaluate(task(), ext(task(), "isReachableLocation", {"s_b1"}), s);
   EXPECT_FALSE(r.value) << r.payload;
-  EXPECT_EQ(r.payload, "no IK solution");
+  EXPECT_EQ(r.payload.rfind("no IK solution at ", 0), 0u) << r.payload;
+  EXPECT_EQ(r.payload.substr(r.payload.size() - 2), " m") << r.payload;
 }
 
 TEST_F(GeometricOracleTest, AnswersDependOnTheFootprintOnlyNotOnHistory) {

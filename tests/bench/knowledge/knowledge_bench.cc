@@ -3,6 +3,7 @@
 // Usage: kvp_knowledge_bench [--max-stacking N] [--max-force N] [--validate-force-up-to N]
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -26,7 +27,7 @@ int count_named(const Task& task, const PlanTree& plan, const char* name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int max_stacking = 30, max_force = 20, validate_force = 12;
+  int max_stacking = 30, max_force = 20, validate_force = 20;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--max-stacking"))
       max_stacking = std::atoi(argv[i + 1]);
@@ -66,9 +67,10 @@ int main(int argc, char** argv) {
                r.status == PlanStatus::kSolved ? (valid ? "yes" : "NO") : to_string(r.status));
   }
   fmt::print("\nFORCE SENSING (symbolic oracle; tree = unfolded plan tree, DAG = stored)\n");
-  fmt::print("{:>3} {:>10} {:>8} {:>9} {:>10} {:>9} {:>9} {:>12} {:>10} {:>11} {:>6}\n", "n",
-             "search_s", "cpu_s", "expanded", "generated", "DAG_steps", "branches", "tree_steps",
-             "tree_leaves", "memory_B", "valid");
+  fmt::print(
+      "{:>3} {:>10} {:>8} {:>9} {:>10} {:>9} {:>9} {:>12} {:>10} {:>11} {:>6} {:>10} {:>8}\n", "n",
+      "search_s", "cpu_s", "expanded", "generated", "DAG_steps", "branches", "tree_steps",
+      "tree_leaves", "memory_B", "valid", "validate_s", "visits");
   for (int n = 1; n <= max_force; ++n) {
     auto c = compile_files(dir + "/force_sensing.kvp",
                            dir + fmt::format("/problems/force-{:02d}.kvp", n));
@@ -81,18 +83,26 @@ int main(int argc, char** argv) {
     PlanResult r = plan(c->task, oracle);
     double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     std::string valid = r.status == PlanStatus::kSolved ? "-" : std::string(to_string(r.status));
+    double validate_s = -1;
+    long visits = -1;
     if (r.status == PlanStatus::kSolved && n <= validate_force) {
       SymbolicOracle check(c->oracle);
-      bool ok = validate(c->task, r.plan, check).ok;
+      auto v0 = std::chrono::steady_clock::now();
+      ValidationResult v = validate(c->task, r.plan, check);
+      validate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - v0).count();
+      visits = v.steps;
+      // The validator counts the unfolded tree's leaves itself: they must match the planner's.
+      bool ok = v.ok && static_cast<double>(v.paths) == r.stats.tree_leaves;
       valid = ok ? "yes" : "NO";
       if (!ok) ++failures;
     }
     if (r.status != PlanStatus::kSolved) ++failures;
     fmt::print(
-        "{:>3} {:>10.4f} {:>8.4f} {:>9} {:>10} {:>9} {:>9} {:>12.0f} {:>10.0f} {:>11} {:>6}\n", n,
-        r.stats.search_time_s, cpu, r.stats.expanded, r.stats.generated, r.stats.plan_steps,
+        "{:>3} {:>10.4f} {:>8.4f} {:>9} {:>10} {:>9} {:>9} {:>12.0f} {:>10.0f} {:>11} {:>6} "
+        "{:>10.4f} {:>8}\n",
+        n, r.stats.search_time_s, cpu, r.stats.expanded, r.stats.generated, r.stats.plan_steps,
         r.stats.branch_points, r.stats.tree_steps, r.stats.tree_leaves, r.stats.peak_memory_bytes,
-        valid);
+        valid, validate_s, visits);
   }
   return failures == 0 ? 0 : 1;
 }

@@ -1,0 +1,172 @@
+// Stacking families for the knowledge-level planner (tests/bench/README.md, knowledge section):
+// seeded random stack rearrangements over 3 positions and structured families, each row with
+// search time, memory and pick-ups against the optimum; with --permute, the same problem with
+// the block names permuted and every list shuffled (the time ratio shows order dependence).
+//
+// Usage: kvp_stacking_bench [--families seed,reverse,transfer,transfer-reversed,random]
+//          [--sizes 4,6,8,10,20,30] [--seeds K] [--time-limit S] [--permute] [--exact-up-to N]
+// Exit status 1 when a plan fails validation or an optimum formula disagrees with exhaustive
+// search.
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "knowledge/compile.h"
+#include "knowledge/parser.h"
+#include "knowledge/planner.h"
+#include "knowledge/validator.h"
+#include "stacking_families.h"
+
+using namespace kvp::knowledge;
+using kvp::bench::StackingInstance;
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string x; std::getline(in, x, ',');)
+    if (!x.empty()) out.push_back(x);
+  return out;
+}
+
+double max_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+struct Run {
+  PlanStatus status = PlanStatus::kUnsolvable;
+  double search_s = 0;
+  size_t memory = 0;
+  long expanded = 0, evaluated = 0;
+  int pickups = -1;
+  bool valid = false;
+  std::string error;
+};
+
+Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
+  Run out;
+  auto p = parse_problem(text, "generated.kvp");
+  if (!p) {
+    out.error = p.error().to_string();
+    return out;
+  }
+  auto c = compile(domain, *p);
+  if (!c) {
+    out.error = c.error().to_string();
+    return out;
+  }
+  SymbolicOracle oracle(c->oracle);
+  PlannerOptions opt;
+  opt.time_limit_s = time_limit;
+  PlanResult r = plan(c->task, oracle, opt);
+  out.status = r.status;
+  out.search_s = r.stats.search_time_s;
+  out.memory = r.stats.peak_memory_bytes;
+  out.expanded = r.stats.expanded;
+  out.evaluated = r.stats.evaluated;
+  if (r.status == PlanStatus::kSolved) {
+    SymbolicOracle check(c->oracle);
+    out.valid = validate(c->task, r.plan, check).ok;
+    out.pickups = 0;
+    for (const auto& node : r.plan.nodes())
+      if (node.kind == PlanNode::Kind::kStep && c->task.actions()[node.action].name == "pickUp")
+        ++out.pickups;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> families{"seed", "reverse", "transfer", "transfer-reversed", "random"};
+  std::vector<int> sizes{4, 6, 8, 10, 20, 30};
+  int seeds = 3, exact_up_to = 10;
+  double time_limit = 60;
+  bool permute = false;
+  for (int i = 1; i < argc; ++i) {
+    auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
+    if (!std::strcmp(argv[i], "--families"))
+      families = split(next());
+    else if (!std::strcmp(argv[i], "--sizes")) {
+      sizes.clear();
+      for (const auto& s : split(next())) sizes.push_back(std::atoi(s.c_str()));
+    } else if (!std::strcmp(argv[i], "--seeds"))
+      seeds = std::atoi(next().c_str());
+    else if (!std::strcmp(argv[i], "--time-limit"))
+      time_limit = std::atof(next().c_str());
+    else if (!std::strcmp(argv[i], "--exact-up-to"))
+      exact_up_to = std::atoi(next().c_str());
+    else if (!std::strcmp(argv[i], "--permute"))
+      permute = true;
+  }
+  auto dt = read_text_file(std::string(KVP_DOMAINS_DIR) + "/mobile_manipulation.kvp");
+  if (!dt) return 2;
+  auto domain = parse_domain(*dt, "mobile_manipulation.kvp");
+  if (!domain) return 2;
+  int invalid = 0;
+  fmt::print("{:<18} {:>4} {:>4} {:>9} {:>9} {:>9} {:>10} {:>8} {:>7} {:>9} {:>6} {:>6} {:>15}",
+             "family", "n", "seed", "search_s", "expanded", "evaluated", "memory_B", "rss_MB",
+             "pickups", "optimum", "ratio", "valid", "status");
+  if (permute) fmt::print(" {:>9} {:>7} {:>6}", "perm_s", "perm_pu", "t_x");
+  fmt::print("\n");
+  for (const auto& fam : families)
+    for (int n : sizes)
+      for (int seed = 1; seed <= (fam == "random" ? seeds : 1); ++seed) {
+        StackingInstance inst = kvp::bench::make_family(fam, n, static_cast<uint64_t>(seed));
+        std::string opt;
+        int best = inst.known_optimum;
+        if (best < 0) best = kvp::bench::optimum_exact(inst, exact_up_to);
+        if (best >= 0) {
+          opt = fmt::format("{}", best);
+        } else {
+          best = kvp::bench::lower_bound(inst);
+          opt = fmt::format(">={}", best);
+        }
+        // The formulas and the lower bound are checked against exhaustive search where it runs.
+        if (n <= exact_up_to) {
+          int exact = kvp::bench::optimum_exact(inst, exact_up_to);
+          int lb = kvp::bench::lower_bound(inst);
+          if ((inst.known_optimum >= 0 && exact != inst.known_optimum) || lb > exact) {
+            fmt::print("optimum check failed: formula {}, exhaustive {}, lower bound {}\n",
+                       inst.known_optimum, exact, lb);
+            ++invalid;
+          }
+        }
+        Run r = run(*domain, kvp::bench::problem_text(inst), time_limit);
+        if (r.status == PlanStatus::kSolved && !r.valid) ++invalid;
+        std::string status = r.error.empty() ? std::string(to_string(r.status)) : "error";
+        fmt::print(
+            "{:<18} {:>4} {:>4} {:>9.4f} {:>9} {:>9} {:>10} {:>8.1f} {:>7} {:>9} {:>6.3f} {:>6} "
+            "{:>15}",
+            fam, n, fam == "random" ? fmt::format("{}", seed) : "-", r.search_s, r.expanded,
+            r.evaluated, r.memory, max_rss_mb(), r.pickups, opt,
+            r.pickups > 0 ? static_cast<double>(r.pickups) / best : 0.0,
+            r.status == PlanStatus::kSolved ? (r.valid ? "yes" : "NO") : "-", status);
+        if (permute) {
+          std::mt19937_64 rng(static_cast<uint64_t>(seed) * 7919 + static_cast<uint64_t>(n));
+          std::vector<int> perm(n);
+          for (int i = 0; i < n; ++i) perm[i] = i + 1;
+          std::shuffle(perm.begin(), perm.end(), rng);
+          std::vector<std::string> names;
+          for (int i = 0; i < n; ++i) names.push_back(fmt::format("b{}", perm[i]));
+          Run q = run(*domain, kvp::bench::problem_text(inst, names, rng() | 1), time_limit);
+          if (q.status == PlanStatus::kSolved && !q.valid) ++invalid;
+          fmt::print(" {:>9.4f} {:>7} {:>6.2f}", q.search_s, q.pickups,
+                     r.search_s > 0 ? q.search_s / r.search_s : 0.0);
+        }
+        fmt::print("\n");
+        if (!r.error.empty()) fmt::print("  {}\n", r.error);
+        std::fflush(stdout);
+      }
+  return invalid == 0 ? 0 : 1;
+}
