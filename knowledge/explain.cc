@@ -177,7 +177,9 @@ FailureExplanation explain_failure(const RelaxedTask& r, const KnowledgeState& s
   std::set<ExternAtomId> named;
   for (int o : relevant_ops(r, blocked, actual, nullptr)) {
     bool pre_ok = true;
-    for (int p : r.ops()[o].pre) pre_ok = pre_ok && optimistic[p];
+    // The frontier: operators the real checks leave reachable but for a failing extern (a check
+    // further on, e.g. free space at a goal never approached, is not named).
+    for (int p : r.ops()[o].pre) pre_ok = pre_ok && actual[p];
     if (!pre_ok) continue;
     for (ExternAtomId x : op_failed[o])
       if (named.insert(x).second) {

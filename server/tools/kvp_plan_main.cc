@@ -148,7 +148,7 @@ std::string explanation_text(const k::FailureExplanation& e) {
                            : "  search: incomplete (stopped by a limit)\n";
   out += line("goals no relaxed plan reaches", e.unreachable_goals);
   out += line("initial knowledge that would make them reachable", e.missing);
-  out += line("goals blocked by extern checks in the start state", e.blocked_goals);
+  out += line("goals blocked by extern checks that never held", e.blocked_goals);
   out += line("failed extern checks", e.failed_externs);
   return out;
 }

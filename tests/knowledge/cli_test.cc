@@ -1,7 +1,12 @@
 // kvp-plan: exit status, JSON output, diagnostics (runs the built binary).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "command.h"
@@ -60,6 +65,56 @@ TEST(KvpPlan, NoPlanExitsOne) {
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "limit_reached");
   EXPECT_TRUE(j["plan"].is_null());
+}
+
+// A file under the temp directory, unique per process, with `text`.
+std::string temp_file(const std::string& name, const std::string& text) {
+  auto path = std::filesystem::temp_directory_path() /
+              ("kvp-cli-" + std::to_string(::getpid()) + "-" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(KvpPlan, ExplainJsonNamesAForgottenHandEmpty) {
+  std::string p = slurp(kDir + "/problems/stacking-03.kvp");
+  auto at = p.find("  K(handEmpty)\n");
+  ASSERT_NE(at, std::string::npos);
+  p.erase(at, std::string("  K(handEmpty)\n").size());
+  std::string file = temp_file("no-hand.kvp", p);
+  CliRun r = run(kDir + "/mobile_manipulation.kvp " + file + " --format json --explain");
+  std::filesystem::remove(file);
+  EXPECT_EQ(r.status, 1) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "unsolvable");
+  EXPECT_TRUE(j["explanation"]["search_complete"].get<bool>());
+  EXPECT_EQ(j["explanation"]["missing"], nlohmann::json::array({"K(handEmpty)"}));
+}
+
+TEST(KvpPlan, ExplainNamesTheGeometricCheckOfAnUnreachableStack) {
+  // b1 starts 1.6 m up, out of the arm's reach: the geometric oracle says why.
+  std::string world = slurp(kDir + "/../scenarios/mobile_manipulation.yaml");
+  const std::string from = "{name: s_b1, pose: [1.0, 1.0, 0.125]}";
+  auto at = world.find(from);
+  ASSERT_NE(at, std::string::npos);
+  world.replace(at, from.size(), "{name: s_b1, pose: [1.0, 1.0, 1.60]}");
+  std::string file = temp_file("high.yaml", world);
+  CliRun r = run(kDir + "/mobile_manipulation.kvp " + kDir + "/problems/stacking-03.kvp --world " +
+                 file + " --explain");
+  std::filesystem::remove(file);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("search: complete"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("isReachableLocation(s_b1): no "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("goals blocked by extern checks that never held: "
+                       "K(getObjectLocation(b1) = g_b1)"),
+            std::string::npos)
+      << r.out;
 }
 
 }  // namespace

@@ -48,6 +48,7 @@ struct Run {
   double search_s = 0;
   size_t memory = 0;
   long expanded = 0, evaluated = 0;
+  int tiers = 0;
   int pickups = -1;
   bool valid = false;
   std::string error;
@@ -74,6 +75,7 @@ Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   out.memory = r.stats.peak_memory_bytes;
   out.expanded = r.stats.expanded;
   out.evaluated = r.stats.evaluated;
+  out.tiers = r.stats.goal_tiers;
   if (r.status == PlanStatus::kSolved) {
     SymbolicOracle check(c->oracle);
     out.valid = validate(c->task, r.plan, check).ok;
@@ -114,9 +116,10 @@ int main(int argc, char** argv) {
   auto domain = parse_domain(*dt, "mobile_manipulation.kvp");
   if (!domain) return 2;
   int invalid = 0;
-  fmt::print("{:<18} {:>4} {:>4} {:>9} {:>9} {:>9} {:>10} {:>8} {:>7} {:>9} {:>6} {:>6} {:>15}",
-             "family", "n", "seed", "search_s", "expanded", "evaluated", "memory_B", "rss_MB",
-             "pickups", "optimum", "ratio", "valid", "status");
+  fmt::print(
+      "{:<18} {:>4} {:>4} {:>5} {:>9} {:>9} {:>9} {:>10} {:>8} {:>7} {:>9} {:>6} {:>6} {:>15}",
+      "family", "n", "seed", "tiers", "search_s", "expanded", "evaluated", "memory_B", "rss_MB",
+      "pickups", "optimum", "ratio", "valid", "status");
   if (permute) fmt::print(" {:>9} {:>7} {:>6}", "perm_s", "perm_pu", "t_x");
   fmt::print("\n");
   for (const auto& fam : families)
@@ -146,10 +149,11 @@ int main(int argc, char** argv) {
         if (r.status == PlanStatus::kSolved && !r.valid) ++invalid;
         std::string status = r.error.empty() ? std::string(to_string(r.status)) : "error";
         fmt::print(
-            "{:<18} {:>4} {:>4} {:>9.4f} {:>9} {:>9} {:>10} {:>8.1f} {:>7} {:>9} {:>6.3f} {:>6} "
+            "{:<18} {:>4} {:>4} {:>5} {:>9.4f} {:>9} {:>9} {:>10} {:>8.1f} {:>7} {:>9} {:>6.3f} "
+            "{:>6} "
             "{:>15}",
-            fam, n, fam == "random" ? fmt::format("{}", seed) : "-", r.search_s, r.expanded,
-            r.evaluated, r.memory, max_rss_mb(), r.pickups, opt,
+            fam, n, fam == "random" ? fmt::format("{}", seed) : "-", r.tiers, r.search_s,
+            r.expanded, r.evaluated, r.memory, max_rss_mb(), r.pickups, opt,
             r.pickups > 0 ? static_cast<double>(r.pickups) / best : 0.0,
             r.status == PlanStatus::kSolved ? (r.valid ? "yes" : "NO") : "-", status);
         if (permute) {
