@@ -4,6 +4,8 @@
 #include <functional>
 #include <set>
 
+#include "knowledge/task.h"
+
 namespace kvp::knowledge {
 
 std::vector<std::vector<int>> goal_agenda(const RelaxedTask& r, const KnowledgeState& init) {
@@ -75,39 +77,107 @@ std::vector<std::vector<int>> goal_agenda(const RelaxedTask& r, const KnowledgeS
     state[f] = 2;
     return lm[f];
   };
+  // Facts inconsistent with the goal: other values of a goal term, the complement of a goal
+  // literal. An achiever needing one leaves something the goal must change again afterwards.
+  std::vector<char> conflict(r.num_facts(), 0);
+  const Task& task = r.task();
+  for (const Condition& c : task.goal()) {
+    if (c.kind == CondKind::kKEq)
+      for (auto [v, f] : r.values_of(c.id))
+        if (v != c.value) conflict[f] = 1;
+    if (c.kind == CondKind::kK) conflict[3 * c.id + 1] = 1;
+    if (c.kind == CondKind::kKNot) conflict[3 * c.id] = 1;
+  }
+  // Goal-consistent landmarks: near a goal (its achievers and theirs), achievers whose
+  // preconditions conflict with the goal are set aside when others exist: the final
+  // achievement of a goal should not rest on something the goal will have to change (a block
+  // placed on one that must still move is not its last placement). Deeper facts use LM.
+  std::function<std::set<int>(int, int)> consistent = [&](int f, int depth) {
+    std::set<int> out{f};
+    if (initially[f]) return out;
+    std::vector<int> ach, keep;
+    for (int o : r.achievers()[f])
+      if (op_ok[o]) ach.push_back(o);
+    for (int o : ach) {
+      bool ok = true;
+      for (int p : ops[o].pre) ok = ok && !conflict[p];
+      if (ok) keep.push_back(o);
+    }
+    if (!keep.empty()) ach.swap(keep);
+    std::vector<int> shared;
+    for (size_t i = 0; i < ach.size(); ++i) {
+      if (i == 0) {
+        shared = ops[ach[i]].pre;
+      } else {
+        std::vector<int> both;
+        std::set_intersection(shared.begin(), shared.end(), ops[ach[i]].pre.begin(),
+                              ops[ach[i]].pre.end(), std::back_inserter(both));
+        shared.swap(both);
+      }
+      if (shared.empty()) break;
+    }
+    for (int p : shared) {
+      if (p == f) continue;
+      if (depth < 2) {
+        auto sub = consistent(p, depth + 1);
+        out.insert(sub.begin(), sub.end());
+      } else if (state[p] != 1) {
+        const auto& sub = landmarks(p);
+        out.insert(sub.begin(), sub.end());
+      }
+    }
+    return out;
+  };
   // before[j] = goals that must precede goal j.
-  std::vector<std::vector<int>> before(ng);
-  for (int j = 0; j < ng; ++j) {
-    if (goals[j] < 0) continue;
-    const auto& l = landmarks(goals[j]);
-    for (int i = 0; i < ng; ++i)
-      if (i != j && goals[i] >= 0 && goals[i] != goals[j] && !initially[goals[i]] &&
-          std::binary_search(l.begin(), l.end(), goals[i]))
-        before[j].push_back(i);
-  }
-  // Longest-path tiers; a cycle (mutual landmarks) merges into one tier via the iteration cap.
-  std::vector<int> tier(ng, 0);
-  bool changed = true;
-  for (int round = 0; changed && round <= ng; ++round) {
-    changed = false;
+  auto orders = [&](bool goal_consistent) {
+    std::vector<std::vector<int>> before(ng);
+    for (int j = 0; j < ng; ++j) {
+      if (goals[j] < 0) continue;
+      std::vector<int> l;
+      if (goal_consistent) {
+        auto c = consistent(goals[j], 0);
+        l.assign(c.begin(), c.end());
+      } else {
+        l = landmarks(goals[j]);
+      }
+      for (int i = 0; i < ng; ++i)
+        if (i != j && goals[i] >= 0 && goals[i] != goals[j] && !initially[goals[i]] &&
+            std::binary_search(l.begin(), l.end(), goals[i]))
+          before[j].push_back(i);
+    }
+    return before;
+  };
+  auto tiers_of = [&](const std::vector<std::vector<int>>& before) {
+    // Longest-path tiers; a cycle (mutual landmarks) merges into one tier via the iteration cap.
+    std::vector<int> tier(ng, 0);
+    bool changed = true;
+    for (int round = 0; changed && round <= ng; ++round) {
+      changed = false;
+      for (int j = 0; j < ng; ++j)
+        for (int i : before[j])
+          if (tier[i] + 1 > tier[j] && tier[i] + 1 <= ng) {
+            tier[j] = tier[i] + 1;
+            changed = true;
+          }
+    }
+    if (changed) std::fill(tier.begin(), tier.end(), 0);
+    int last = 0;
     for (int j = 0; j < ng; ++j)
-      for (int i : before[j])
-        if (tier[i] + 1 > tier[j] && tier[i] + 1 <= ng) {
-          tier[j] = tier[i] + 1;
-          changed = true;
-        }
-  }
-  if (changed) std::fill(tier.begin(), tier.end(), 0);
-  int last = 0;
-  for (int j = 0; j < ng; ++j)
-    if (goals[j] >= 0) last = std::max(last, tier[j]);
-  for (int j = 0; j < ng; ++j)
-    if (goals[j] < 0) tier[j] = last;
-  std::vector<std::vector<int>> out(last + 1);
-  for (int j = 0; j < ng; ++j) out[tier[j]].push_back(j);
-  std::erase_if(out, [](const std::vector<int>& t) { return t.empty(); });
-  if (out.empty()) out.push_back({});
-  return out;
+      if (goals[j] >= 0) last = std::max(last, tier[j]);
+    for (int j = 0; j < ng; ++j)
+      if (goals[j] < 0) tier[j] = last;
+    std::vector<std::vector<int>> out(last + 1);
+    for (int j = 0; j < ng; ++j) out[tier[j]].push_back(j);
+    std::erase_if(out, [](const std::vector<int>& t) { return t.empty(); });
+    if (out.empty()) out.push_back({});
+    return out;
+  };
+  auto plain = tiers_of(orders(false));
+  if (plain.size() > 1 || ng < 2) return plain;
+  // No order from landmarks: degrade to the goal-consistent ones (an order there is a
+  // preference, not a necessity; the planner falls back to the whole goal if a tier fails).
+  auto preferred = tiers_of(orders(true));
+  return preferred.size() > 1 ? preferred : plain;
 }
 
 }  // namespace kvp::knowledge

@@ -47,6 +47,8 @@ class RelaxedTask {
   /// Marks the facts true in `s` (before axioms).
   void initial_facts(const KnowledgeState& s, std::vector<int>& out) const;
   const Task& task() const { return task_; }
+  /// The VAL(t, v) facts of term t: (value, fact).
+  const std::vector<std::pair<ObjectId, int>>& values_of(TermId t) const { return val_[t]; }
 
  private:
   int val_fact(TermId t, ObjectId v, bool create);
