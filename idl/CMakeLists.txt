@@ -18,6 +18,7 @@ idlc_generate(TARGET kvp_idl_types
 
 add_library(kvp_idl STATIC
   dds/error.cc
+  dds/origin.cc
   dds/participant.cc
   dds/qos.cc
   dds/waitset.cc

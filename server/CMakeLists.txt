@@ -19,6 +19,7 @@ add_library(kvp_server STATIC
   shell/config.cc
   shell/core_planner.cc
   shell/journal.cc
+  shell/request_origin.cc
   shell/server.cc
   shell/slot_ring.cc
   shell/worker_pool.cc

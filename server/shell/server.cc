@@ -10,6 +10,7 @@
 #include "idl/dds/waitset.h"
 #include "idl/msg/time.h"
 #include "server/shell/journal.h"
+#include "server/shell/request_origin.h"
 #include "server/shell/slot_ring.h"
 #include "server/shell/worker_pool.h"
 
@@ -39,6 +40,7 @@ struct Server::Impl final : Outbox {
   std::optional<Journal::Recovered> recovered;  // read at create(), acted on at start()
   std::optional<dds::Writer<msg::StepCommand>> commands;
   std::optional<dds::WaitSet> waitset;
+  RequestOrigins origins{RequestOrigins::Subjects{}};  // who wrote each request (DDS Security)
   ServerCounters* counters = nullptr;
 
   WorldView world;  // owned by the I/O thread; jobs get a copy
@@ -157,12 +159,16 @@ struct Server::Impl final : Outbox {
       for (auto& s : *got) {
         if (!s.info.valid_data) continue;
         counters->requests.fetch_add(1);
+        origins.on_request(s.data, requests->handle(), s.info.publication_handle);
         engine.on_request(s.data, now);
       }
     }
     if (auto got = cancels->take()) {
       for (auto& s : *got) {
-        if (s.info.valid_data) engine.on_cancel(s.data, now);
+        if (s.info.valid_data &&
+            origins.allow_cancel(s.data, cancels->handle(), s.info.publication_handle)) {
+          engine.on_cancel(s.data, now);
+        }
       }
     }
     if (auto got = worlds->take(16, [&](const msg::WorldState&, const std::string&) {
@@ -208,10 +214,15 @@ Server::~Server() { stop(); }
 
 dds::Result<std::unique_ptr<Server>> Server::create(ServerConfig config,
                                                     std::shared_ptr<Planner> planner) {
+  auto origins = RequestOrigins::from_environment();
+  if (!origins) {
+    return std::unexpected(dds::Error{DDS_RETCODE_ERROR, "KVP_SECURITY_IDENTITIES unreadable"});
+  }
   auto participant = dds::Participant::create(config.dds);
   if (!participant) return std::unexpected(participant.error());
   auto impl =
       std::make_unique<Impl>(std::move(config), std::move(planner), std::move(*participant));
+  impl->origins = std::move(*origins);
   auto& p = impl->participant;
 #define KVP_OPEN(member, Kind, Type)           \
   {                                            \
