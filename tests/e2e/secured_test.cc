@@ -1,0 +1,64 @@
+// The end-to-end scenarios with DDS Security on: a deployment made by
+// deploy/security/make-deployment.sh (tests/security/secured_deployment.h), the server, the
+// simulator and each agent under its own identity, the client as "alice". The same outcomes as
+// the plain tests in e2e_test.cc. DDS domains 146 and 147 (tests/security uses 140..145).
+
+#include <gtest/gtest.h>
+
+#include "secured_deployment.h"
+
+using namespace kvp;
+using test::security::Credentials;
+using test::security::SecuredDeployment;
+
+namespace {
+
+const Credentials& credentials() {
+  static const Credentials c = Credentials::make(
+      "--client alice --agent robotino1:base --agent robotino1:arm --agent lwr1:arm "
+      "--agent lwr1:force");
+  return c;
+}
+
+struct RemoveCredentials : ::testing::Environment {
+  void TearDown() override { credentials().remove(); }
+};
+[[maybe_unused]] const auto* const kRemove =
+    ::testing::AddGlobalTestEnvironment(new RemoveCredentials);
+
+}  // namespace
+
+TEST(EndToEndSecured, MobileManipulationSucceeds) {
+  ASSERT_TRUE(credentials().ok) << credentials().make_output;
+  SecuredDeployment d(146, credentials(), "mobile_manipulation", "robotino1", {"base", "arm"});
+  ASSERT_TRUE(d.ready());
+  auto outcome = d.run(d.request("mm", "mobile_manipulation", "stacking-03.kvp", "robotino1"));
+  ASSERT_TRUE(outcome && outcome->succeeded())
+      << (outcome ? outcome->reason : outcome.error().message);
+  ASSERT_TRUE(outcome->plan);
+  int pickups = 0;
+  for (const auto& n : outcome->plan->nodes) pickups += n.action == "pickUp";
+  EXPECT_EQ(pickups, 5);
+  EXPECT_FLOAT_EQ(outcome->status.progress, 1.0f);
+}
+
+TEST(EndToEndSecured, ForceSensingTakesTheBranchesTheTruthSelects) {
+  ASSERT_TRUE(credentials().ok) << credentials().make_output;
+  SecuredDeployment d(147, credentials());
+  ASSERT_TRUE(d.ready());
+  auto outcome = d.run("fs");
+  ASSERT_TRUE(outcome && outcome->succeeded())
+      << (outcome ? outcome->reason : outcome.error().message);
+  // deploy/scenarios/force_sensing.yaml: c1 and c3 are spillable, c2 is not.
+  const auto& plan = *outcome->plan;
+  std::map<std::string, bool> taken;
+  for (const auto& b : outcome->status.branches) {
+    for (const auto& n : plan.nodes) {
+      if (n.step_id == b.step_id) taken[n.sensed] = b.outcome.flag;
+    }
+  }
+  ASSERT_EQ(taken.size(), 3u);
+  EXPECT_TRUE(taken["isSpillable(c1)"]);
+  EXPECT_FALSE(taken["isSpillable(c2)"]);
+  EXPECT_TRUE(taken["isSpillable(c3)"]);
+}
