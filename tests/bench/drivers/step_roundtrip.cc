@@ -1,9 +1,12 @@
 // Step dispatch round trip: a StepCommand written to a real kvp-agent process (backend action
 // of zero duration) until its STEP_SUCCEEDED arrives, p50/p99 over many round trips; and, in
 // the same run on the same loopback configuration, ddsperf's raw round trip (ping/pong child
-// processes on their own domain). Prints one table.
+// processes on their own domain). Prints one table. With --security-dir DIR (a deployment of
+// deploy/security/make-deployment.sh with --agent bench1:base), the KVP round trip is measured
+// a second time in the same run with DDS Security on (the bench as identity "server", the
+// agent as "agent-bench1-base", on --secure-domain-id).
 //
-//   kvp_bench_step_roundtrip --round-trips 2000 --ddsperf-seconds 10
+//   kvp_bench_step_roundtrip --round-trips 2000 --ddsperf-seconds 10 [--security-dir DIR]
 
 #include <algorithm>
 #include <chrono>
@@ -53,16 +56,28 @@ struct KvpRun {
   std::string error;
 };
 
-KvpRun run_kvp(uint32_t domain, int round_trips, int warmup) {
+// `security_dir` empty: the plain loopback configuration.
+KvpRun run_kvp(uint32_t domain, int round_trips, int warmup, const std::string& security_dir) {
   KvpRun run;
-  auto agent = test::ChildProcess::spawn({KVP_AGENT_EXE, "--domain-id", std::to_string(domain),
-                                          "--robot", "bench1", "--role", "base", "--scenario",
-                                          KVP_BENCH_SCENARIO, "--log-level", "warn"});
+  std::vector<std::string> argv = {
+      KVP_AGENT_EXE, "--domain-id", std::to_string(domain), "--robot",     "bench1", "--role",
+      "base",        "--scenario",  KVP_BENCH_SCENARIO,     "--log-level", "warn"};
+  std::string config;
+  if (!security_dir.empty()) {
+    argv.insert(argv.end(), {"--dds-config", security_dir + "/agent-bench1-base.xml"});
+    config = "file://" + security_dir + "/server.xml";
+  }
+  auto agent = test::ChildProcess::spawn(argv);
   if (!agent || !agent->wait_for_line("kvp-agent ready", 20s)) {
     run.error = "kvp-agent did not start";
     return run;
   }
-  auto p = dds::Participant::create({.domain_id = domain}).value();
+  auto participant = dds::Participant::create({.domain_id = domain, .config = config});
+  if (!participant) {
+    run.error = participant.error().message;
+    return run;
+  }
+  auto& p = *participant;
   auto commands = dds::Writer<msg::StepCommand>::create(p).value();
   auto results = dds::Reader<msg::StepResult>::create(p).value();
   auto ws = dds::WaitSet::create(p).value();
@@ -181,18 +196,30 @@ DdsperfRun run_ddsperf(uint32_t domain, int seconds) {
 int main(int argc, char** argv) {
   CLI::App app{"KVP step dispatch round trip vs ddsperf raw round trip"};
   int round_trips = 2000, warmup = 100, ddsperf_seconds = 10;
-  uint32_t domain = 57, ddsperf_domain = 58;
+  uint32_t domain = 57, ddsperf_domain = 58, secure_domain = 59;
+  std::string security_dir;
   app.add_option("--round-trips", round_trips)->capture_default_str();
   app.add_option("--warmup", warmup)->capture_default_str();
   app.add_option("--ddsperf-seconds", ddsperf_seconds)->capture_default_str();
   app.add_option("--domain-id", domain, "DDS domain of the agent")->capture_default_str();
   app.add_option("--ddsperf-domain-id", ddsperf_domain)->capture_default_str();
+  app.add_option("--security-dir", security_dir,
+                 "deployment of deploy/security/make-deployment.sh: measure secured too");
+  app.add_option("--secure-domain-id", secure_domain)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
-  const auto kvp_run = run_kvp(domain, round_trips, warmup);
+  const auto kvp_run = run_kvp(domain, round_trips, warmup, "");
   if (!kvp_run.error.empty()) {
     fmt::print(stderr, "KVP round trips failed: {}\n", kvp_run.error);
     return 1;
+  }
+  KvpRun secured;
+  if (!security_dir.empty()) {
+    secured = run_kvp(secure_domain, round_trips, warmup, security_dir);
+    if (!secured.error.empty()) {
+      fmt::print(stderr, "secured KVP round trips failed: {}\n", secured.error);
+      return 1;
+    }
   }
   const auto raw = run_ddsperf(ddsperf_domain, ddsperf_seconds);
   if (!raw.error.empty()) {
@@ -209,11 +236,23 @@ int main(int argc, char** argv) {
       done.n, done.p50, done.p99, done.max);
   fmt::print("| KVP StepCommand -> STEP_ACCEPTED | {} | {:.1f} | {:.1f} | {:.1f} |\n", acc.n,
              acc.p50, acc.p99, acc.max);
+  const auto sec = stats(secured.to_succeeded);
+  if (!security_dir.empty()) {
+    fmt::print(
+        "| KVP step round trip, DDS Security (auth + access control + encryption) | {} | {:.1f} "
+        "| {:.1f} | {:.1f} |\n",
+        sec.n, sec.p50, sec.p99, sec.max);
+  }
   fmt::print(
       "| ddsperf raw round trip (ping/pong waitset, 2 x reported) | {} | {:.1f} | {:.1f} "
       "| - |\n",
       raw.count, raw.p50, raw.p99);
   fmt::print("\nKVP / raw at p50: {:.1f}x   at p99: {:.1f}x\n", done.p50 / raw.p50,
              done.p99 / raw.p99);
+  if (!security_dir.empty()) {
+    fmt::print(
+        "secured / plain at p50: {:.1f}x   at p99: {:.1f}x   secured / raw at p50: {:.1f}x\n",
+        sec.p50 / done.p50, sec.p99 / done.p99, sec.p50 / raw.p50);
+  }
   return 0;
 }

@@ -7,6 +7,8 @@
 //   kvp_server_bench [clients=10] [requests_per_client=100] [domain_id=120]
 // KVP_BENCH_SERVER_CONFIG selects another server configuration (default deploy/server.yaml);
 // KVP_BENCH_SERVER_PREFIX runs the server under a tool, e.g. "heaptrack -o /tmp/server".
+// KVP_BENCH_SECURITY_DIR=DIR runs secured: a deployment of deploy/security/make-deployment.sh
+// with --client bench; the server as identity "server", the clients as "client-bench".
 
 #include <unistd.h>
 
@@ -73,6 +75,13 @@ int main(int argc, char** argv) {
   command.insert(command.end(),
                  {KVP_SERVER_BIN, "--config", config ? config : deploy + "/server.yaml",
                   "--domain-id", std::to_string(domain)});
+  const char* security = std::getenv("KVP_BENCH_SECURITY_DIR");
+  std::string client_config;
+  if (security != nullptr && *security != '\0') {
+    command.insert(command.end(), {"--dds-config", std::string(security) + "/server.xml"});
+    setenv("KVP_SECURITY_IDENTITIES", (std::string(security) + "/identities.txt").c_str(), 1);
+    client_config = "file://" + std::string(security) + "/client-bench.xml";
+  }
   auto server = test::ChildProcess::spawn(command);
   if (!server || !server->wait_for_line("up", 20s)) {
     fmt::print(stderr, "kvp-server did not start\n");
@@ -80,8 +89,8 @@ int main(int argc, char** argv) {
   }
   std::vector<std::unique_ptr<client::Client>> cs;
   for (int c = 0; c < clients; ++c) {
-    auto made =
-        client::Client::create({.domain_id = domain, .client_id = fmt::format("bench{}", c)});
+    auto made = client::Client::create(
+        {.domain_id = domain, .dds_config = client_config, .client_id = fmt::format("bench{}", c)});
     if (!made || !(*made)->wait_for_server(20s)) {
       fmt::print(stderr, "client {} could not reach the server\n", c);
       return 1;
@@ -140,8 +149,9 @@ int main(int argc, char** argv) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
-  fmt::print("## kvp-server: {} clients x {} plan-only requests (force_sensing, 2 containers)\n\n",
-             clients, per_client);
+  fmt::print(
+      "## kvp-server: {} clients x {} plan-only requests (force_sensing, 2 containers){}\n\n",
+      clients, per_client, client_config.empty() ? "" : ", DDS Security");
   fmt::print("| requests | answered | succeeded | lost/errors | wall s | requests/s |\n");
   fmt::print("|---|---|---|---|---|---|\n");
   fmt::print("| {} | {} | {} | {} | {:.2f} | {:.0f} |\n\n", total, answered.load(),
