@@ -8,8 +8,16 @@
 # DOT and SVG and each scene as glTF into the output folder.
 # Environment: KVP_BUILD_DIR (build/), KVP_DEMO_OUT (build/demo), KVP_DEMO_DOMAIN (DDS domain
 # id, 0), KVP_DEMO_SPEED (simulated seconds per second, 10).
+# --secure: the same with DDS Security (deploy/security/README.md): a fresh deployment made by
+# deploy/security/make-deployment.sh into $KVP_DEMO_OUT/security, one identity per process.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+secure=0
+case ${1:-} in
+  --secure) secure=1 ;;
+  "") ;;
+  *) echo "usage: $0 [--secure]" >&2; exit 2 ;;
+esac
 build=${KVP_BUILD_DIR:-$root/build}
 out=${KVP_DEMO_OUT:-$build/demo}
 domain=${KVP_DEMO_DOMAIN:-0}
@@ -25,6 +33,16 @@ bin_agent=$build/drivers/kvp-agent
 bin_sim=$build/drivers/kvp-sim
 kvp=("$build/client/kvp" --domain-id "$domain" --timeout 60)
 
+# dds IDENTITY: the options that put a process under IDENTITY (nothing when not --secure).
+dds() { [ "$secure" -eq 0 ] || printf '%s\n' --dds-config "$out/security/$1.xml"; }
+if [ "$secure" -eq 1 ]; then
+  rm -rf "$out/security"
+  "$root/deploy/security/make-deployment.sh" "$out/security" --client demo \
+    --agent robotino1:base --agent robotino1:arm --agent lwr1:arm --agent lwr1:force
+  kvp+=(--dds-config "$out/security/client-demo.xml")
+  export KVP_SECURITY_IDENTITIES=$out/security/identities.txt  # read by kvp-server only
+fi
+
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
@@ -32,8 +50,8 @@ cleanup() {
 }
 trap cleanup EXIT
 
-echo "== kvp-server on DDS domain $domain (loopback), logs in $out/"
-"$bin_server" --config "$root/deploy/server.yaml" --domain-id "$domain" \
+echo "== kvp-server on DDS domain $domain (loopback$([ "$secure" -eq 0 ] || echo ", DDS Security")), logs in $out/"
+"$bin_server" --config "$root/deploy/server.yaml" --domain-id "$domain" $(dds server) \
   --journal "$out/server-journal.jsonl" >"$out/server.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do grep -q "up" "$out/server.log" 2>/dev/null && break; sleep 0.1; done
@@ -47,16 +65,17 @@ run_scenario() {
   local started=("${pids[@]}")
   echo
   echo "== $name: simulator and agents for $robot (${*})"
-  "$bin_sim" --domain-id "$domain" --scenario "$scenario" --speed "$speed" >"$out/$name-sim.log" 2>&1 &
+  "$bin_sim" --domain-id "$domain" $(dds simulator) --scenario "$scenario" --speed "$speed" >"$out/$name-sim.log" 2>&1 &
   pids+=($!)
   local scenario_pids=($!)
   for role in "$@"; do
-    "$bin_agent" --domain-id "$domain" --scenario "$scenario" --robot "$robot" --role "$role" \
+    "$bin_agent" --domain-id "$domain" $(dds "agent-$robot-$role") --scenario "$scenario" \
+      --robot "$robot" --role "$role" \
       --speed "$speed" >"$out/$name-agent-$role.log" 2>&1 &
     pids+=($!)
     scenario_pids+=($!)
   done
-  "$bin_scene" --domain-id "$domain" --output "$out/$name-scene.glb"
+  "$bin_scene" --domain-id "$domain" $(dds scene) --output "$out/$name-scene.glb"
   local id="demo-$name-$$"
   "${kvp[@]}" execute -d "$name" -p "$problem" -r "$robot" --request-id "$id" \
     >"$out/$name-execute.log" 2>&1 &

@@ -11,6 +11,9 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # DDS (C API, idlc, ddsperf)
   cyclonedds-dev cyclonedds-tools
+  # DDS Security: the OMG plugins (libdds_security_{auth,ac,crypto}) and openssl, used by
+  # deploy/security/make-deployment.sh
+  libddsc0debian openssl
   # geometry and motion
   libeigen3-dev libfcl-dev libccd-dev libompl-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
