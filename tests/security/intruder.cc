@@ -9,8 +9,10 @@
 //   - read plans and execution statuses.
 // Usage: kvp_security_intruder DOMAIN CONFIG VICTIM_REQUEST ROBOT SECONDS SEED
 // CONFIG: a Cyclone XML file, or "-" for the embedded plain loopback configuration.
-// It prints one line per entity ("create <topic> <writer|reader>: ok" or the error), then at
-// the end, per writer, the most readers it ever matched, and per reader the samples it took:
+// It prints one line per entity ("create <topic> <writer|reader>: ok" or the error),
+// "intruder attacking" after its first round of writes, "intruder matched" once any of its
+// writers has matched a reader, then at the end, per writer, the most readers it ever matched, and
+// per reader the samples it took:
 //   "matched <topic> N", "read <topic> N". Exit 0 unless it could not run at all.
 
 #include <algorithm>
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
 
   uint32_t m_req = 0, m_cancel = 0, m_cmd = 0, m_res = 0, m_world = 0;
   size_t n_plans = 0, n_statuses = 0;
+  bool told_matched = false;
   const auto end = std::chrono::steady_clock::now() + duration;
   for (uint64_t round = 0; std::chrono::steady_clock::now() < end; ++round) {
     if (requests) {
@@ -147,6 +150,12 @@ int main(int argc, char** argv) {
     note_matched(commands, m_cmd);
     note_matched(results, m_res);
     note_matched(worlds, m_world);
+    if (round == 0) fmt::print("intruder attacking\n");
+    if (!told_matched && m_req + m_cancel + m_cmd + m_res + m_world > 0) {
+      fmt::print("intruder matched\n");  // a valid identity: its writes now reach readers
+      told_matched = true;
+    }
+    std::fflush(stdout);
     n_plans += drain(plans);
     n_statuses += drain(statuses);
     std::this_thread::sleep_for(50ms);

@@ -37,6 +37,12 @@ bool contains(const std::string& text, const std::string& what) {
   return text.find(what) != std::string::npos;
 }
 
+// Simulated seconds per second for the attacked runs: slow enough that alice's request runs
+// for seconds (about 3 s), all of it under attack (kAttackSeconds of attacks, 3 s of them
+// before the request).
+const std::string kSpeed = "20";
+constexpr int kAttackSeconds = 20;
+
 Credentials* g_main = nullptr;   // the deployment under attack
 Credentials* g_other = nullptr;  // another run of make-deployment.sh: another CA
 
@@ -138,15 +144,22 @@ using LogCheck = std::function<void(const std::string&, const std::vector<Intrud
 void run_outsider(uint32_t domain, const std::vector<std::string>& configs,
                   const LogCheck& check_logs) {
   ASSERT_TRUE(g_main->ok) << g_main->make_output;
-  SecuredDeployment d(domain, *g_main);
+  SecuredDeployment d(domain, *g_main, "force_sensing", "lwr1", {"arm", "force"}, kSpeed);
   ASSERT_TRUE(d.ready());
   const std::string victim = "alice/victim";
   std::vector<std::optional<test::ChildProcess>> intruders;
   for (const auto& config : configs) {
-    intruders.push_back(start_intruder(domain, config, victim, 12));
+    intruders.push_back(start_intruder(domain, config, victim, kAttackSeconds));
     ASSERT_TRUE(intruders.back());
   }
+  // The attacks overlap the victim's whole run: they are under way (and have had the time a
+  // valid identity needs to be discovered) before it starts, and last longer than it does.
+  for (auto& intruder : intruders) ASSERT_TRUE(intruder->wait_for_line("intruder attacking", 20s));
+  std::this_thread::sleep_for(3s);
+  const auto started = std::chrono::steady_clock::now();
   auto outcome = d.run(victim);
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(kAttackSeconds - 3))
+      << "the victim's run outlasted the attacks";
   std::vector<IntruderReport> reports;
   for (auto& intruder : intruders) reports.push_back(finish(intruder));
   expect_truthful_success(outcome);
@@ -245,12 +258,17 @@ TEST(Security, AnOutsiderWithAnotherCasCertificateAchievesNothing) {
 
 TEST(Security, AValidClientCannotOverstepItsPermissions) {
   ASSERT_TRUE(g_main->ok) << g_main->make_output;
-  SecuredDeployment d(143, *g_main);
+  SecuredDeployment d(143, *g_main, "force_sensing", "lwr1", {"arm", "force"}, kSpeed);
   ASSERT_TRUE(d.ready());
   const std::string victim = "alice/victim";
-  auto intruder = start_intruder(143, g_main->config("client-bob"), victim, 12);
+  auto intruder = start_intruder(143, g_main->config("client-bob"), victim, kAttackSeconds);
   ASSERT_TRUE(intruder);
+  // Bob's writes reach the server before alice's request starts, and go on after it ends.
+  ASSERT_TRUE(intruder->wait_for_line("intruder matched", 20s)) << intruder->output();
+  const auto started = std::chrono::steady_clock::now();
   auto outcome = d.run(victim);
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(kAttackSeconds - 3))
+      << "the victim's run outlasted the attacks";
   const auto report = finish(intruder);
   // Its own permissions refuse what a client may not do, before anything is sent.
   for (const auto* topic : {"step_command", "step_result", "world_state"}) {
