@@ -15,3 +15,9 @@ target_compile_definitions(kvp_security_tests PRIVATE
 add_dependencies(kvp_security_tests kvp-server kvp-sim kvp-agent kvp_security_intruder)
 kvp_warnings(kvp_security_tests)
 kvp_discover_tests(kvp_security_tests LABELS integration security TIMEOUT 180)
+
+# The server's application rules without DDS traffic.
+add_executable(kvp_security_unit_tests request_origin_test.cc)
+target_link_libraries(kvp_security_unit_tests PRIVATE kvp_server GTest::gtest_main)
+kvp_warnings(kvp_security_unit_tests)
+kvp_discover_tests(kvp_security_unit_tests LABELS unit security)
