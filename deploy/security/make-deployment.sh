@@ -2,7 +2,8 @@
 # Creates a DDS Security deployment for KVP into OUTDIR (deploy/security/README.md):
 #   make-deployment.sh OUTDIR [--client NAME]... [--agent ROBOT:ROLE]... [--days N] [--domains MIN-MAX]
 # writes, with openssl only:
-#   OUTDIR/ca/              the deployment CA (identity CA and permissions CA): ca.pem, ca.key
+#   OUTDIR/ca/              the deployment CA (identity CA and permissions CA): ca.pem, ca.key,
+#                           and its revocation list crl.pem
 #   OUTDIR/governance.p7s   the signed governance document (governance.xml is the readable copy)
 #   OUTDIR/<identity>/      per identity: cert.pem, key.pem, permissions.xml, permissions.p7s
 #   OUTDIR/<identity>.xml   the Cyclone DDS configuration of that identity (loopback, secured),
@@ -13,6 +14,8 @@
 # --agent (default: robotino1:base robotino1:arm lwr1:arm lwr1:force), client-<name> for each
 # --client (default: alice bob).
 # Every run creates a new CA: two deployments never accept each other's participants.
+# Revoking one identity (a lost robot): deploy/security/revoke.sh OUTDIR IDENTITY; rotation:
+# deploy/security/README.md, "Rotation and revocation".
 # OUTDIR holds private keys: it is created mode 700, and must never be committed.
 set -euo pipefail
 
@@ -57,6 +60,21 @@ org="KVP deployment $tag"
 openssl ecparam -name prime256v1 -genkey -noout -out "$out/ca/ca.key"
 openssl req -x509 -new -key "$out/ca/ca.key" -sha256 -days "$days" \
   -subj "/O=$org/CN=KVP CA" -out "$out/ca/ca.pem" 2>/dev/null
+
+# The certificate revocation list every participant checks peers against (<CRL> below):
+# empty now; revoke.sh adds to it. It is valid as long as the certificates (an expired CRL
+# would make every handshake fail).
+cat >"$out/ca/openssl.cnf" <<CNF
+[ ca ]
+default_ca = kvp
+[ kvp ]
+database = $out/ca/index.txt
+default_md = sha256
+default_crl_days = $days
+CNF
+: >"$out/ca/index.txt"
+openssl ca -config "$out/ca/openssl.cnf" -keyfile "$out/ca/ca.key" -cert "$out/ca/ca.pem" \
+  -gencrl -out "$out/ca/crl.pem" 2>/dev/null
 
 sign() { # sign IN.xml OUT.p7s: S/MIME, as the access control plugin reads it
   openssl smime -sign -in "$1" -text -out "$2" -signer "$out/ca/ca.pem" -inkey "$out/ca/ca.key"
@@ -171,6 +189,7 @@ PERM
         <IdentityCA>file:$out/ca/ca.pem</IdentityCA>
         <IdentityCertificate>file:$dir/cert.pem</IdentityCertificate>
         <PrivateKey>file:$dir/key.pem</PrivateKey>
+        <CRL>file:$out/ca/crl.pem</CRL>
       </Authentication>
       <AccessControl>
         <Library path="$plugins/libdds_security_ac.so" initFunction="init_access_control" finalizeFunction="finalize_access_control"/>

@@ -2,7 +2,8 @@
 // into a temporary folder, real kvp-server, kvp-sim and kvp-agent processes each with its own
 // identity, the test process as client "alice", and outsiders (kvp_security_intruder) that try
 // everything an intruder could do while alice's FORCE SENSING request runs. Each test has its
-// own DDS domain id (140..145; tests/e2e/secured_test.cc uses 146 and 147), loopback only.
+// own DDS domain id (140..145 and 149; tests/e2e/secured_test.cc uses 146 and 147), loopback
+// only.
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -199,6 +200,7 @@ TEST(Security, DeploymentHasAnIdentityAndConfigurationPerProcess) {
     EXPECT_TRUE(contains(xml, "<NetworkInterface name=\"lo\"/>")) << id;
     EXPECT_TRUE(contains(xml, "<Peer Address=\"127.0.0.1\"/>")) << id;
     EXPECT_TRUE(contains(xml, "libdds_security_auth.so")) << id;
+    EXPECT_TRUE(contains(xml, "/ca/crl.pem</CRL>")) << id;
     EXPECT_TRUE(contains(xml, "/" + std::string(id) + "/permissions.p7s")) << id;
     EXPECT_FALSE(g_main->subject(id).empty()) << id;
   }
@@ -318,4 +320,42 @@ TEST(Security, TwoDeploymentsDoNotAcceptEachOthersParticipants) {
     EXPECT_EQ(foreign_report.read_count("plan"), 0) << foreign_report.text;
     EXPECT_EQ(foreign_report.read_count("execution_status"), 0) << foreign_report.text;
   }
+}
+
+TEST(Security, ARevokedIdentityIsRefusedAndTheOthersKeepWorking) {
+  // Its own deployment (revocation changes it): revoke bob with deploy/security/revoke.sh.
+  const auto creds = Credentials::make("--client alice --client bob --agent lwr1:arm");
+  ASSERT_TRUE(creds.ok) << creds.make_output;
+  // Bob keeps the revocation list of before (an attacker's copy): his own side then still
+  // starts; the deployment's side must refuse him.
+  const std::string stale = creds.dir + "/client-bob-stale.xml";
+  auto prep = test::run_command("cp " + creds.dir + "/ca/crl.pem " + creds.dir +
+                                "/bob-old-crl.pem && sed 's|/ca/crl.pem|/bob-old-crl.pem|' " +
+                                creds.config("client-bob") + " > " + stale + " && " + kDeploy +
+                                "/security/revoke.sh " + creds.dir + " client-bob");
+  ASSERT_EQ(prep.status, 0) << prep.out;
+  EXPECT_TRUE(contains(prep.out, "revoked client-bob")) << prep.out;
+  EXPECT_FALSE(contains(read(creds.dir + "/identities.txt"), "client-bob"));
+  setenv("KVP_SECURITY_IDENTITIES", (creds.dir + "/identities.txt").c_str(), 1);
+  auto server =
+      test::security::spawn_logged({KVP_SERVER_BIN, "--config", kDeploy + "/server.yaml",
+                                    "--domain-id", "149", "--dds-config", creds.config("server")});
+  unsetenv("KVP_SECURITY_IDENTITIES");
+  ASSERT_TRUE(server && server->wait_for_line("up", 20s));
+  auto bob = start_intruder(149, stale, "x", 6);
+  auto alice = start_intruder(149, creds.config("client-alice"), "x", 6);
+  const auto bob_report = finish(bob);
+  const auto alice_report = finish(alice);
+  EXPECT_GE(alice_report.matched("plan_request"), 1) << alice_report.text;
+  EXPECT_GE(alice_report.read_count("execution_status"), 1) << alice_report.text;
+  EXPECT_EQ(bob_report.matched("plan_request"), 0) << bob_report.text;
+  EXPECT_EQ(bob_report.matched("cancel"), 0) << bob_report.text;
+  EXPECT_EQ(bob_report.read_count("plan"), 0) << bob_report.text;
+  EXPECT_EQ(bob_report.read_count("execution_status"), 0) << bob_report.text;
+  EXPECT_TRUE(contains(server->output(), "certificate revoked")) << server->output();
+  // With the current list, the revoked identity cannot even create its participant.
+  auto current = start_intruder(149, creds.config("client-bob"), "x", 1);
+  const auto current_report = finish(current);
+  EXPECT_TRUE(contains(current_report.text, "participant: ")) << current_report.text;
+  creds.remove();
 }
