@@ -2,7 +2,7 @@
 // into a temporary folder, real kvp-server, kvp-sim and kvp-agent processes each with its own
 // identity, the test process as client "alice", and outsiders (kvp_security_intruder) that try
 // everything an intruder could do while alice's FORCE SENSING request runs. Each test has its
-// own DDS domain id (140..145 and 149; tests/e2e/secured_test.cc uses 146 and 147), loopback
+// own DDS domain id (140..145, 149, 150; tests/e2e/secured_test.cc uses 146 and 147), loopback
 // only.
 
 #include <gtest/gtest.h>
@@ -18,6 +18,7 @@
 #include <optional>
 #include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -358,4 +359,37 @@ TEST(Security, ARevokedIdentityIsRefusedAndTheOthersKeepWorking) {
   const auto current_report = finish(current);
   EXPECT_TRUE(contains(current_report.text, "participant: ")) << current_report.text;
   creds.remove();
+}
+
+TEST(Security, EachRoleGetsExactlyThePermissionsOfItsRole) {
+  ASSERT_TRUE(g_main->ok) << g_main->make_output;
+  // identity -> the intruder's entities its own access control must allow (all others refused
+  // with "Not Allowed By Security"), deploy/security/README.md "Identities and roles".
+  const std::map<std::string, std::set<std::string>> allowed = {
+      {"server", {"step_command writer"}},
+      {"simulator", {"world_state writer"}},
+      {"scene", {}},
+      {"monitor", {"plan reader", "execution_status reader"}},
+      {"agent-lwr1-force", {"step_result writer", "world_state writer"}},
+      {"client-bob",
+       {"plan_request writer", "cancel writer", "plan reader", "execution_status reader"}},
+  };
+  const std::vector<std::pair<std::string, std::string>> entities = {
+      {"plan_request", "writer"},    {"cancel", "writer"},      {"step_command", "writer"},
+      {"step_result", "writer"},     {"world_state", "writer"}, {"plan", "reader"},
+      {"execution_status", "reader"}};
+  for (const auto& [identity, ok] : allowed) {
+    auto intruder = start_intruder(150, g_main->config(identity), "x", 0.2);
+    const auto report = finish(intruder);
+    ASSERT_TRUE(report.finished) << identity << "\n" << report.text;
+    for (const auto& [topic, kind] : entities) {
+      const std::string created = report.created(topic, kind);
+      if (ok.contains(topic + " " + kind)) {
+        EXPECT_EQ(created, "ok") << identity << ": " << topic << " " << kind;
+      } else {
+        EXPECT_TRUE(contains(created, "Not Allowed By Security"))
+            << identity << ": " << topic << " " << kind << ": " << created;
+      }
+    }
+  }
 }
