@@ -28,6 +28,8 @@ if(KVP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
+
 find_package(Threads REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
@@ -53,14 +55,27 @@ function(kvp_expose_headers target folder)
   if(NOT EXISTS ${dir}/${folder})
     file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${dir}/${folder} SYMBOLIC)
   endif()
+  # Installed, every layer's headers share one include folder (cmake/install.cmake): the
+  # layering is the build's to enforce, not the embedding program's.
   get_target_property(type ${target} TYPE)
   if(type STREQUAL "INTERFACE_LIBRARY")
-    target_include_directories(${target} INTERFACE ${dir})
+    target_include_directories(${target} INTERFACE $<BUILD_INTERFACE:${dir}>
+                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   else()
-    target_include_directories(${target} PUBLIC ${dir})
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${dir}>
+                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   endif()
 endfunction()
 
+# kvp_version: the generated header kvp/version.h (KVP_VERSION from project() above), for
+# --version in every binary.
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/version/kvp/version.h @ONLY)
+add_library(kvp_version INTERFACE)
+target_include_directories(kvp_version INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include/version>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+add_subdirectory(util)
 add_subdirectory(idl)
 add_subdirectory(knowledge)
 add_subdirectory(geometry)

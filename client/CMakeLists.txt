@@ -21,7 +21,7 @@ add_library(kvp_cli STATIC
   cli/app.cc
   cli/commands.cc
   cli/common.cc)
-target_link_libraries(kvp_cli PUBLIC kvp_client CLI11::CLI11)
+target_link_libraries(kvp_cli PUBLIC kvp_client CLI11::CLI11 PRIVATE kvp_version)
 kvp_warnings(kvp_cli)
 
 add_executable(kvp cli/main.cc)

@@ -61,6 +61,9 @@ run_scenario() {
   "${kvp[@]}" execute -d "$name" -p "$problem" -r "$robot" --request-id "$id" \
     >"$out/$name-execute.log" 2>&1 &
   local exec_pid=$!
+  # `kvp monitor ID` says at once when the server knows no such request: start it once the
+  # request is sent.
+  for _ in $(seq 300); do grep -q "sent to domain" "$out/$name-execute.log" 2>/dev/null && break; sleep 0.1; done
   # The live view: refreshed as status arrives, until the request ends.
   "${kvp[@]}" monitor "$id" --color never || true
   local rc=0

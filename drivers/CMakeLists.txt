@@ -20,7 +20,7 @@ add_library(kvp_drivers_sim STATIC
   sim/sim_backend.cc
   sim/dds_truth_link.cc
   sim/simulator.cc)
-target_link_libraries(kvp_drivers_sim PUBLIC kvp_drivers PRIVATE yaml-cpp)
+target_link_libraries(kvp_drivers_sim PUBLIC kvp_drivers PRIVATE kvp_util yaml-cpp)
 kvp_warnings(kvp_drivers_sim)
 
 add_library(kvp_drivers_apps STATIC apps/common.cc)
@@ -29,11 +29,11 @@ target_include_directories(kvp_drivers_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 kvp_warnings(kvp_drivers_apps)
 
 add_executable(kvp-agent apps/kvp_agent.cc)
-target_link_libraries(kvp-agent PRIVATE kvp_drivers_sim kvp_drivers_apps)
+target_link_libraries(kvp-agent PRIVATE kvp_drivers_sim kvp_drivers_apps kvp_version)
 kvp_warnings(kvp-agent)
 
 add_executable(kvp-sim apps/kvp_sim.cc)
-target_link_libraries(kvp-sim PRIVATE kvp_drivers_sim kvp_drivers_apps)
+target_link_libraries(kvp-sim PRIVATE kvp_drivers_sim kvp_drivers_apps kvp_version)
 kvp_warnings(kvp-sim)
 
 install(TARGETS kvp-agent kvp-sim RUNTIME DESTINATION bin)

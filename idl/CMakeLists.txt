@@ -25,11 +25,15 @@ add_library(kvp_idl STATIC
   msg/names.cc
   msg/validate.cc
   msg/time.cc)
-# The generated C sources compile into kvp_idl (PRIVATE), their headers are public.
-target_link_libraries(kvp_idl
-  PRIVATE kvp_idl_types
-  PUBLIC CycloneDDS::ddsc fmt::fmt spdlog::spdlog Threads::Threads)
-target_include_directories(kvp_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+# The generated C sources compile into kvp_idl, their headers are public. The sources are taken
+# from idlc_generate's INTERFACE target rather than linking it, so that kvp_idl can be exported
+# (cmake/install.cmake) without a target whose sources live in this build tree.
+get_target_property(kvp_idl_generated kvp_idl_types INTERFACE_SOURCES)
+target_sources(kvp_idl PRIVATE ${kvp_idl_generated})
+add_dependencies(kvp_idl kvp_idl_types_generate)
+target_link_libraries(kvp_idl PUBLIC CycloneDDS::ddsc fmt::fmt spdlog::spdlog Threads::Threads)
+target_include_directories(kvp_idl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(kvp_idl PRIVATE
   KVP_LOOPBACK_CONFIG_FILE="${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 kvp_expose_headers(kvp_idl idl)

@@ -27,20 +27,20 @@ add_library(kvp_server STATIC
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(kvp_server PUBLIC kvp_server_core kvp_idl
-                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+                      PRIVATE kvp_util yaml-cpp nlohmann_json::nlohmann_json)
 kvp_warnings(kvp_server)
 
 find_package(CLI11 REQUIRED)
 add_executable(kvp-server tools/kvp_server_main.cc)
-target_link_libraries(kvp-server PRIVATE kvp_server CLI11::CLI11)
+target_link_libraries(kvp-server PRIVATE kvp_server kvp_version CLI11::CLI11)
 kvp_warnings(kvp-server)
 
 add_executable(kvp-scene tools/kvp_scene_main.cc)
-target_link_libraries(kvp-scene PRIVATE kvp_server CLI11::CLI11)
+target_link_libraries(kvp-scene PRIVATE kvp_server kvp_version CLI11::CLI11)
 kvp_warnings(kvp-scene)
 
 # kvp-plan: plan from files (KVP language or PDDL), optionally with geometry and motions.
 add_executable(kvp-plan tools/kvp_plan_main.cc)
-target_link_libraries(kvp-plan PRIVATE kvp_server kvp_pddl CLI11::CLI11)
+target_link_libraries(kvp-plan PRIVATE kvp_server kvp_pddl kvp_version CLI11::CLI11)
 target_compile_definitions(kvp-plan PRIVATE KVP_MODELS_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
 kvp_warnings(kvp-plan)

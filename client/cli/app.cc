@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "client/cli/commands.h"
+#include "kvp/version.h"
 
 namespace kvp::client::cli {
 namespace {
@@ -33,6 +34,7 @@ int run_app(int argc, const char* const* argv, std::ostream& out, std::ostream& 
             bool stdout_is_tty) {
   CLI::App app{"kvp: plan and execute with a KVP server over DDS"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "kvp " KVP_VERSION);
   app.fallthrough();
   CommonOptions common;
   app.add_option("--domain-id", common.domain_id, "DDS domain id (0..230)")
@@ -81,6 +83,9 @@ int run_app(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     out << app.help();
+    return kExitOk;
+  } catch (const CLI::CallForVersion& e) {
+    out << e.what() << "\n";
     return kExitOk;
   } catch (const CLI::CallForAllHelp& e) {
     out << app.help("", CLI::AppFormatMode::All);

@@ -150,6 +150,10 @@ int run_cancel(const CommonOptions& common, const std::string& request_id,
                const std::string& reason, std::ostream& out, std::ostream& err) {
   auto client = make_client(common);
   if (!client) return report(err, client.error());
+  // An id the server does not know is said at once, not after the whole --timeout.
+  if (const Lookup l = look_up(**client, request_id, to_ms(common.timeout)); l != Lookup::kFound) {
+    return report(err, lookup_error(**client, request_id, l, common.timeout));
+  }
   Timeouts timeouts;
   timeouts.answer = to_ms(common.timeout);
   timeouts.total = to_ms(common.timeout);
@@ -182,6 +186,10 @@ int run_status(const CommonOptions& common, const std::string& request_id, std::
   auto client = make_client(common);
   if (!client) return report(err, client.error());
   if (!request_id.empty()) {
+    if (const Lookup l = look_up(**client, request_id, to_ms(common.timeout));
+        l != Lookup::kFound) {
+      return report(err, lookup_error(**client, request_id, l, common.timeout));
+    }
     auto handle = (*client)->follow(request_id);
     if (!handle) return report(err, handle.error());
     auto s = handle->wait_for_status([](const msg::ExecutionStatus&) { return true; },
@@ -205,13 +213,11 @@ int run_status(const CommonOptions& common, const std::string& request_id, std::
     }
     return kExitOk;
   }
-  if (!(*client)->wait_for_server(to_ms(common.timeout))) {
+  if (!wait_for_history(**client, to_ms(common.timeout))) {
     return report(err,
                   Error{ErrorCode::kTimeout, fmt::format("no server on domain {} within {:.1f} s",
                                                          common.domain_id, common.timeout)});
   }
-  // Transient-local history arrives right after matching; give it a moment.
-  std::this_thread::sleep_for(500ms);
   const auto list = (*client)->requests();
   if (list.empty()) {
     out << "no requests\n";
@@ -233,31 +239,30 @@ int run_monitor(const CommonOptions& common, const MonitorArgs& args, bool stdou
   if (!client) return report(err, client.error());
   std::string id = args.request_id;
   if (id.empty()) {
-    // The most recent running request; wait for one to appear up to the time-out.
-    const auto end = std::chrono::steady_clock::now() + to_ms(common.timeout);
-    std::optional<RequestInfo> latest;
-    while (std::chrono::steady_clock::now() < end) {
-      const auto list = (*client)->requests();
-      auto running = std::find_if(list.begin(), list.end(),
-                                  [](const RequestInfo& r) { return !msg::is_terminal(r.state); });
-      if (running != list.end()) {
-        id = running->request_id;
-        break;
-      }
-      if (!list.empty()) latest = list.front();
-      std::this_thread::sleep_for(50ms);
-    }
-    if (id.empty() && latest) id = latest->request_id;
-    if (id.empty() && !(*client)->wait_for_server(0ms)) {
+    // The most recent running request, from the server's history. Nothing running is said at
+    // once (exit kExitNotFound), rather than showing an old finished request as if it ran.
+    if (!wait_for_history(**client, to_ms(common.timeout))) {
       return report(err,
                     Error{ErrorCode::kTimeout, fmt::format("no server on domain {} within {:.1f} s",
                                                            common.domain_id, common.timeout)});
     }
-    if (id.empty()) {
-      return report(err, Error{ErrorCode::kNotFound,
-                               fmt::format("no request heard of on domain {} within {:.1f} s",
-                                           common.domain_id, common.timeout)});
+    const auto list = (*client)->requests();
+    auto running = std::find_if(list.begin(), list.end(),
+                                [](const RequestInfo& r) { return !msg::is_terminal(r.state); });
+    if (running == list.end()) {
+      std::string latest;
+      if (!list.empty()) {
+        latest = fmt::format("; the latest, {}, ended {} ('kvp monitor {}' shows it)",
+                             list.front().request_id, to_string(list.front().state),
+                             list.front().request_id);
+      }
+      return report(err,
+                    Error{ErrorCode::kNotFound, fmt::format("no request is running on domain {}{}",
+                                                            common.domain_id, latest)});
     }
+    id = running->request_id;
+  } else if (const Lookup l = look_up(**client, id, to_ms(common.timeout)); l != Lookup::kFound) {
+    return report(err, lookup_error(**client, id, l, common.timeout));
   }
   auto handle = (*client)->follow(id);
   if (!handle) return report(err, handle.error());
@@ -305,6 +310,10 @@ int run_export(const CommonOptions& common, const ExportArgs& args, std::ostream
                std::ostream& err) {
   auto client = make_client(common);
   if (!client) return report(err, client.error());
+  if (const Lookup l = look_up(**client, args.request_id, to_ms(common.timeout));
+      l != Lookup::kFound) {
+    return report(err, lookup_error(**client, args.request_id, l, common.timeout));
+  }
   auto handle = (*client)->follow(args.request_id);
   if (!handle) return report(err, handle.error());
   const auto deadline = std::chrono::steady_clock::now() + to_ms(common.timeout);

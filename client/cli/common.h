@@ -43,6 +43,31 @@ std::chrono::milliseconds to_ms(double seconds);
 
 Result<std::unique_ptr<Client>> make_client(const CommonOptions& options);
 
+/// Waits for a server's status writer (up to `timeout`), then for its transient-local history
+/// to have arrived: at least 300 ms after the match and 150 ms without a new request heard of,
+/// at most 900 ms after the match. False when no server was matched within `timeout`.
+///
+/// Why a settling time: Cyclone's dds_reader_wait_for_historical_data returns at once for
+/// transient-local readers (it only waits with a durability service), and the history arrives
+/// after the match (heartbeat, ack-nack, retransmission: milliseconds on loopback), so the match
+/// alone does not say the history is complete.
+bool wait_for_history(const Client& client, std::chrono::milliseconds timeout);
+
+enum class Lookup {
+  kFound,     // a status or a plan of the request was heard of
+  kNotFound,  // a server is there and its history has arrived without the request
+  kNoServer,  // no server within the time-out
+};
+
+/// Whether a server knows `request_id`: within about 1 s of discovering the server, whatever
+/// `timeout` (which bounds only the wait for a server).
+Lookup look_up(const Client& client, const std::string& request_id,
+               std::chrono::milliseconds timeout);
+
+/// The error of a look_up() that did not find the request.
+Error lookup_error(const Client& client, const std::string& request_id, Lookup lookup,
+                   double timeout_s);
+
 /// After a follow() found nothing: kNotFound when a server is there, kTimeout otherwise.
 Error classify_missing(const Client& client, const std::string& request_id, const Error& error);
 

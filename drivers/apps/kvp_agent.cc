@@ -5,9 +5,12 @@
 // Prints "kvp-agent ready" on stdout once it serves commands; SIGINT/SIGTERM shut it down
 // cleanly (its AgentStatus instance is disposed). Exit status 0 on a clean shutdown.
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "apps/common.h"
@@ -16,6 +19,7 @@
 #include "drivers/shutdown_signal.h"
 #include "drivers/sim/dds_truth_link.h"
 #include "drivers/sim/sim_backend.h"
+#include "kvp/version.h"
 
 using namespace kvp;
 
@@ -25,6 +29,7 @@ int main(int argc, char** argv) {
   drivers::apps::CommonOptions options;
   std::string robot, role_text;
   add_common_options(app, options);
+  app.set_version_flag("--version", "kvp-agent " KVP_VERSION);
   app.add_option("--robot", robot, "robot id (as in the scenario)")->required();
   app.add_option("--role", role_text, "base, arm or force")
       ->required()
@@ -39,6 +44,17 @@ int main(int argc, char** argv) {
   auto scenario = drivers::sim::load_scenario(options.scenario);
   if (!scenario) {
     spdlog::error("{}", scenario.error().message);
+    return 2;
+  }
+  // A robot the scenario does not know would serve no command: refuse it rather than report
+  // "ready" for a robot the simulator never moves.
+  const bool known = std::any_of(scenario->robots.begin(), scenario->robots.end(),
+                                 [&](const msg::RobotState& r) { return r.id == robot; });
+  if (!known) {
+    std::vector<std::string> ids;
+    for (const auto& r : scenario->robots) ids.push_back(r.id);
+    spdlog::error("--robot {}: not a robot of scenario {} (robots: {})", robot, options.scenario,
+                  fmt::join(ids, ", "));
     return 2;
   }
   if (scenario->actions_of(role).empty()) {

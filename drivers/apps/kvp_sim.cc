@@ -15,6 +15,7 @@
 #include "apps/common.h"
 #include "drivers/shutdown_signal.h"
 #include "drivers/sim/simulator.h"
+#include "kvp/version.h"
 
 using namespace kvp;
 
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   CLI::App app{"KVP simulator"};
   drivers::apps::CommonOptions options;
   add_common_options(app, options);
+  app.set_version_flag("--version", "kvp-sim " KVP_VERSION);
   app.get_option("--scenario")->required();
   CLI11_PARSE(app, argc, argv);
   drivers::apps::setup_logging("kvp-sim", options.log_level);

@@ -10,24 +10,39 @@
 #include <yaml-cpp/yaml.h>
 
 #include "drivers/role.h"
+#include "util/strict_yaml.h"
 
 namespace kvp::drivers::sim {
 namespace {
 
-struct ParseError {
-  std::string message;
-};
+// The keys each section of a scenario allows (format: drivers/README.md). A new key is one
+// line in its section's table plus the line that reads it; any other key is an error with the
+// file, line and column, the closest allowed key and the list.
+constexpr std::string_view kTopKeys[] = {"name",   "locations", "objects",
+                                         "robots", "actions",   "faults"};
+constexpr std::string_view kLocationKeys[] = {"name", "pose", "yaw"};
+constexpr std::string_view kObjectKeys[] = {"id",   "type", "shape",      "at",
+                                            "pose", "yaw",  "attributes", "hidden"};
+constexpr std::string_view kRobotKeys[] = {"id", "base_pose", "joints"};
+constexpr std::string_view kActionKeys[] = {"role",         "effect",    "object_arg",
+                                            "location_arg", "attribute", "duration",
+                                            "height",       "standoff",  "tolerance"};
+constexpr std::string_view kFaultKeys[] = {"action", "execution", "robot", "reason",
+                                           "at",     "displace",  "to"};
 
-[[noreturn]] void fail(const std::string& where, const std::string& why) {
-  throw ParseError{fmt::format("{}: {}", where, why)};
+using util::value;
+
+// Errors carry the node's position and the path of the entry ("objects[2].pose").
+[[noreturn]] void fail(const YAML::Node& node, const std::string& where, const std::string& why) {
+  util::fail(node, fmt::format("{}: {}", where, why));
 }
 
 std::vector<double> numbers(const YAML::Node& n, const std::string& where) {
-  if (!n.IsSequence()) fail(where, "expected a list of numbers");
+  if (!n.IsSequence()) fail(n, where, "expected a list of numbers");
   std::vector<double> out;
   for (size_t i = 0; i < n.size(); ++i) {
-    const double v = n[i].as<double>();
-    if (!std::isfinite(v)) fail(where, "is not finite");
+    const double v = value<double>(n[i], where);
+    if (!std::isfinite(v)) fail(n[i], where, "is not finite");
     out.push_back(v);
   }
   return out;
@@ -35,16 +50,20 @@ std::vector<double> numbers(const YAML::Node& n, const std::string& where) {
 
 // [x, y, z] (identity orientation, or `yaw` radians about +z), or [x, y, z, qx, qy, qz, qw].
 msg::Pose pose(const YAML::Node& parent, const std::string& where) {
+  if (!parent["pose"]) fail(parent, where, "'pose' (or 'at') is missing");
   const auto v = numbers(parent["pose"], where + ".pose");
   msg::Pose p;
-  if (v.size() != 3 && v.size() != 7) fail(where + ".pose", "expected 3 or 7 numbers");
+  if (v.size() != 3 && v.size() != 7)
+    fail(parent["pose"], where + ".pose", "expected 3 or 7 numbers");
   p.position = {v[0], v[1], v[2]};
   if (v.size() == 7) {
     const double n = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
-    if (std::abs(n - 1) > 1e-3) fail(where + ".pose", "orientation is not a unit quaternion");
+    if (std::abs(n - 1) > 1e-3) {
+      fail(parent["pose"], where + ".pose", "orientation is not a unit quaternion");
+    }
     p.orientation = {v[3] / n, v[4] / n, v[5] / n, v[6] / n};
   } else if (parent["yaw"]) {
-    const double yaw = parent["yaw"].as<double>();
+    const double yaw = value<double>(parent["yaw"], where + ".yaw");
     p.orientation = {0, 0, std::sin(yaw / 2), std::cos(yaw / 2)};
   }
   return p;
@@ -53,43 +72,65 @@ msg::Pose pose(const YAML::Node& parent, const std::string& where) {
 std::vector<msg::KeyValue> attributes(const YAML::Node& n, const std::string& where) {
   std::vector<msg::KeyValue> out;
   if (!n) return out;
-  if (!n.IsMap()) fail(where, "expected a map of attributes");
-  for (const auto& kv : n) out.push_back({kv.first.as<std::string>(), kv.second.as<std::string>()});
+  if (!n.IsMap()) fail(n, where, "expected a map of attributes");
+  for (const auto& kv : n) {
+    out.push_back({value<std::string>(kv.first, where), value<std::string>(kv.second, where)});
+  }
   return out;
 }
 
 std::string required(const YAML::Node& n, const char* key, const std::string& where) {
-  if (!n[key]) fail(where, fmt::format("'{}' is missing", key));
-  return n[key].as<std::string>();
+  if (!n[key]) fail(n, where, fmt::format("'{}' is missing", key));
+  return value<std::string>(n[key], where + "." + key);
+}
+
+template <typename T>
+void optional(const YAML::Node& n, const char* key, const std::string& where, T& out) {
+  if (n[key]) out = value<T>(n[key], where + "." + key);
+}
+
+// A list section: absent, or a sequence (each entry a map of `keys`).
+YAML::Node list(const YAML::Node& root, const char* key) {
+  const YAML::Node n = root[key];
+  if (n && !n.IsSequence() && !n.IsNull()) fail(n, key, "expected a list");
+  return n;
 }
 
 Scenario parse(const YAML::Node& root) {
   Scenario s;
-  if (!root.IsMap()) fail("scenario", "expected a map at the top level");
-  s.name = root["name"] ? root["name"].as<std::string>() : "";
+  if (!root.IsMap()) util::fail(root, "scenario: expected a map at the top level");
+  util::check_keys(root, kTopKeys, "the top level");
+  optional(root, "name", "name", s.name);
   std::set<std::string> locations;
-  for (size_t i = 0; root["locations"] && i < root["locations"].size(); ++i) {
-    const auto n = root["locations"][i];
+  const YAML::Node location_list = list(root, "locations");
+  for (size_t i = 0; location_list && i < location_list.size(); ++i) {
+    const auto n = location_list[i];
     const auto where = fmt::format("locations[{}]", i);
+    util::check_keys(n, kLocationKeys, where);
     msg::NamedLocation l{required(n, "name", where), pose(n, where)};
-    if (!locations.insert(l.name).second) fail(where, fmt::format("duplicate '{}'", l.name));
+    if (!locations.insert(l.name).second) fail(n, where, fmt::format("duplicate '{}'", l.name));
     s.locations.push_back(std::move(l));
   }
   std::set<std::string> ids;
-  for (size_t i = 0; root["objects"] && i < root["objects"].size(); ++i) {
-    const auto n = root["objects"][i];
+  const YAML::Node object_list = list(root, "objects");
+  for (size_t i = 0; object_list && i < object_list.size(); ++i) {
+    const auto n = object_list[i];
     const auto where = fmt::format("objects[{}]", i);
+    util::check_keys(n, kObjectKeys, where);
     ObjectSpec o;
     o.state.id = required(n, "id", where);
-    if (!ids.insert(o.state.id).second) fail(where, fmt::format("duplicate '{}'", o.state.id));
-    o.state.type = n["type"] ? n["type"].as<std::string>() : "object";
-    o.state.shape = n["shape"] ? n["shape"].as<std::string>() : "";
+    if (!ids.insert(o.state.id).second) fail(n, where, fmt::format("duplicate '{}'", o.state.id));
+    o.state.type = "object";
+    optional(n, "type", where, o.state.type);
+    optional(n, "shape", where, o.state.shape);
     if (n["at"]) {
       // Placed at a named location: the location's pose.
-      const auto at = n["at"].as<std::string>();
+      const auto at = value<std::string>(n["at"], where + ".at");
       auto it = std::find_if(s.locations.begin(), s.locations.end(),
                              [&](const auto& l) { return l.name == at; });
-      if (it == s.locations.end()) fail(where + ".at", fmt::format("unknown location '{}'", at));
+      if (it == s.locations.end()) {
+        fail(n["at"], where + ".at", fmt::format("unknown location '{}'", at));
+      }
       o.state.pose = it->pose;
     } else {
       o.state.pose = pose(n, where);
@@ -98,79 +139,97 @@ Scenario parse(const YAML::Node& root) {
     o.hidden = attributes(n["hidden"], where + ".hidden");
     s.objects.push_back(std::move(o));
   }
-  for (size_t i = 0; root["robots"] && i < root["robots"].size(); ++i) {
-    const auto n = root["robots"][i];
+  std::set<std::string> robot_ids;
+  const YAML::Node robot_list = list(root, "robots");
+  for (size_t i = 0; robot_list && i < robot_list.size(); ++i) {
+    const auto n = robot_list[i];
     const auto where = fmt::format("robots[{}]", i);
+    util::check_keys(n, kRobotKeys, where);
     msg::RobotState r;
     r.id = required(n, "id", where);
+    if (!robot_ids.insert(r.id).second) fail(n, where, fmt::format("duplicate '{}'", r.id));
     if (n["base_pose"]) {
       const auto v = numbers(n["base_pose"], where + ".base_pose");
-      if (v.size() != 3) fail(where + ".base_pose", "expected [x, y, theta]");
+      if (v.size() != 3) fail(n["base_pose"], where + ".base_pose", "expected [x, y, theta]");
       r.base_pose = {v[0], v[1], v[2]};
     }
-    if (n["joints"]) {
-      for (const auto& kv : n["joints"]) {
-        r.joint_names.push_back(kv.first.as<std::string>());
-        r.joint_positions.push_back(kv.second.as<double>());
+    if (const YAML::Node joints = n["joints"]) {
+      if (!joints.IsMap()) fail(joints, where + ".joints", "expected a map of joint positions");
+      for (const auto& kv : joints) {
+        r.joint_names.push_back(value<std::string>(kv.first, where + ".joints"));
+        r.joint_positions.push_back(
+            value<double>(kv.second, where + ".joints." + r.joint_names.back()));
       }
     }
     s.robots.push_back(std::move(r));
   }
-  if (root["actions"] && !root["actions"].IsMap()) fail("actions", "expected a map");
-  for (const auto& kv : root["actions"]) {
+  const YAML::Node action_map = root["actions"];
+  if (action_map && !action_map.IsMap() && !action_map.IsNull()) {
+    fail(action_map, "actions", "expected a map");
+  }
+  for (const auto& kv : action_map) {
     ActionSpec a;
-    a.name = kv.first.as<std::string>();
+    a.name = value<std::string>(kv.first, "actions");
     const auto n = kv.second;
     const auto where = fmt::format("actions.{}", a.name);
+    util::check_keys(n, kActionKeys, where);
     const auto role = parse_role(required(n, "role", where));
-    if (!role) fail(where + ".role", "expected base, arm or force_sensor");
+    if (!role) fail(n["role"], where + ".role", "expected base, arm or force_sensor");
     a.role = *role;
     const auto effect = parse_effect(required(n, "effect", where));
     if (!effect) {
-      fail(where + ".effect",
+      fail(n["effect"], where + ".effect",
            "expected none, move_base, pick, place, lift, transfer, sense_bool, sense_value or "
            "observe");
     }
     a.effect = *effect;
-    if (n["object_arg"]) a.object_arg = n["object_arg"].as<int>();
-    if (n["location_arg"]) a.location_arg = n["location_arg"].as<int>();
-    if (n["attribute"]) a.attribute = n["attribute"].as<std::string>();
-    if (n["duration"]) a.duration = n["duration"].as<double>();
-    if (n["height"]) a.height = n["height"].as<double>();
-    if (n["standoff"]) a.standoff = n["standoff"].as<double>();
-    if (n["tolerance"]) a.tolerance = n["tolerance"].as<double>();
+    optional(n, "object_arg", where, a.object_arg);
+    optional(n, "location_arg", where, a.location_arg);
+    optional(n, "attribute", where, a.attribute);
+    optional(n, "duration", where, a.duration);
+    optional(n, "height", where, a.height);
+    optional(n, "standoff", where, a.standoff);
+    optional(n, "tolerance", where, a.tolerance);
     a.sense_value = a.effect == Effect::kSenseValue;
     if ((a.effect == Effect::kSenseBool || a.effect == Effect::kSenseValue) && !a.senses()) {
-      fail(where, "a sensing effect needs 'attribute'");
+      fail(n, where, "a sensing effect needs 'attribute'");
     }
     const bool needs_object = a.effect == Effect::kPick || a.effect == Effect::kPlace ||
                               a.effect == Effect::kLift || a.effect == Effect::kTransfer ||
                               a.effect == Effect::kObserve || a.senses();
     const bool needs_location = a.effect == Effect::kMoveBase || a.effect == Effect::kPlace ||
                                 a.effect == Effect::kTransfer;
-    if (needs_object && a.object_arg < 0) fail(where, "this effect needs 'object_arg'");
-    if (needs_location && a.location_arg < 0) fail(where, "this effect needs 'location_arg'");
-    if (!std::isfinite(a.duration) || a.duration < 0) fail(where + ".duration", "must be >= 0");
+    if (needs_object && a.object_arg < 0) fail(n, where, "this effect needs 'object_arg'");
+    if (needs_location && a.location_arg < 0) fail(n, where, "this effect needs 'location_arg'");
+    if (!std::isfinite(a.duration) || a.duration < 0) {
+      fail(n["duration"], where + ".duration", "must be >= 0");
+    }
     s.actions.emplace(a.name, std::move(a));
   }
-  for (size_t i = 0; root["faults"] && i < root["faults"].size(); ++i) {
-    const auto n = root["faults"][i];
+  const YAML::Node fault_list = list(root, "faults");
+  for (size_t i = 0; fault_list && i < fault_list.size(); ++i) {
+    const auto n = fault_list[i];
     const auto where = fmt::format("faults[{}]", i);
+    util::check_keys(n, kFaultKeys, where);
     FaultSpec f;
     f.action = required(n, "action", where);
     if (!s.actions.contains(f.action)) {
-      fail(where + ".action", fmt::format("'{}' is not in actions", f.action));
+      fail(n["action"], where + ".action", fmt::format("'{}' is not in actions", f.action));
     }
-    if (n["execution"]) f.execution = n["execution"].as<uint32_t>();
-    if (n["robot"]) f.robot = n["robot"].as<std::string>();
-    if (n["reason"]) f.reason = n["reason"].as<std::string>();
-    if (n["at"]) f.at = n["at"].as<double>();
-    if (!(f.at >= 0 && f.at <= 1)) fail(where + ".at", "must be within 0..1");
+    optional(n, "execution", where, f.execution);
+    optional(n, "robot", where, f.robot);
+    if (!f.robot.empty() && !robot_ids.contains(f.robot)) {
+      fail(n["robot"], where + ".robot", fmt::format("'{}' is not in robots", f.robot));
+    }
+    optional(n, "reason", where, f.reason);
+    optional(n, "at", where, f.at);
+    if (!(f.at >= 0 && f.at <= 1)) fail(n["at"], where + ".at", "must be within 0..1");
     if (n["displace"] || n["to"]) {
       f.displace = required(n, "displace", where);
       f.to = required(n, "to", where);
-      if (!locations.contains(f.to))
-        fail(where + ".to", fmt::format("unknown location '{}'", f.to));
+      if (!locations.contains(f.to)) {
+        fail(n["to"], where + ".to", fmt::format("unknown location '{}'", f.to));
+      }
     }
     s.faults.push_back(std::move(f));
   }
@@ -222,10 +281,10 @@ std::vector<std::string> Scenario::actions_of(msg::Role role) const {
 Result<Scenario> parse_scenario(const std::string& yaml, const std::string& origin) {
   try {
     return parse(YAML::Load(yaml));
-  } catch (const ParseError& e) {
-    return std::unexpected(Error{fmt::format("{}: {}", origin, e.message)});
+  } catch (const util::YamlError& e) {
+    return std::unexpected(Error{util::located(origin, e)});
   } catch (const YAML::Exception& e) {
-    return std::unexpected(Error{fmt::format("{}: {}", origin, e.what())});
+    return std::unexpected(Error{util::located(origin, e)});
   }
 }
 

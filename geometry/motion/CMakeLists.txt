@@ -14,6 +14,7 @@ add_library(kvp_motion
   robot_geometry.cc
   robot_collision.cc
   ompl_support.cc
+  ompl_logging.cc
   arm_planner.cc
   base_planner.cc
   trajectory.cc
@@ -22,10 +23,11 @@ add_library(kvp_motion
 )
 target_link_libraries(kvp_motion
   PUBLIC kvp_geometry Eigen3::Eigen fmt::fmt
-  PRIVATE yaml-cpp Ceres::ceres ${OMPL_LIBRARIES} ${urdfdom_LIBRARIES}
+  PRIVATE kvp_util spdlog::spdlog yaml-cpp Ceres::ceres ${OMPL_LIBRARIES} ${urdfdom_LIBRARIES}
 )
 target_include_directories(kvp_motion SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 kvp_warnings(kvp_motion)
 # Models shipped with the project, for tests, benchmarks and tools.
 target_compile_definitions(kvp_motion PUBLIC
-  KVP_MODELS_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
+  $<BUILD_INTERFACE:KVP_MODELS_DIR="${PROJECT_SOURCE_DIR}/deploy/models">
+  $<INSTALL_INTERFACE:KVP_MODELS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/kvp/models">)

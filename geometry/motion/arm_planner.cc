@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "geometry/motion/ompl_logging.h"
 #include "geometry/motion/ompl_support.h"
 
 namespace kvp::geometry {
@@ -39,6 +40,7 @@ Result<ArmPlan> plan_arm_path(const KinematicChain& chain, const Eigen::VectorXd
     return make_error(ok.error().code, fmt::format("plan goal: {}", ok.error().message));
   }
   if (auto ok = check_options(options); !ok) return std::unexpected(ok.error());
+  route_ompl_messages();
   const int n = chain.dof();
   if (n == 0) {
     return make_error(ErrorCode::kInvalidArgument, "plan: the chain has no movable joints");
@@ -98,8 +100,11 @@ Result<ArmPlan> plan_arm_path(const KinematicChain& chain, const Eigen::VectorXd
     target[i] = x1[i];
   }
   setup.setStartAndGoalStates(start, target);
+  // Before setup(): SimpleSetup::setup() without a planner picks OMPL's default for the space
+  // (LBKPIECE1 here, with an info line per plan) instead of the configured one.
+  setup.setPlanner(detail::make_planner(setup.getSpaceInformation(), options));
   if (options.try_direct) {
-    // Most motions between open configurations are straight: no planner, no randomness.
+    // Most motions between open configurations are straight: no search, no randomness.
     setup.setup();
     if (setup.getSpaceInformation()->checkMotion(start.get(), target.get())) {
       plan.status = PlanStatus::kSolved;
@@ -109,7 +114,6 @@ Result<ArmPlan> plan_arm_path(const KinematicChain& chain, const Eigen::VectorXd
       return plan;
     }
   }
-  setup.setPlanner(detail::make_planner(setup.getSpaceInformation(), options));
 
   const auto t0 = std::chrono::steady_clock::now();
   const ob::PlannerStatus status =

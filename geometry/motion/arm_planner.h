@@ -17,8 +17,8 @@
 //   if (plan && plan->status == PlanStatus::kSolved) execute(plan->path);
 //
 // Thread safety: reentrant; OMPL's random generators are seeded by OMPL (process-wide), so
-// repeated calls give different, equally valid paths. OMPL writes informational messages
-// through its own process-wide logger: set ompl::msg::setLogLevel in the application.
+// repeated calls give different, equally valid paths. OMPL's messages go to spdlog's default
+// logger (ompl_logging.h: its info lines at debug).
 #pragma once
 
 #include <Eigen/Core>

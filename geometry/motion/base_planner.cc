@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "geometry/motion/ompl_logging.h"
 #include "geometry/motion/ompl_support.h"
 
 namespace kvp::geometry {
@@ -82,6 +83,7 @@ Result<BasePlan> plan_base_path(const Se2Pose& start, const Se2Pose& goal,
     return plan;
   }
 
+  route_ompl_messages();
   auto space = std::make_shared<ob::SE2StateSpace>();
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, workspace.min_x);

@@ -1,5 +1,7 @@
 #include "geometry/motion/ompl_support.h"
 
+#include "geometry/motion/ompl_logging.h"
+
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/planners/kpiece/BKPIECE1.h>
@@ -55,7 +57,7 @@ std::string_view to_string(PlanStatus status) {
   return "unknown";
 }
 
-void quiet_ompl_logging() { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); }
+void quiet_ompl_logging() { route_ompl_messages(); }
 
 namespace detail {
 

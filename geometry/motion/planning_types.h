@@ -51,8 +51,8 @@ std::string_view to_string(PlanStatus status);
 
 namespace kvp::geometry {
 
-/// Lowers OMPL's process-wide log level to warnings (OMPL prints informational lines for every
-/// solve). Affects every OMPL user in the process; call once at start-up.
+/// Kept for existing callers: the same as route_ompl_messages() (ompl_logging.h), which the
+/// planners call themselves; OMPL's informational lines then go to spdlog at debug.
 void quiet_ompl_logging();
 
 }  // namespace kvp::geometry

@@ -5,9 +5,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <urdf_parser/urdf_parser.h>
+#include <algorithm>
 #include <fstream>
 #include <mutex>
 #include <sstream>
+
+#include "util/strict_yaml.h"
 
 namespace kvp::geometry {
 namespace {
@@ -122,56 +125,74 @@ JointType to_joint_type(int type) {
   }
 }
 
-Result<void> apply_sidecar(std::string_view text, RobotModelData& data) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(text));
-  } catch (const YAML::Exception& e) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      fmt::format("robot '{}': sidecar YAML: {}", data.name, e.what()));
+// The keys each section of a sidecar allows; a new key is one line here plus its reading
+// below, any other key is an error with its line, column and the allowed list.
+constexpr std::string_view kSidecarKeys[] = {"joint_limits", "chains", "mobile_base",
+                                             "disable_collisions"};
+constexpr std::string_view kJointLimitKeys[] = {"max_acceleration", "max_velocity"};
+constexpr std::string_view kChainKeys[] = {"base", "tip"};
+
+// Throws util::YamlError on a structural error; returns the semantic ones.
+Result<void> read_sidecar(const YAML::Node& root, RobotModelData& data) {
+  using util::value;
+  if (root.IsNull()) return {};
+  util::check_keys(root, kSidecarKeys, "the top level");
+  if (const YAML::Node limits = root["joint_limits"]) {
+    if (!limits.IsMap()) util::fail(limits, "joint_limits: expected a map of joints");
+    for (const auto& entry : limits) {
+      const auto name = value<std::string>(entry.first, "joint_limits");
+      auto it = std::find_if(data.joints.begin(), data.joints.end(),
+                             [&](const Joint& j) { return j.name == name; });
+      if (it == data.joints.end()) {
+        return make_error(ErrorCode::kNotFound,
+                          fmt::format("{}: joint_limits: joint '{}' not in robot '{}'",
+                                      util::position(entry.first), name, data.name));
+      }
+      util::check_keys(entry.second, kJointLimitKeys, "joint_limits." + name);
+      if (const YAML::Node acc = entry.second["max_acceleration"]) {
+        it->limits.max_acceleration = value<double>(acc, "max_acceleration");
+        it->limits.has_acceleration = true;
+      }
+      if (const YAML::Node vel = entry.second["max_velocity"]) {
+        it->limits.max_velocity = value<double>(vel, "max_velocity");
+      }
+    }
   }
+  if (const YAML::Node chains = root["chains"]) {
+    if (!chains.IsMap()) util::fail(chains, "chains: expected a map of chains");
+    for (const auto& entry : chains) {
+      const auto name = value<std::string>(entry.first, "chains");
+      util::check_keys(entry.second, kChainKeys, "chains." + name);
+      data.chains.push_back(ChainSpec{name, util::required<std::string>(entry.second, "base", name),
+                                      util::required<std::string>(entry.second, "tip", name)});
+    }
+  }
+  if (const YAML::Node base = root["mobile_base"]) {
+    data.mobile_base_link = value<std::string>(base, "mobile_base");
+  }
+  if (const YAML::Node pairs = root["disable_collisions"]) {
+    if (!pairs.IsSequence()) util::fail(pairs, "disable_collisions: expected a list of pairs");
+    for (const auto& pair : pairs) {
+      if (!pair.IsSequence() || pair.size() != 2) {
+        util::fail(pair, "disable_collisions entries are pairs of link names");
+      }
+      data.disabled_collisions.emplace_back(value<std::string>(pair[0], "disable_collisions"),
+                                            value<std::string>(pair[1], "disable_collisions"));
+    }
+  }
+  return {};
+}
+
+Result<void> apply_sidecar(std::string_view text, std::string_view origin, RobotModelData& data) {
   try {
-    if (const YAML::Node limits = root["joint_limits"]) {
-      for (const auto& entry : limits) {
-        const auto name = entry.first.as<std::string>();
-        auto it = std::find_if(data.joints.begin(), data.joints.end(),
-                               [&](const Joint& j) { return j.name == name; });
-        if (it == data.joints.end()) {
-          return make_error(
-              ErrorCode::kNotFound,
-              fmt::format("sidecar joint_limits: joint '{}' not in robot '{}'", name, data.name));
-        }
-        if (const YAML::Node acc = entry.second["max_acceleration"]) {
-          it->limits.max_acceleration = acc.as<double>();
-          it->limits.has_acceleration = true;
-        }
-        if (const YAML::Node vel = entry.second["max_velocity"]) {
-          it->limits.max_velocity = vel.as<double>();
-        }
-      }
+    auto read = read_sidecar(YAML::Load(std::string(text)), data);
+    if (!read) {
+      return make_error(read.error().code, fmt::format("{}:{}", origin, read.error().message));
     }
-    if (const YAML::Node chains = root["chains"]) {
-      for (const auto& entry : chains) {
-        data.chains.push_back(ChainSpec{entry.first.as<std::string>(),
-                                        entry.second["base"].as<std::string>(),
-                                        entry.second["tip"].as<std::string>()});
-      }
-    }
-    if (const YAML::Node base = root["mobile_base"]) data.mobile_base_link = base.as<std::string>();
-    if (const YAML::Node pairs = root["disable_collisions"]) {
-      for (const auto& pair : pairs) {
-        if (!pair.IsSequence() || pair.size() != 2) {
-          return make_error(ErrorCode::kInvalidArgument,
-                            fmt::format("robot '{}': disable_collisions entries are pairs of "
-                                        "link names",
-                                        data.name));
-        }
-        data.disabled_collisions.emplace_back(pair[0].as<std::string>(), pair[1].as<std::string>());
-      }
-    }
+  } catch (const util::YamlError& e) {
+    return make_error(ErrorCode::kInvalidArgument, util::located(origin, e));
   } catch (const YAML::Exception& e) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      fmt::format("robot '{}': sidecar YAML: {}", data.name, e.what()));
+    return make_error(ErrorCode::kInvalidArgument, util::located(origin, e));
   }
   return {};
 }
@@ -180,7 +201,8 @@ Result<void> apply_sidecar(std::string_view text, RobotModelData& data) {
 
 Result<RobotModel> parse_robot_model(std::string_view urdf_xml,
                                      const std::filesystem::path& base_dir,
-                                     std::string_view sidecar_yaml) {
+                                     std::string_view sidecar_yaml,
+                                     std::string_view sidecar_origin) {
   urdf::ModelInterfaceSharedPtr urdf_model;
   std::string parse_errors;
   {
@@ -270,7 +292,9 @@ Result<RobotModel> parse_robot_model(std::string_view urdf_xml,
     }
   }
   if (!sidecar_yaml.empty()) {
-    if (auto ok = apply_sidecar(sidecar_yaml, data); !ok) return std::unexpected(ok.error());
+    if (auto ok = apply_sidecar(sidecar_yaml, sidecar_origin, data); !ok) {
+      return std::unexpected(ok.error());
+    }
   }
   return RobotModel::create(std::move(data));
 }
@@ -287,7 +311,7 @@ Result<RobotModel> load_robot_model(const std::filesystem::path& urdf_path) {
     if (!text) return std::unexpected(text.error());
     sidecar = std::move(*text);
   }
-  return parse_robot_model(*xml, urdf_path.parent_path(), sidecar);
+  return parse_robot_model(*xml, urdf_path.parent_path(), sidecar, sidecar_path.string());
 }
 
 }  // namespace kvp::geometry

@@ -33,9 +33,12 @@ namespace kvp::geometry {
 /// resolved against the URDF's folder; `package://` URIs are rejected (there is no ROS here).
 Result<RobotModel> load_robot_model(const std::filesystem::path& urdf_path);
 
-/// Parses URDF text; mesh paths are resolved against `base_dir`. `sidecar_yaml` may be empty.
+/// Parses URDF text; mesh paths are resolved against `base_dir`. `sidecar_yaml` may be empty;
+/// it is read strictly (unknown keys and wrong types are errors "ORIGIN:LINE:COLUMN: ..." with
+/// the allowed keys), `sidecar_origin` naming it in those errors.
 Result<RobotModel> parse_robot_model(std::string_view urdf_xml,
                                      const std::filesystem::path& base_dir,
-                                     std::string_view sidecar_yaml = {});
+                                     std::string_view sidecar_yaml = {},
+                                     std::string_view sidecar_origin = "sidecar");
 
 }  // namespace kvp::geometry

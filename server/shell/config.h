@@ -31,7 +31,9 @@ struct FullConfig {
   core::CoreConfig core;
 };
 
-/// Reads and checks a configuration file; errors name the file and the key.
+/// Reads and checks a configuration file strictly: an unknown key or a value of the wrong type
+/// is an error "FILE:LINE:COLUMN: ..." (unknown keys with the closest allowed key and the list;
+/// the allowed keys of each section are one table in config.cc).
 std::expected<FullConfig, std::string> load_config(const std::string& path);
 
 }  // namespace kvp::server

@@ -23,6 +23,7 @@
 #include "knowledge/pddl/solve.h"
 #include "knowledge/planner.h"
 #include "knowledge/validator.h"
+#include "kvp/version.h"
 #include "server/core/geometric_oracle.h"
 #include "server/core/motion_payload.h"
 #include "server/core/swept_export.h"
@@ -240,6 +241,7 @@ int plan_kvp(const Options& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{"kvp-plan: knowledge-level contingent planner (PKS semantics), KVP or PDDL"};
+  app.set_version_flag("--version", "kvp-plan " KVP_VERSION);
   Options o;
   app.add_option("DOMAIN", o.domain, "domain file (.kvp or PDDL)")->required();
   app.add_option("PROBLEM", o.problem, "problem file (.kvp or PDDL)")->required();

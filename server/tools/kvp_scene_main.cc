@@ -10,10 +10,12 @@
 
 #include "geometry/export.h"
 #include "idl/dds/typed.h"
+#include "kvp/version.h"
 #include "server/shell/world_scene.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"kvp-scene: export the scene of a world-state source"};
+  app.set_version_flag("--version", "kvp-scene " KVP_VERSION);
   uint32_t domain_id = 0;
   std::string source = "simulator", output, dds_config;
   double timeout = 10;

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include "kvp/version.h"
 #include "server/shell/config.h"
 #include "server/shell/core_planner.h"
 
@@ -19,18 +20,22 @@ void on_signal(int) { g_stop = 1; }
 
 int main(int argc, char** argv) {
   CLI::App app{"kvp-server: knowledge-level contingent planning over DDS"};
-  std::string config_path = "deploy/server.yaml";
+  // Required: without it the server would start with no domain and refuse every request.
+  std::string config_path;
   int domain_id = -1;
   std::string dds_config;
   std::string journal;
   bool verbose = false;
-  app.add_option("--config", config_path, "YAML configuration")->check(CLI::ExistingFile);
+  app.add_option("--config", config_path, "YAML configuration (e.g. deploy/server.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--domain-id", domain_id, "DDS domain id (overrides the configuration)");
   app.add_option("--dds-config", dds_config, "Cyclone DDS XML file (default: loopback)");
   app.add_option("--journal", journal,
                  "file that keeps finished and running requests across restarts (overrides the "
                  "configuration)");
   app.add_flag("-v,--verbose", verbose, "debug logging");
+  app.set_version_flag("--version", "kvp-server " KVP_VERSION);
   CLI11_PARSE(app, argc, argv);
   if (verbose) spdlog::set_level(spdlog::level::debug);
 

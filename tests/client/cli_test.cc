@@ -33,6 +33,8 @@ enum Domain : uint32_t {
   kStatusExport = 77,
   kBinary = 78,
   kBinaryNoServer = 79,
+  kUnknownId = 82,
+  kNothingRunning = 83,
 };
 
 struct Ran {
@@ -270,6 +272,48 @@ TEST(Cli, StatusAndExportOfAFinishedRequest) {
   EXPECT_TRUE(contains(r.err, "Graphviz")) << r.err;
   r = kvp_cli(kStatusExport, {"--timeout", "0.5", "export", "nobody/1"});
   EXPECT_EQ(r.rc, cli::kExitNotFound) << r.err;
+}
+
+// An unknown id is answered once the server's history has arrived, not after --timeout (here
+// 30 s; the bound is generous for a loaded machine, the figure is in tests/bench/README.md).
+TEST(Cli, AnUnknownIdIsReportedSoonAfterTheServerIsFound) {
+  auto server = start_fake_server(kUnknownId);
+  ASSERT_TRUE(server);
+  ASSERT_EQ(kvp_cli(kUnknownId, {"plan", "-d", "mm", "-g", "(x)", "--request-id", "u1"}).rc,
+            cli::kExitOk);
+  for (const std::vector<std::string>& command : {std::vector<std::string>{"status", "nobody/1"},
+                                                  {"cancel", "nobody/1"},
+                                                  {"export", "nobody/1"},
+                                                  {"monitor", "nobody/1"},
+                                                  {"monitor", "nobody/1", "--once"}}) {
+    SCOPED_TRACE(command.front());
+    std::vector<std::string> args = {"--timeout", "30"};
+    args.insert(args.end(), command.begin(), command.end());
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = kvp_cli(kUnknownId, args);
+    const auto took = std::chrono::steady_clock::now() - start;
+    EXPECT_EQ(r.rc, cli::kExitNotFound) << r.err;
+    EXPECT_TRUE(contains(r.err, "knows no request nobody/1")) << r.err;
+    EXPECT_LT(took, 5s);
+  }
+  // The known one is still found (its history arrives within the settling time).
+  auto r = kvp_cli(kUnknownId, {"--timeout", "30", "status", "u1"});
+  EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
+  EXPECT_TRUE(contains(r.out, "state:    succeeded")) << r.out;
+}
+
+TEST(Cli, MonitorWithNothingRunningSaysSo) {
+  auto server = start_fake_server(kNothingRunning);
+  ASSERT_TRUE(server);
+  ASSERT_EQ(kvp_cli(kNothingRunning, {"plan", "-d", "mm", "-g", "(x)", "--request-id", "done1"}).rc,
+            cli::kExitOk);
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = kvp_cli(kNothingRunning, {"--timeout", "30", "monitor"});
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 5s);
+  EXPECT_EQ(r.rc, cli::kExitNotFound) << r.err;
+  EXPECT_TRUE(contains(r.err, "no request is running on domain 83")) << r.err;
+  EXPECT_TRUE(contains(r.err, "done1")) << "names the latest: " << r.err;
+  EXPECT_FALSE(contains(r.out, "kvp monitor, frame")) << "shows no old request: " << r.out;
 }
 
 TEST(Cli, ExitCodesOfTheBinary) {

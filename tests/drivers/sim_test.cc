@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include <cmath>
 #include <thread>
 
@@ -112,9 +114,13 @@ TEST(Scenario, MobileManipulationHasThreeBlocksAndTheDomainsActions) {
 }
 
 TEST(Scenario, ErrorsNameTheField) {
+  // Every error names the position ("t.yaml:LINE:COLUMN: "); compared here without it.
   const auto error = [](const std::string& yaml) {
     auto s = parse_scenario(yaml, "t.yaml");
-    return s ? std::string("(parsed)") : s.error().message;
+    if (s) return std::string("(parsed)");
+    static const std::regex position(R"(^t\.yaml:[0-9]+:[0-9]+: )");
+    EXPECT_TRUE(std::regex_search(s.error().message, position)) << s.error().message;
+    return std::regex_replace(s.error().message, position, "t.yaml: ");
   };
   EXPECT_EQ(error("actions: {a: {role: base, effect: teleport}}"),
             "t.yaml: actions.a.effect: expected none, move_base, pick, place, lift, transfer, "
@@ -135,6 +141,13 @@ TEST(Scenario, ErrorsNameTheField) {
             "t.yaml: objects[0].pose: expected 3 or 7 numbers");
   EXPECT_NE(error("objects: [{id: o, pose: [1, 2, x]}]").find("t.yaml:"), std::string::npos);
   EXPECT_EQ(error("[1, 2]"), "t.yaml: scenario: expected a map at the top level");
+  EXPECT_EQ(error("actions: {a: {role: arm, effect: none}}\n"
+                  "robots: [{id: r1}]\n"
+                  "faults: [{action: a, robot: r9}]"),
+            "t.yaml: faults[0].robot: 'r9' is not in robots");
+  EXPECT_EQ(error("objetcs: []"),
+            "t.yaml: unknown key 'objetcs' in the top level (did you mean 'objects'?); allowed: "
+            "name, locations, objects, robots, actions, faults");
   EXPECT_FALSE(load_scenario("/nonexistent.yaml"));
 }
 

@@ -7,8 +7,9 @@ add_executable(kvp_motion_tests
   trajectory_test.cc
   swept_check_test.cc
   arm_motion_test.cc
+  ompl_logging_test.cc
 )
-target_link_libraries(kvp_motion_tests PRIVATE kvp_motion GTest::gtest_main)
+target_link_libraries(kvp_motion_tests PRIVATE kvp_motion spdlog::spdlog GTest::gtest_main)
 kvp_warnings(kvp_motion_tests)
 # gtest_discover_tests(... PROPERTIES LABELS "unit;motion") splits the list, leaving only
 # "unit" (CMake 3.25); so the labels are set after discovery by an include file of our own.
