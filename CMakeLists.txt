@@ -83,6 +83,10 @@ add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(drivers)
 
+# cmake --install: libraries, headers, binaries, IDL, default configuration and the CMake
+# package (find_package(kvp) -> kvp::server_core, ...).
+include(cmake/install.cmake)
+
 if(KVP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -36,4 +36,3 @@ add_executable(kvp-sim apps/kvp_sim.cc)
 target_link_libraries(kvp-sim PRIVATE kvp_drivers_sim kvp_drivers_apps kvp_version)
 kvp_warnings(kvp-sim)
 
-install(TARGETS kvp-agent kvp-sim RUNTIME DESTINATION bin)
