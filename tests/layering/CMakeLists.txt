@@ -50,6 +50,12 @@ kvp_layering_probe(kvp_knowledge ${idl_h} OFF)
 kvp_layering_probe(kvp_geometry ${idl_h} OFF)
 kvp_layering_probe(kvp_server_core ${idl_h} OFF)
 kvp_layering_probe(kvp_client ${idl_h} ON)
+# util/ is shared by layers that must not see each other: it sees none of them.
+kvp_layering_probe(kvp_util ${idl_h} OFF)
+if(knowledge_h AND geometry_h)
+  kvp_layering_probe(kvp_util ${knowledge_h} OFF)
+  kvp_layering_probe(kvp_util ${geometry_h} OFF)
+endif()
 
 # DDS headers live on the system include path, so no target can hide them: scan the sources.
 add_test(NAME layering.knowledge_and_geometry_include_no_dds

@@ -1,5 +1,5 @@
-# Fails when a source of knowledge/ or geometry/ includes a DDS header.
-foreach(folder knowledge geometry)
+# Fails when a source of knowledge/, geometry/ or util/ includes a DDS header.
+foreach(folder knowledge geometry util)
   file(GLOB_RECURSE files ${SOURCE_DIR}/${folder}/*.h ${SOURCE_DIR}/${folder}/*.cc)
   foreach(f ${files})
     file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](dds/|idl/|kvp_msgs/)")
