@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <memory>
 
@@ -34,11 +35,24 @@ namespace core = kvp::server::core;
 
 namespace {
 
+// The shipped robot model: beside an installed binary (PREFIX/bin/kvp-plan ->
+// PREFIX/share/kvp/models, cmake/install.cmake), else in the source tree it was built from.
+std::string default_robot() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed =
+        exe.parent_path().parent_path() / "share" / "kvp" / "models" / "katana_robotino.urdf";
+    if (std::filesystem::exists(installed, ec)) return installed.string();
+  }
+  return std::string(KVP_MODELS_DIR) + "/katana_robotino.urdf";
+}
+
 struct Options {
   std::string domain, problem, format = "text";
   double time_limit = 60;
   bool stats = false, validate = false, geometry = false;
-  std::string world, robot = std::string(KVP_MODELS_DIR) + "/katana_robotino.urdf", gltf;
+  std::string world, robot = default_robot(), gltf;
 };
 
 std::string stats_json(const k::PlannerStats& s) {

@@ -28,6 +28,16 @@ if(NOT at EQUAL -1)
   message(FATAL_ERROR "kvpTargets.cmake refers to the build tree ${BUILD_DIR}")
 endif()
 
+# The installed kvp-plan plans with geometry from the installed files (its default robot model
+# is the one under share/kvp/models).
+set(share ${prefix}/share/kvp)
+run(${prefix}/bin/kvp-plan ${share}/domains/mobile_manipulation.kvp
+    ${share}/domains/problems/stacking-03.kvp --world ${share}/scenarios/mobile_manipulation.yaml)
+string(FIND "${last_output}" "moveCloseTo" move)
+if(move EQUAL -1)
+  message(FATAL_ERROR "installed kvp-plan: no plan:\n${last_output}")
+endif()
+
 set(launcher "")
 if(COMPILER_LAUNCHER)
   set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${COMPILER_LAUNCHER})
