@@ -44,6 +44,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/kvp_geometry_main.cc)
   target_link_libraries(kvp-geometry PRIVATE kvp_geometry CLI11::CLI11 fmt::fmt)
 endif()
 
+# Strict YAML reading (kvp_util), used by kvp_motion and by the layers above.
+add_subdirectory(util)
+
 # Robot models, kinematics, IK, path planning and trajectories (kvp_motion) build on kvp_geometry.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/motion/CMakeLists.txt AND NOT KVP_GEOMETRY_WITHOUT_MOTION)
   add_subdirectory(motion)

@@ -20,6 +20,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <memory>
 
@@ -29,6 +30,7 @@
 #include "knowledge/pddl/watchdog.h"
 #include "knowledge/planner.h"
 #include "knowledge/validator.h"
+#include "kvp/version.h"
 #include "server/core/geometric_oracle.h"
 #include "server/core/motion_payload.h"
 #include "server/core/swept_export.h"
@@ -39,12 +41,25 @@ namespace core = kvp::server::core;
 
 namespace {
 
+// The shipped robot model: beside an installed binary (PREFIX/bin/kvp-plan ->
+// PREFIX/share/kvp/models, deploy/cmake/install.cmake), else in the source tree it was built from.
+std::string default_robot() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed =
+        exe.parent_path().parent_path() / "share" / "kvp" / "models" / "katana_robotino.urdf";
+    if (std::filesystem::exists(installed, ec)) return installed.string();
+  }
+  return std::string(KVP_MODELS_DIR) + "/katana_robotino.urdf";
+}
+
 struct Options {
   std::string domain, problem, format = "text";
   double time_limit = 60;
   std::size_t memory_limit_mb = 4096;  // PDDL only
   bool stats = false, validate = false, geometry = false, explain = false;
-  std::string world, robot = std::string(KVP_MODELS_DIR) + "/katana_robotino.urdf", gltf;
+  std::string world, robot = default_robot(), gltf;
 };
 
 std::string stats_json(const k::PlannerStats& s) {
@@ -337,6 +352,7 @@ int plan_kvp(const Options& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{"kvp-plan: knowledge-level contingent planner (PKS semantics), KVP or PDDL"};
+  app.set_version_flag("--version", "kvp-plan " KVP_VERSION);
   Options o;
   app.add_option("DOMAIN", o.domain, "domain file (.kvp or PDDL)")->required();
   app.add_option("PROBLEM", o.problem, "problem file (.kvp or PDDL)")->required();

@@ -50,6 +50,12 @@ kvp_layering_probe(kvp_knowledge ${idl_h} OFF)
 kvp_layering_probe(kvp_geometry ${idl_h} OFF)
 kvp_layering_probe(kvp_server_core ${idl_h} OFF)
 kvp_layering_probe(kvp_client ${idl_h} ON)
+# geometry/util (kvp_util) is used by geometry/motion, server/ and drivers/: it sees neither DDS
+# nor knowledge/.
+kvp_layering_probe(kvp_util ${idl_h} OFF)
+if(knowledge_h)
+  kvp_layering_probe(kvp_util ${knowledge_h} OFF)
+endif()
 
 # DDS headers live on the system include path, so no target can hide them: scan the sources.
 add_test(NAME layering.knowledge_and_geometry_include_no_dds

@@ -1,4 +1,4 @@
-# Fails when a source of knowledge/ or geometry/ includes a DDS header.
+# Fails when a source of knowledge/ or geometry/ (geometry/util included) includes a DDS header.
 foreach(folder knowledge geometry)
   file(GLOB_RECURSE files ${SOURCE_DIR}/${folder}/*.h ${SOURCE_DIR}/${folder}/*.cc)
   foreach(f ${files})
