@@ -95,6 +95,9 @@ int main(int argc, char** argv) {
   uint32_t m_req = 0, m_cancel = 0, m_cmd = 0, m_res = 0, m_world = 0;
   size_t n_plans = 0, n_statuses = 0;
   bool told_matched = false;
+  // A request is named by (client_id, request_id): the victim's client id is public on its
+  // status, which an identity allowed to read statuses learns; the cancel names it.
+  std::string victim_client;
   const auto end = std::chrono::steady_clock::now() + duration;
   for (uint64_t round = 0; std::chrono::steady_clock::now() < end; ++round) {
     if (requests) {
@@ -109,6 +112,7 @@ int main(int argc, char** argv) {
     if (cancels) {
       msg::Cancel c;
       c.request_id = victim;
+      c.client_id = victim_client;
       c.reason = "intruder";
       (void)cancels->write(c);
     }
@@ -157,7 +161,15 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
     n_plans += drain(plans);
-    n_statuses += drain(statuses);
+    if (statuses) {
+      if (auto got = statuses->take()) {
+        for (const auto& st : *got) {
+          if (!st.info.valid_data) continue;
+          ++n_statuses;
+          if (st.data.request_id == victim) victim_client = st.data.client_id;
+        }
+      }
+    }
     std::this_thread::sleep_for(50ms);
   }
   fmt::print("matched {} {}\n", msg::Topic<msg::PlanRequest>::kName, m_req);
