@@ -7,10 +7,10 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "geometry/util/strict_yaml.h"
 #include "knowledge/parser.h"
 #include "server/core/geometric_oracle.h"
 #include "server/shell/supervision_config.h"
-#include "geometry/util/strict_yaml.h"
 
 namespace kvp::server {
 namespace {

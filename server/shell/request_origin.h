@@ -54,8 +54,9 @@ class RequestOrigins {
  private:
   Subjects subjects_;
   size_t capacity_;
-  std::map<std::string, dds::ParticipantGuid> writers_;  // (client, request) -> writer's participant
-  std::deque<std::string> order_;                        // request ids, oldest first
+  std::map<std::string, dds::ParticipantGuid>
+      writers_;                    // (client, request) -> writer's participant
+  std::deque<std::string> order_;  // request ids, oldest first
 };
 
 }  // namespace kvp::server

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <regex>
 #include <cmath>
+#include <regex>
 #include <thread>
 
 #include "drivers/sim/effects.h"

@@ -17,8 +17,8 @@
 #include "command.h"
 #include "drivers/sim/scenario.h"
 #include "geometry/motion/urdf_loader.h"
-#include "server/shell/config.h"
 #include "geometry/util/strict_yaml.h"
+#include "server/shell/config.h"
 #include "yaml_walk.h"
 
 namespace kvp {
