@@ -92,15 +92,15 @@ std::optional<msg::WorldState> DdsTruthLink::truth(std::chrono::milliseconds tim
   return latest_;
 }
 
-std::optional<msg::WorldDependency> DdsTruthLink::report(const msg::WorldState& changes,
-                                                         std::chrono::milliseconds timeout) {
+TruthLink::Reported DdsTruthLink::report(const msg::WorldState& changes,
+                                         std::chrono::milliseconds timeout) {
   msg::WorldState r = changes;
   r.source_id = source_;
   r.sequence_number = ++sequence_;
   r.stamp = msg::now();
   if (auto ok = writer_.write(r); !ok) {
     spdlog::warn("truth link: report: {}", ok.error().message);
-    return std::nullopt;
+    return {};
   }
   const msg::WorldDependency sent{source_, r.sequence_number};
   // Wait until the simulator's truth shows the change, so that the next step (of any agent),
@@ -108,8 +108,8 @@ std::optional<msg::WorldDependency> DdsTruthLink::report(const msg::WorldState& 
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (true) {
     refresh();
-    if (latest_ && reflects(*latest_, changes) && missing({sent}).empty()) return sent;
-    if (std::chrono::steady_clock::now() >= end) return std::nullopt;
+    if (latest_ && reflects(*latest_, changes) && missing({sent}).empty()) return {sent, true};
+    if (std::chrono::steady_clock::now() >= end) return {sent, false};
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
 }

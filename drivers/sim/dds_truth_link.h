@@ -17,8 +17,7 @@ class DdsTruthLink : public TruthLink {
                                                       const std::string& robot_id, msg::Role role);
 
   std::optional<msg::WorldState> truth(std::chrono::milliseconds timeout) override;
-  std::optional<msg::WorldDependency> report(const msg::WorldState& changes,
-                                             std::chrono::milliseconds timeout) override;
+  Reported report(const msg::WorldState& changes, std::chrono::milliseconds timeout) override;
   std::vector<msg::WorldDependency> wait_for(const std::vector<msg::WorldDependency>& deps,
                                              std::chrono::milliseconds timeout) override;
 

@@ -125,9 +125,9 @@ StepOutcome SimBackend::execute(const StepRequest& step, const ProgressFn& progr
   }
   msg::WorldDependency effect;
   if (!effects.changes.objects.empty() || !effects.changes.robots.empty()) {
-    if (auto sent = link_.report(effects.changes, config_.report_timeout)) {
-      effect = std::move(*sent);
-    } else {
+    auto reported = link_.report(effects.changes, config_.report_timeout);
+    if (reported.sent) effect = std::move(*reported.sent);
+    if (!reported.reflected) {
       spdlog::warn("sim {}: the simulator did not reflect the effects of {} within {} ms",
                    config_.robot_id, spec.name, config_.report_timeout.count());
     }

@@ -190,16 +190,19 @@ void Engine::refuse_reused_id(const msg::PlanRequest& request,
                               const msg::ExecutionStatus& earlier) {
   // The name now stands for the refused request: its status says why, never the earlier
   // request's outcome.
+  refuse(request, fmt::format("request id {} of client {} was already used for a different request "
+                              "(which ended {}); a new request needs a new id",
+                              msg::excerpt(request.request_id), msg::excerpt(request.client_id),
+                              msg::to_string(earlier.state)));
+}
+
+void Engine::refuse(const msg::PlanRequest& request, const std::string& reason) {
   msg::Plan plan;
   plan.request_id = request.request_id;
   plan.client_id = request.client_id;
   plan.revision = 1;
   plan.status = msg::PlanStatus::kInvalid;
-  plan.reason = fmt::format(
-      "request id {} of client {} was already used for a different request (which ended {}); "
-      "a new request needs a new id",
-      msg::excerpt(request.request_id), msg::excerpt(request.client_id),
-      msg::to_string(earlier.state));
+  plan.reason = msg::bounded(reason);
   plan.stamp = msg::now();
   out_.publish_plan(plan);
   msg::ExecutionStatus s;

@@ -77,6 +77,9 @@ class Engine {
   uint64_t incarnation() const { return incarnation_; }
 
   void on_request(const msg::PlanRequest& request, TimePoint now);
+  /// Answers a request without running it: PLAN_INVALID and FAILED with `reason`, remembered
+  /// as finished (a re-delivery of it is not answered again as new).
+  void refuse(const msg::PlanRequest& request, const std::string& reason);
   void on_cancel(const msg::Cancel& cancel, TimePoint now);
   void on_plan(PlanJobResult result, TimePoint now);
   void on_step_result(const msg::StepResult& result, TimePoint now);

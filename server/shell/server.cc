@@ -159,22 +159,7 @@ struct Server::Impl final : Outbox {
     if (r.request_id.empty() || r.request_id.size() > msg::kMaxIdBytes) return;
     if (r.client_id.empty() || r.client_id.size() > msg::kMaxIdBytes) return;
     if (engine.status({r.client_id, r.request_id})) return;  // a duplicate already answered
-    msg::Plan plan;
-    plan.request_id = r.request_id;
-    plan.client_id = r.client_id;
-    plan.revision = 1;
-    plan.status = msg::PlanStatus::kInvalid;
-    plan.reason = msg::bounded("invalid request: " + reason);
-    plan.stamp = msg::now();
-    publish_plan(plan);
-    msg::ExecutionStatus s;
-    s.request_id = r.request_id;
-    s.client_id = r.client_id;
-    s.revision = 1;
-    s.state = msg::RequestState::kFailed;
-    s.reason = plan.reason;
-    s.stamp = msg::now();
-    publish_status(s);
+    engine.refuse(r, "invalid request: " + reason);
   }
 
   void drain(Engine::TimePoint now) {

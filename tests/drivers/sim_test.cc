@@ -40,15 +40,14 @@ class MemoryLink : public TruthLink {
     if (!available) return std::nullopt;
     return world_.truth();
   }
-  std::optional<msg::WorldDependency> report(const msg::WorldState& changes,
-                                             std::chrono::milliseconds) override {
+  Reported report(const msg::WorldState& changes, std::chrono::milliseconds) override {
     msg::WorldState r = changes;
     r.source_id = "agent/test";
     r.sequence_number = ++sequence_;
     world_.merge(r);
     ++reports;
-    if (!reflects(world_.truth(), changes)) return std::nullopt;
-    return msg::WorldDependency{r.source_id, r.sequence_number};
+    return {msg::WorldDependency{r.source_id, r.sequence_number},
+            reflects(world_.truth(), changes)};
   }
   std::vector<msg::WorldDependency> wait_for(const std::vector<msg::WorldDependency>& deps,
                                              std::chrono::milliseconds) override {
