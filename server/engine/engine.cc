@@ -675,11 +675,10 @@ void Engine::on_agent_status(const msg::AgentStatus& status, TimePoint now) {
       r.acked = true;
       r.idle_since.reset();
     } else if (ended_ours && !r.canceling) {
-      // It ended our step and we missed the result (loss): ask for it now.
+      // It ended our step: its result is on its way (results and heartbeats travel on two
+      // topics) or was lost; after idle_grace on_tick asks for it.
       r.acked = true;
-      if (!r.querying || now - r.queried_at > std::chrono::duration<double>(config_.query_period)) {
-        query_result(r, now);
-      }
+      if (!r.idle_since) r.idle_since = now;
     } else if (r.acked && !r.idle_since) {
       r.idle_since = now;
     }

@@ -197,6 +197,13 @@ struct Server::Impl final : Outbox {
         }
       }
     }
+    // Results before heartbeats: a heartbeat saying the agent ended a step must not overtake
+    // that step's result taken in the same round.
+    if (auto got = results->take()) {
+      for (auto& s : *got) {
+        if (s.info.valid_data) engine.on_step_result(s.data, now);
+      }
+    }
     if (auto got = agents->take()) {
       for (auto& s : *got) {
         if (s.info.valid_data) {
@@ -205,11 +212,6 @@ struct Server::Impl final : Outbox {
           // Disposed (clean shutdown) or no live writer left (killed): the agent is gone.
           engine.on_agent_lost(s.data.robot_id, s.data.role, now);
         }
-      }
-    }
-    if (auto got = results->take()) {
-      for (auto& s : *got) {
-        if (s.info.valid_data) engine.on_step_result(s.data, now);
       }
     }
     std::deque<PlanJobResult> finished;
