@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "client/client.h"
+#include "force_sensing_expect.h"
 #include "idl/dds/typed.h"
 #include "process.h"
 
@@ -152,32 +153,8 @@ TEST(EndToEnd, MobileManipulationSucceeds) {
 TEST(EndToEnd, ForceSensingTakesTheBranchesTheTruthSelects) {
   Deployment d(101, "force_sensing", "lwr1", {"arm", "force"}, 200);
   ASSERT_TRUE(d.ready());
-  auto outcome = d.run(d.request("fs", "force_sensing", "force-03.kvp", "lwr1"));
-  ASSERT_TRUE(outcome && outcome->succeeded()) << describe(outcome);
-  // deploy/scenarios/force_sensing.yaml: c1 and c3 are spillable, c2 is not.
-  const auto& plan = *outcome->plan;
-  std::map<std::string, bool> taken;
-  for (const auto& b : outcome->status.branches) {
-    for (const auto& n : plan.nodes) {
-      if (n.step_id == b.step_id) taken[n.sensed] = b.outcome.flag;
-    }
-  }
-  ASSERT_EQ(taken.size(), 3u);
-  EXPECT_TRUE(taken["isSpillable(c1)"]);
-  EXPECT_FALSE(taken["isSpillable(c2)"]);
-  EXPECT_TRUE(taken["isSpillable(c3)"]);
-  // The executed transfers match: upright for the spillable ones, fast for the other.
-  std::map<uint32_t, msg::NodeState> states;
-  for (const auto& n : outcome->status.nodes) states[n.step_id] = n.state;
-  for (const auto& n : plan.nodes) {
-    if (states[n.step_id] != msg::NodeState::kDone) continue;
-    if (n.action == "transferFast") {
-      EXPECT_EQ(n.arguments[0], "c2");
-    }
-    if (n.action == "transferUpright") {
-      EXPECT_NE(n.arguments[0], "c2");
-    }
-  }
+  test::expect_truthful_force_sensing(
+      d.run(d.request("fs", "force_sensing", "force-03.kvp", "lwr1")));
 }
 
 TEST(EndToEnd, InjectedStepFailureIsReplannedIntoASuccessfulRevision) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "force_sensing_expect.h"
 #include "secured_deployment.h"
 
 using namespace kvp;
@@ -46,19 +47,5 @@ TEST(EndToEndSecured, ForceSensingTakesTheBranchesTheTruthSelects) {
   ASSERT_TRUE(credentials().ok) << credentials().make_output;
   SecuredDeployment d(147, credentials());
   ASSERT_TRUE(d.ready());
-  auto outcome = d.run("fs");
-  ASSERT_TRUE(outcome && outcome->succeeded())
-      << (outcome ? outcome->reason : outcome.error().message);
-  // deploy/scenarios/force_sensing.yaml: c1 and c3 are spillable, c2 is not.
-  const auto& plan = *outcome->plan;
-  std::map<std::string, bool> taken;
-  for (const auto& b : outcome->status.branches) {
-    for (const auto& n : plan.nodes) {
-      if (n.step_id == b.step_id) taken[n.sensed] = b.outcome.flag;
-    }
-  }
-  ASSERT_EQ(taken.size(), 3u);
-  EXPECT_TRUE(taken["isSpillable(c1)"]);
-  EXPECT_FALSE(taken["isSpillable(c2)"]);
-  EXPECT_TRUE(taken["isSpillable(c3)"]);
+  test::expect_truthful_force_sensing(d.run("fs"));
 }

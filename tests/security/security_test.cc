@@ -22,6 +22,7 @@
 #include <sstream>
 #include <thread>
 
+#include "force_sensing_expect.h"
 #include "secured_deployment.h"
 
 using namespace kvp;
@@ -98,36 +99,6 @@ IntruderReport finish(std::optional<test::ChildProcess>& intruder) {
   return r;
 }
 
-// The victim's request SUCCEEDED and took the branches the simulator's truth selects
-// (deploy/scenarios/force_sensing.yaml: c1 and c3 spillable, c2 not), with matching transfers.
-void expect_truthful_success(const client::Result<client::Outcome>& outcome) {
-  ASSERT_TRUE(outcome) << outcome.error().message;
-  ASSERT_TRUE(outcome->succeeded()) << static_cast<int>(outcome->state) << ": " << outcome->reason;
-  ASSERT_TRUE(outcome->plan);
-  const auto& plan = *outcome->plan;
-  std::map<std::string, bool> taken;
-  for (const auto& b : outcome->status.branches) {
-    for (const auto& n : plan.nodes) {
-      if (n.step_id == b.step_id) taken[n.sensed] = b.outcome.flag;
-    }
-  }
-  ASSERT_EQ(taken.size(), 3u);
-  EXPECT_TRUE(taken["isSpillable(c1)"]);
-  EXPECT_FALSE(taken["isSpillable(c2)"]);
-  EXPECT_TRUE(taken["isSpillable(c3)"]);
-  std::map<uint32_t, msg::NodeState> states;
-  for (const auto& n : outcome->status.nodes) states[n.step_id] = n.state;
-  for (const auto& n : plan.nodes) {
-    if (states[n.step_id] != msg::NodeState::kDone) continue;
-    if (n.action == "transferFast") {
-      EXPECT_EQ(n.arguments[0], "c2");
-    }
-    if (n.action == "transferUpright") {
-      EXPECT_NE(n.arguments[0], "c2");
-    }
-  }
-}
-
 // Agents executed only the server's commands: none of the intruder's (ids 9000000+) and no
 // STOP (a successful run stops nothing).
 void expect_agents_untouched(const SecuredDeployment& d) {
@@ -164,7 +135,7 @@ void run_outsider(uint32_t domain, const std::vector<std::string>& configs,
       << "the victim's run outlasted the attacks";
   std::vector<IntruderReport> reports;
   for (auto& intruder : intruders) reports.push_back(finish(intruder));
-  expect_truthful_success(outcome);
+  test::expect_truthful_force_sensing(outcome);
   for (const auto& report : reports) {
     ASSERT_TRUE(report.finished) << report.text;
     for (const auto* topic :
@@ -219,7 +190,7 @@ TEST(Security, ForceSensingRunsSecuredWithOneIdentityPerProcess) {
   ASSERT_TRUE(g_main->ok) << g_main->make_output;
   SecuredDeployment d(140, *g_main);
   ASSERT_TRUE(d.ready());
-  expect_truthful_success(d.run("alice/fs"));
+  test::expect_truthful_force_sensing(d.run("alice/fs"));
   const std::string server_log = d.server->output();
   EXPECT_TRUE(contains(server_log, "request alice/fs (client id alice) from \"" +
                                        g_main->subject("client-alice") + "\""))
@@ -283,7 +254,7 @@ TEST(Security, AValidClientCannotOverstepItsPermissions) {
   // which the server refuses (the request came from another identity) and logs.
   EXPECT_GE(report.matched("plan_request"), 1) << report.text;
   EXPECT_GE(report.matched("cancel"), 1) << report.text;
-  expect_truthful_success(outcome);
+  test::expect_truthful_force_sensing(outcome);
   const std::string server_log = d.server->output();
   EXPECT_TRUE(contains(
       server_log, "cancel of request alice/victim from \"" + g_main->subject("client-bob") + "\""))
