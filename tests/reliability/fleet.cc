@@ -118,7 +118,7 @@ bool Fleet::start_sim() {
   truth_.reset();
   if (auto p = ChildProcess::spawn(argv)) sim_.emplace(std::move(*p));
   if (!sim_) return false;
-  for (int i = 0; i < 600; ++i) {
+  for (int i = 0; i < 1200; ++i) {  // 60 s: discovery under 40 % loss on a loaded box
     auto t = truth(0ms);
     if (t && msg::to_seconds(t->stamp) >= started - 0.01) return true;
     std::this_thread::sleep_for(50ms);

@@ -70,8 +70,17 @@ SoakResult soak(const Scenario& s, const FleetOptions& options, int runs,
   out.started = true;
   for (int i = 0; i < runs; ++i) {
     if (i > 0) {
-      fleet.kill_sim(SIGTERM);
-      if (!fleet.start_sim()) break;
+      // A fresh world. Under 40 % loss on a busy box the new simulator's first truth can take
+      // long to reach the test's reader: try a second simulator before giving up the soak.
+      bool up = false;
+      for (int attempt = 0; attempt < 2 && !up; ++attempt) {
+        fleet.kill_sim(SIGTERM);
+        up = fleet.start_sim();
+      }
+      if (!up) {
+        out.sim_restart_failed = true;
+        break;
+      }
     }
     const auto started = std::chrono::steady_clock::now();
     auto outcome = fleet.run(fleet.request(fmt::format("soak-{}", i), s.name, s.problem), limit);

@@ -35,8 +35,9 @@ struct RunResult {
 struct SoakResult {
   std::vector<RunResult> runs;
   std::vector<std::string>
-      repeated;          ///< steps executed more than once (Fleet::repeated_executions)
-  bool started = false;  ///< the deployment came up
+      repeated;                     ///< steps executed more than once (Fleet::repeated_executions)
+  bool started = false;             ///< the deployment came up
+  bool sim_restart_failed = false;  ///< a run could not start: no fresh simulator came up
   int succeeded() const;
   int hung() const;  ///< runs that never ended
   int replans() const;

@@ -17,6 +17,7 @@ namespace {
 
 std::string report(const test::SoakResult& r) {
   std::string out;
+  if (r.sim_restart_failed) out += "  the simulator could not be restarted for the next run\n";
   for (size_t i = 0; i < r.runs.size(); ++i) {
     const auto& run = r.runs[i];
     out += fmt::format("  run {}: {} r{} {:.1f} s {}\n", i,
