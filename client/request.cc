@@ -85,6 +85,7 @@ RequestState::Deferred RequestState::on_status(const msg::ExecutionStatus& statu
   Deferred out;
   if (done_) return out;
   answered_ = true;
+  writers_lost_at_.reset();  // a server publishes about it (again, after a takeover)
   status_ = status;
   history_.push_back(status);
   if (history_.size() > kHistoryLimit) history_.pop_front();
@@ -108,6 +109,11 @@ RequestState::Deferred RequestState::on_status(const msg::ExecutionStatus& statu
 RequestState::Deferred RequestState::on_writers_lost() {
   std::lock_guard lock(mutex_);
   if (done_ || pending_terminal_) return {};
+  if (timeouts_.takeover.count() > 0) {
+    // A standby server may take it over: on_tick decides after the takeover time-out.
+    if (!writers_lost_at_) writers_lost_at_ = Clock::now();
+    return {};
+  }
   return finish_locked(std::unexpected(Error{
       ErrorCode::kServerLost,
       fmt::format("the server stopped publishing about request {} before it ended (last state: {})",
@@ -122,6 +128,14 @@ RequestState::Deferred RequestState::on_tick(Clock::time_point now) {
     return finish_locked(Outcome{status.state, status.reason, status, plan_});
   }
   if (pending_terminal_) return {};
+  if (writers_lost_at_ && now - *writers_lost_at_ >= timeouts_.takeover) {
+    return finish_locked(std::unexpected(Error{
+        ErrorCode::kServerLost,
+        fmt::format("the server stopped publishing about request {} before it ended (last state: "
+                    "{}), and no standby server took it over within {}",
+                    request_id_, status_ ? to_string(status_->state) : "none",
+                    ms(timeouts_.takeover))}));
+  }
   const auto elapsed = now - started_;
   if (!answered_ && timeouts_.answer.count() > 0 && elapsed >= timeouts_.answer) {
     return finish_locked(std::unexpected(Error{

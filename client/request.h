@@ -43,6 +43,10 @@ struct Timeouts {
   std::chrono::milliseconds plan{0};
   /// Until the terminal state; 0: no limit (a lost server is still detected).
   std::chrono::milliseconds total{0};
+  /// After the server's writers are lost, how long to wait for a standby server to take the
+  /// request over (it publishes the request's status again) before the request fails as
+  /// "server lost". Above the servers' presence lease plus a second (server/README.md).
+  std::chrono::milliseconds takeover{std::chrono::seconds(10)};
 };
 
 /// Called on the Client's background thread, in the order events arrive, never with a lock of
@@ -103,6 +107,9 @@ class RequestState : public std::enable_shared_from_this<RequestState> {
   // A terminal status that names a plan revision not received yet waits for it this long:
   // plan and status travel on different topics, so their order of arrival is not guaranteed.
   std::optional<msg::ExecutionStatus> pending_terminal_;
+  // When the server's writers of this request were lost; a status from a server that took over
+  // clears it, the takeover time-out after it ends the request.
+  std::optional<Clock::time_point> writers_lost_at_;
   Clock::time_point pending_until_{};
   std::promise<Result<msg::Plan>> plan_promise_;
   std::promise<Result<Outcome>> result_promise_;

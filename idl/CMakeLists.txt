@@ -9,7 +9,8 @@ set(kvp_idl_files
   kvp_msgs/Step.idl
   kvp_msgs/ExecutionStatus.idl
   kvp_msgs/AgentStatus.idl
-  kvp_msgs/Cancel.idl)
+  kvp_msgs/Cancel.idl
+  kvp_msgs/Server.idl)
 idlc_generate(TARGET kvp_idl_types
   BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}

@@ -19,6 +19,9 @@ add_library(kvp_server STATIC
   shell/config.cc
   shell/supervision_config.cc
   shell/core_planner.cc
+  shell/follower.cc
+  shell/leadership.cc
+  shell/resume_json.cc
   shell/journal.cc
   shell/request_origin.cc
   shell/server.cc

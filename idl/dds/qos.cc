@@ -27,10 +27,16 @@ Qos make_qos(const QosProfile& profile) {
         profile.history_depth > 0 ? profile.history_depth : 1, DDS_LENGTH_UNLIMITED,
         DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }
-  if (profile.liveliness_lease > 0) {
-    dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, seconds(profile.liveliness_lease));
+  // Always set, infinite when 0: an entity inherits what its QoS leaves unset from its topic,
+  // and a reader that requests no lease must not inherit the topic's.
+  dds_qset_liveliness(
+      qos.get(), DDS_LIVELINESS_AUTOMATIC,
+      profile.liveliness_lease > 0 ? seconds(profile.liveliness_lease) : DDS_INFINITY);
+  dds_qset_deadline(qos.get(), profile.deadline > 0 ? seconds(profile.deadline) : DDS_INFINITY);
+  if (profile.exclusive) {
+    dds_qset_ownership(qos.get(), DDS_OWNERSHIP_EXCLUSIVE);
+    dds_qset_ownership_strength(qos.get(), profile.ownership_strength);
   }
-  if (profile.deadline > 0) dds_qset_deadline(qos.get(), seconds(profile.deadline));
   return qos;
 }
 

@@ -24,6 +24,11 @@ struct QosProfile {
   double liveliness_lease = 0.0;   // seconds of AUTOMATIC liveliness lease; 0: infinite
   double deadline = 0.0;           // seconds between samples per instance; 0: infinite
   double max_blocking_time = 1.0;  // seconds a reliable write may block on full history
+  /// EXCLUSIVE ownership: a reader takes an instance's samples only from its strongest live
+  /// writer (the active server: server/README.md, "Standby servers"). Readers and writers of
+  /// a topic must agree, so it is part of the topic's profile.
+  bool exclusive = false;
+  int32_t ownership_strength = 0;  // of a writer, with `exclusive`; ignored by readers
 };
 
 /// Makes a dds_qos_t from the profile.

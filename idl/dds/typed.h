@@ -43,9 +43,13 @@ struct Sample {
   SampleInfo info;
 };
 
+// The topic always gets its default profile: Cyclone refuses a second topic of the same name in
+// a participant with another QoS, and a reader and a writer of one process may differ (a reader
+// that requests no liveliness lease beside a writer that offers one).
 template <class M>
-Result<Entity> create_topic(const Participant& participant, const Qos& qos) {
+Result<Entity> create_topic(const Participant& participant) {
   using T = msg::Topic<M>;
+  const Qos qos = make_qos(T::qos());
   auto topic = check_entity(
       dds_create_topic(participant.handle(), &T::descriptor(), T::kName, qos.get(), nullptr),
       std::string("dds_create_topic ") + T::kName);
@@ -63,7 +67,7 @@ class Writer {
                                const QosProfile& profile = msg::Topic<M>::qos()) {
     Writer w;
     Qos qos = make_qos(profile);
-    auto topic = create_topic<M>(participant, qos);
+    auto topic = create_topic<M>(participant);
     if (!topic) return std::unexpected(topic.error());
     w.topic_ = std::move(*topic);
     auto writer =
@@ -150,7 +154,7 @@ class Reader {
                                const QosProfile& profile = msg::Topic<M>::qos()) {
     Reader r;
     Qos qos = make_qos(profile);
-    auto topic = create_topic<M>(participant, qos);
+    auto topic = create_topic<M>(participant);
     if (!topic) return std::unexpected(topic.error());
     r.topic_ = std::move(*topic);
     auto reader =

@@ -191,6 +191,32 @@ void to_c_el(const BranchTaken& in, kvp_msgs_msg_dds__BranchTaken_& out) {
 BranchTaken from_c_el(const kvp_msgs_msg_dds__BranchTaken_& in) {
   return {in.step_id, from_c_el(in.outcome)};
 }
+void to_c_el(const ExecutedStep& in, kvp_msgs_msg_dds__ExecutedStep_& out) {
+  out.revision = in.revision;
+  out.step_id = in.step_id;
+  out.action = to_c_str(in.action);
+  str_seq_to_c(in.arguments, out.arguments);
+  out.sensed = to_c_str(in.sensed);
+  to_c_el(in.outcome, out.outcome);
+  out.robot_id = to_c_str(in.robot_id);
+  out.role = static_cast<uint8_t>(in.role);
+  to_c_time(in.started, out.started);
+  to_c_time(in.ended, out.ended);
+}
+ExecutedStep from_c_el(const kvp_msgs_msg_dds__ExecutedStep_& in) {
+  ExecutedStep e;
+  e.revision = in.revision;
+  e.step_id = in.step_id;
+  e.action = from_c_str(in.action);
+  e.arguments = str_seq_from_c(in.arguments);
+  e.sensed = from_c_str(in.sensed);
+  e.outcome = from_c_el(in.outcome);
+  e.robot_id = from_c_str(in.robot_id);
+  e.role = static_cast<Role>(in.role);
+  e.started = from_c_time(in.started);
+  e.ended = from_c_time(in.ended);
+  return e;
+}
 
 template <class CSeq, class V>
 void seq_to_c(const std::vector<V>& in, CSeq& out) {
@@ -360,6 +386,20 @@ void to_c(const ExecutionStatus& in, kvp_msgs_msg_dds__ExecutionStatus_& out) {
   seq_to_c(in.branches, out.branches);
   out.progress = in.progress;
   to_c_time(in.stamp, out.stamp);
+  out.server_incarnation = in.server_incarnation;
+  out.executing_robot = to_c_str(in.executing_robot);
+  seq_to_c(in.executed, out.executed);
+  out.in_flight.incarnation = in.in_flight.incarnation;
+  out.in_flight.command_id = in.in_flight.command_id;
+  out.in_flight.agent_incarnation = in.in_flight.agent_incarnation;
+  out.in_flight.step_id = in.in_flight.step_id;
+  out.in_flight.role = static_cast<uint8_t>(in.in_flight.role);
+  out.in_flight.action = to_c_str(in.in_flight.action);
+  str_seq_to_c(in.in_flight.arguments, out.in_flight.arguments);
+  out.in_flight.sensed = to_c_str(in.in_flight.sensed);
+  to_c_time(in.in_flight.started, out.in_flight.started);
+  seq_to_c(in.effects, out.effects);
+  out.replans_left = in.replans_left;
 }
 ExecutionStatus from_c(const kvp_msgs_msg_dds__ExecutionStatus_& in) {
   ExecutionStatus s;
@@ -374,6 +414,20 @@ ExecutionStatus from_c(const kvp_msgs_msg_dds__ExecutionStatus_& in) {
   s.branches = seq_from_c<BranchTaken>(in.branches);
   s.progress = in.progress;
   s.stamp = from_c_time(in.stamp);
+  s.server_incarnation = in.server_incarnation;
+  s.executing_robot = from_c_str(in.executing_robot);
+  s.executed = seq_from_c<ExecutedStep>(in.executed);
+  s.in_flight.incarnation = in.in_flight.incarnation;
+  s.in_flight.command_id = in.in_flight.command_id;
+  s.in_flight.agent_incarnation = in.in_flight.agent_incarnation;
+  s.in_flight.step_id = in.in_flight.step_id;
+  s.in_flight.role = static_cast<Role>(in.in_flight.role);
+  s.in_flight.action = from_c_str(in.in_flight.action);
+  s.in_flight.arguments = str_seq_from_c(in.in_flight.arguments);
+  s.in_flight.sensed = from_c_str(in.in_flight.sensed);
+  s.in_flight.started = from_c_time(in.in_flight.started);
+  s.effects = seq_from_c<WorldDependency>(in.effects);
+  s.replans_left = in.replans_left;
   return s;
 }
 
@@ -418,6 +472,23 @@ void to_c(const Cancel& in, kvp_msgs_msg_dds__Cancel_& out) {
 }
 Cancel from_c(const kvp_msgs_msg_dds__Cancel_& in) {
   return {from_c_str(in.request_id), from_c_str(in.client_id), from_c_str(in.reason),
+          from_c_time(in.stamp)};
+}
+
+void to_c(const ServerPresence& in, kvp_msgs_msg_dds__ServerPresence_& out) {
+  out.incarnation = in.incarnation;
+  out.state = static_cast<uint8_t>(in.state);
+  out.epoch = in.epoch;
+  out.priority = in.priority;
+  to_c_time(in.started, out.started);
+  to_c_time(in.stamp, out.stamp);
+}
+ServerPresence from_c(const kvp_msgs_msg_dds__ServerPresence_& in) {
+  return {in.incarnation,
+          static_cast<ServerState>(in.state),
+          in.epoch,
+          in.priority,
+          from_c_time(in.started),
           from_c_time(in.stamp)};
 }
 

@@ -9,6 +9,7 @@
 #include "kvp_msgs/ExecutionStatus.h"
 #include "kvp_msgs/Plan.h"
 #include "kvp_msgs/PlanRequest.h"
+#include "kvp_msgs/Server.h"
 #include "kvp_msgs/Step.h"
 #include "kvp_msgs/WorldState.h"
 
@@ -26,6 +27,7 @@ KVP_MSG_CONVERSIONS(StepResult)
 KVP_MSG_CONVERSIONS(ExecutionStatus)
 KVP_MSG_CONVERSIONS(AgentStatus)
 KVP_MSG_CONVERSIONS(Cancel)
+KVP_MSG_CONVERSIONS(ServerPresence)
 
 #undef KVP_MSG_CONVERSIONS
 

@@ -248,6 +248,32 @@ struct BranchTaken {
   Outcome outcome;
   bool operator==(const BranchTaken&) const = default;
 };
+/// A step that ran to success (ExecutedStep_): what a request resumes from.
+struct ExecutedStep {
+  uint32_t revision = 0;
+  uint32_t step_id = 0;
+  std::string action;
+  std::vector<std::string> arguments;  // as sent, run-time arguments filled in
+  std::string sensed;                  // the sensed formula; empty: not a sensing step
+  Outcome outcome;
+  std::string robot_id;
+  Role role = Role::kNone;
+  Time started, ended;
+  bool operator==(const ExecutedStep&) const = default;
+};
+/// The command of the step being executed (InFlight_); command_id 0: none.
+struct InFlight {
+  uint64_t incarnation = 0;
+  uint64_t command_id = 0;
+  uint64_t agent_incarnation = 0;
+  uint32_t step_id = 0;
+  Role role = Role::kNone;
+  std::string action;
+  std::vector<std::string> arguments;
+  std::string sensed;
+  Time started;
+  bool operator==(const InFlight&) const = default;
+};
 struct ExecutionStatus {
   uint32_t slot = 0;  // key: the server's slot for the request, the same as its Plan's
   std::string request_id;
@@ -260,6 +286,13 @@ struct ExecutionStatus {
   std::vector<BranchTaken> branches;
   float progress = 0;
   Time stamp;
+  // Resumable state (idl/README.md, "Standby servers").
+  uint64_t server_incarnation = 0;
+  std::string executing_robot;
+  std::vector<ExecutedStep> executed;
+  InFlight in_flight;
+  std::vector<WorldDependency> effects;
+  uint32_t replans_left = 0;
   bool operator==(const ExecutionStatus&) const = default;
 };
 
@@ -284,6 +317,19 @@ struct AgentStatus {
 };
 
 // --- rt/kvp/cancel
+// --- rt/kvp/server_presence
+enum class ServerState : uint8_t { kStarting = 0, kStandby = 1, kActive = 2 };
+inline constexpr uint8_t kServerStateMax = 2;
+struct ServerPresence {
+  uint64_t incarnation = 0;  // key
+  ServerState state = ServerState::kStarting;
+  int32_t epoch = 0;
+  int32_t priority = 0;
+  Time started;
+  Time stamp;
+  bool operator==(const ServerPresence&) const = default;
+};
+
 struct Cancel {
   std::string request_id;  // key
   std::string client_id;

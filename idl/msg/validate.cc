@@ -309,6 +309,34 @@ Valid validate(const ExecutionStatus& m) {
   if (!std::isfinite(m.progress) || m.progress < 0 || m.progress > 1) {
     return bad("execution_status.progress", "must be within 0..1");
   }
+  KVP_TRY(check_text(m.executing_robot, kMaxIdBytes, "execution_status.executing_robot"));
+  KVP_TRY(check_count(m.executed, kMaxPlanNodes, "execution_status.executed"));
+  for (size_t i = 0; i < m.executed.size(); ++i) {
+    const auto& e = m.executed[i];
+    const auto where = fmt::format("execution_status.executed[{}]", i);
+    KVP_TRY(check_text(e.action, kMaxIdBytes, where + ".action"));
+    KVP_TRY(check_names(e.arguments, kMaxArguments, where + ".arguments"));
+    KVP_TRY(check_text(e.sensed, kMaxReasonBytes, where + ".sensed"));
+    KVP_TRY(check_outcome(e.outcome, where + ".outcome"));
+    KVP_TRY(check_text(e.robot_id, kMaxIdBytes, where + ".robot_id"));
+    KVP_TRY(check_enum(e.role, kRoleMax, where + ".role"));
+  }
+  KVP_TRY(check_enum(m.in_flight.role, kRoleMax, "execution_status.in_flight.role"));
+  KVP_TRY(check_text(m.in_flight.action, kMaxIdBytes, "execution_status.in_flight.action"));
+  KVP_TRY(
+      check_names(m.in_flight.arguments, kMaxArguments, "execution_status.in_flight.arguments"));
+  KVP_TRY(check_text(m.in_flight.sensed, kMaxReasonBytes, "execution_status.in_flight.sensed"));
+  KVP_TRY(check_count(m.effects, kMaxDependencies, "execution_status.effects"));
+  for (const auto& d : m.effects) {
+    KVP_TRY(check_text(d.source_id, kMaxIdBytes, "execution_status.effects.source_id"));
+  }
+  return {};
+}
+
+Valid validate(const ServerPresence& m) {
+  if (m.incarnation == 0) return bad("server_presence.incarnation", "must not be 0");
+  KVP_TRY(check_enum(m.state, kServerStateMax, "server_presence.state"));
+  if (m.epoch < 0) return bad("server_presence.epoch", "must be >= 0");
   return {};
 }
 

@@ -46,5 +46,6 @@ Valid validate(const StepResult& m);
 Valid validate(const ExecutionStatus& m);
 Valid validate(const AgentStatus& m);
 Valid validate(const Cancel& m);
+Valid validate(const ServerPresence& m);
 
 }  // namespace kvp::msg

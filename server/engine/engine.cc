@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "idl/msg/incarnation.h"
 #include "idl/msg/names.h"
 #include "idl/msg/time.h"
 #include "idl/msg/validate.h"
@@ -23,13 +24,6 @@ std::string describe(const msg::PlanNode& n) {
 
 std::string agent_name(const std::string& robot, msg::Role role) {
   return fmt::format("{}/{}", robot, msg::to_string(role));
-}
-
-uint64_t random_incarnation() {
-  std::random_device rd;
-  uint64_t v = 0;
-  while (v == 0) v = (static_cast<uint64_t>(rd()) << 32) ^ rd();
-  return v;
 }
 
 // FNV-1a over what makes a request what it is (not its stamp or slot): a re-delivery has the
@@ -92,6 +86,12 @@ struct Engine::Record {
   uint32_t replans_left = 0;
   std::string robot;
   std::vector<ExecutedStep> history;
+  std::vector<msg::ExecutedStep> executed;  // the same steps as the wire carries them
+  // Resumed from an earlier server run: the step in flight was that run's; the answer to the
+  // query about it decides (never re-sent under the old id). Without the plan it belonged to
+  // (a restart from the journal) the request is replanned once that step is settled.
+  bool adopted_step = false;
+  bool replan_after_step = false;
   std::shared_ptr<std::atomic<bool>> cancel = std::make_shared<std::atomic<bool>>(false);
   bool planning = false;
   bool canceling = false;
@@ -101,7 +101,9 @@ struct Engine::Record {
   std::set<msg::Role> roles;
   // The step being executed.
   std::optional<uint32_t> node;
+  uint64_t command_incarnation = 0;  // the server run that sent it: ours, or an earlier one's
   uint64_t command_id = 0;
+  msg::Time step_started{};
   uint64_t agent_incarnation = 0;  // the agent run the step was sent to
   TimePoint sent_at{};
   int resends = 0;
@@ -130,7 +132,7 @@ Engine::Engine(Outbox& outbox, EngineConfig config, std::vector<std::string> kno
       config_(config),
       known_robots_(std::move(known_robots)),
       agents_(std::chrono::duration<double>(config.agent_stale_after)),
-      incarnation_(config.incarnation != 0 ? config.incarnation : random_incarnation()) {}
+      incarnation_(config.incarnation != 0 ? config.incarnation : msg::random_incarnation()) {}
 
 Engine::~Engine() = default;
 
@@ -147,6 +149,11 @@ std::optional<msg::ExecutionStatus> Engine::status(const RequestKey& key) const 
 
 void Engine::remember_finished(const msg::ExecutionStatus& status, uint64_t fp) {
   if (!active_.contains({status.client_id, status.request_id})) keep_finished(status, fp);
+}
+
+const msg::PlanRequest* Engine::request(const RequestKey& key) const {
+  auto it = active_.find(key);
+  return it == active_.end() ? nullptr : &it->second->request;
 }
 
 uint64_t Engine::fingerprint(const RequestKey& key) const {
@@ -176,12 +183,27 @@ void Engine::publish(Record& r) {
       s.nodes.push_back({r.plan->nodes[i].step_id, r.node_states[i]});
     }
     if (r.node) s.active_steps.push_back(r.plan->nodes[*r.node].step_id);
+    if (r.node && r.command_id != 0) {
+      const auto& n = r.plan->nodes[*r.node];
+      s.in_flight = {
+          r.command_incarnation, r.command_id, r.agent_incarnation, n.step_id, n.role, n.action,
+          r.sent_arguments,      n.sensed,     r.step_started};
+    } else {
+      s.in_flight = {};
+    }
     const int left = r.node ? remaining_depth(*r.plan, *r.node) : 0;
     const int total = r.done_steps + left;
     s.progress = msg::is_terminal(s.state) && s.state == msg::RequestState::kSucceeded
                      ? 1.0f
                      : (total > 0 ? static_cast<float>(r.done_steps) / total : 0.0f);
   }
+  if (!r.plan || !r.node) s.in_flight = {};
+  s.server_incarnation = incarnation_;
+  s.executing_robot = r.robot;
+  s.executed = r.executed;
+  s.effects.clear();
+  for (const auto& [source, sequence] : r.effects) s.effects.push_back({source, sequence});
+  s.replans_left = r.replans_left;
   s.stamp = msg::now();
   out_.publish_status(s);
 }
@@ -446,8 +468,11 @@ void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
     }
   }
   r.node = node;
+  r.command_incarnation = incarnation_;
   r.command_id = next_command_id_++;
-  command_owner_[r.command_id] = r.key;
+  r.adopted_step = false;
+  r.step_started = msg::now();
+  command_owner_[{r.command_incarnation, r.command_id}] = r.key;
   r.resends = 0;
   r.acked = false;
   r.querying = false;
@@ -467,8 +492,9 @@ void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
     step_failed(r, fmt::format("agent {} is not alive", agent_name(r.robot, n.role)), true, now);
     return;
   }
-  send_current(r, now);
+  // The status first: a standby that takes over between the two knows what to ask about.
   publish(r);
+  send_current(r, now);
 }
 
 // The command for the current step of `r`: EXECUTE carries the action, STOP only the ids.
@@ -477,7 +503,7 @@ msg::StepCommand Engine::command_for(const Record& r, msg::CommandKind kind) con
   msg::StepCommand c;
   c.robot_id = r.robot;
   c.role = n.role;
-  c.incarnation = incarnation_;
+  c.incarnation = r.command_incarnation;
   c.command_id = r.command_id;
   c.agent_incarnation = r.agent_incarnation;
   c.kind = kind;
@@ -513,11 +539,14 @@ void Engine::query_result(Record& r, TimePoint now) {
 }
 
 void Engine::on_step_result(const msg::StepResult& result, TimePoint now) {
-  if (result.incarnation != incarnation_) return;  // answers a command of another server run
-  auto owner = command_owner_.find(result.command_id);
+  // Answers a command of this run, or of an earlier run whose step a resumed request waits for.
+  auto owner = command_owner_.find({result.incarnation, result.command_id});
   if (owner == command_owner_.end()) return;
   Record* rp = find_active(owner->second);
-  if (rp == nullptr || !rp->node || rp->command_id != result.command_id) return;  // stale
+  if (rp == nullptr || !rp->node || rp->command_id != result.command_id ||
+      rp->command_incarnation != result.incarnation) {
+    return;  // stale
+  }
   Record& r = *rp;
   if (result.robot_id != r.robot || result.role != r.plan->nodes[*r.node].role) return;
   switch (result.state) {
@@ -534,6 +563,12 @@ void Engine::on_step_result(const msg::StepResult& result, TimePoint now) {
       break;
     case msg::StepState::kFailed:
     case msg::StepState::kRejected:
+      if (r.adopted_step && result.state == msg::StepState::kRejected && !r.canceling) {
+        // The agent never ran the earlier run's command (or refused it): the step did not
+        // run, so it is sent again under this run's own id.
+        resume_unrun_step(r, result.reason, now);
+        break;
+      }
       if (r.canceling) {
         finish(r, msg::RequestState::kCanceled, r.status.reason);
       } else {
@@ -565,6 +600,8 @@ void Engine::step_succeeded(Record& r, const msg::StepResult& result, TimePoint 
   r.node_states[node] = msg::NodeState::kDone;
   r.done_steps += 1;
   r.history.push_back({n.action, r.sent_arguments, result.outcome});
+  r.executed.push_back({r.revision, n.step_id, n.action, r.sent_arguments, n.sensed, result.outcome,
+                        r.robot, n.role, r.step_started, msg::now()});
   if (!result.effect.source_id.empty()) {
     auto& seq = r.effects[result.effect.source_id];
     seq = std::max(seq, result.effect.sequence_number);
@@ -572,10 +609,17 @@ void Engine::step_succeeded(Record& r, const msg::StepResult& result, TimePoint 
   if (!n.sensed.empty() && result.outcome.kind != msg::OutcomeKind::kNone) {
     r.sensed[n.sensed] = result.outcome;
   }
-  command_owner_.erase(r.command_id);
+  command_owner_.erase({r.command_incarnation, r.command_id});
+  r.adopted_step = false;
   if (r.canceling) {
     r.node.reset();
     finish(r, msg::RequestState::kCanceled, r.status.reason);
+    return;
+  }
+  if (r.replan_after_step) {  // resumed without its plan: plan the rest from the history
+    r.replan_after_step = false;
+    r.node.reset();
+    start_planning(r, now);
     return;
   }
   dispatch(r, n.edges.front().child, now);
@@ -587,10 +631,12 @@ void Engine::step_failed(Record& r, const std::string& why, bool can_replan, Tim
   const std::string failure = signature.empty() ? reason : signature;
   if (r.node) {
     r.node_states[*r.node] = msg::NodeState::kFailed;
-    command_owner_.erase(r.command_id);
+    command_owner_.erase({r.command_incarnation, r.command_id});
   }
   r.node.reset();
   r.querying = false;
+  r.adopted_step = false;
+  r.replan_after_step = false;
   spdlog::info("request {}: {}", r.request.request_id, reason);
   if (can_replan && !r.canceling && !r.last_failure.empty() && failure == r.last_failure) {
     finish(r, msg::RequestState::kFailed,
@@ -667,10 +713,10 @@ void Engine::on_agent_status(const msg::AgentStatus& status, TimePoint now) {
       restarted.push_back(&r);
       continue;
     }
-    const bool ours =
-        status.current_incarnation == incarnation_ && status.current_command_id == r.command_id;
+    const bool ours = status.current_incarnation == r.command_incarnation &&
+                      status.current_command_id == r.command_id;
     const bool ended_ours =
-        status.last_incarnation == incarnation_ && status.last_command_id == r.command_id;
+        status.last_incarnation == r.command_incarnation && status.last_command_id == r.command_id;
     if (ours) {
       r.acked = true;
       r.idle_since.reset();
@@ -765,7 +811,7 @@ void Engine::on_tick(TimePoint now) {
 }
 
 void Engine::finish(Record& r, msg::RequestState state, const std::string& reason) {
-  if (r.node) command_owner_.erase(r.command_id);
+  if (r.node) command_owner_.erase({r.command_incarnation, r.command_id});
   r.node.reset();
   r.cancel->store(true);  // a planning job still running may stop
   r.status.state = state;
@@ -779,6 +825,171 @@ void Engine::finish(Record& r, msg::RequestState state, const std::string& reaso
   spdlog::info("request {}: {} {}", key.request_id, msg::to_string(state), reason);
   keep_finished(r.status, r.fingerprint);
   active_.erase(key);  // r is gone after this line
+}
+
+void Engine::adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& st,
+                   std::optional<msg::Plan> plan, TimePoint now) {
+  const RequestKey key{request.client_id, request.request_id};
+  if (active_.contains(key) || finished_.contains(key)) return;
+  auto record = std::make_unique<Record>();
+  Record& r = *record;
+  r.request = request;
+  r.key = key;
+  r.fingerprint = content_fingerprint(request);
+  r.accepted_at = now;
+  r.replans_left = st.replans_left;
+  r.status = st;
+  r.status.in_flight = {};
+  r.revision = st.revision;
+  r.robot = st.executing_robot;
+  r.executed = st.executed;
+  for (const auto& e : st.executed) {
+    r.history.push_back({e.action, e.arguments, e.outcome});
+    if (!e.sensed.empty() && e.outcome.kind != msg::OutcomeKind::kNone)
+      r.sensed[e.sensed] = e.outcome;
+  }
+  for (const auto& d : st.effects) r.effects[d.source_id] = d.sequence_number;
+  r.status.reason = fmt::format("resumed by server run {:016x} from run {:016x}", incarnation_,
+                                st.server_incarnation);
+  active_.emplace(key, std::move(record));
+  if (!r.robot.empty() && r.executes()) robot_holder_[r.robot] = key;
+  spdlog::info(
+      "request {}: resumed from server run {:016x} at revision {} ({}, {} steps executed{})",
+      msg::excerpt(request.request_id), st.server_incarnation, st.revision,
+      msg::to_string(st.state), st.executed.size(),
+      st.in_flight.command_id ? fmt::format(", step {} in flight", st.in_flight.step_id) : "");
+  const auto replan = [&] {
+    // start_planning() makes the next revision: re-plan the one that was being planned.
+    if ((st.state == msg::RequestState::kAccepted || st.state == msg::RequestState::kPlanning) &&
+        r.revision > 0) {
+      r.revision -= 1;
+    }
+    r.plan.reset();
+    start_planning(r, now);
+  };
+  if (!r.executes()) {
+    replan();
+    return;
+  }
+  if (plan && plan->revision == st.revision && plan->status == msg::PlanStatus::kSolved &&
+      !plan->nodes.empty()) {
+    r.plan = std::move(*plan);
+    r.node_states.assign(r.plan->nodes.size(), msg::NodeState::kPending);
+    for (const auto& ns : st.nodes) {
+      for (size_t i = 0; i < r.plan->nodes.size(); ++i) {
+        if (r.plan->nodes[i].step_id == ns.step_id) r.node_states[i] = ns.state;
+      }
+    }
+    for (const auto& n : r.plan->nodes) {
+      if (n.kind == msg::NodeKind::kAction) r.roles.insert(n.role);
+    }
+    r.done_steps = static_cast<int>(
+        std::count(r.node_states.begin(), r.node_states.end(), msg::NodeState::kDone));
+  }
+  const auto& f = st.in_flight;
+  if (f.command_id != 0 && f.incarnation != 0) {
+    std::optional<uint32_t> node;
+    if (r.plan) {
+      for (uint32_t i = 0; i < r.plan->nodes.size(); ++i) {
+        const auto& n = r.plan->nodes[i];
+        if (n.kind == msg::NodeKind::kAction && n.step_id == f.step_id && n.action == f.action) {
+          node = i;
+        }
+      }
+    }
+    if (!node) {
+      // The plan of the step is not at hand: a one-step stand-in carries the step until its
+      // answer arrives; then the rest is replanned from the history.
+      msg::Plan stand_in;
+      stand_in.request_id = request.request_id;
+      stand_in.client_id = request.client_id;
+      stand_in.revision = r.revision;
+      stand_in.status = msg::PlanStatus::kSolved;
+      msg::PlanNode step;
+      step.step_id = f.step_id;
+      step.kind = msg::NodeKind::kAction;
+      step.action = f.action;
+      step.arguments = f.arguments;
+      step.role = f.role;
+      step.sensed = f.sensed;
+      step.edges.push_back({{}, 1});
+      msg::PlanNode goal;
+      goal.step_id = f.step_id + 1;
+      goal.kind = msg::NodeKind::kGoal;
+      stand_in.nodes = {step, goal};
+      r.plan = std::move(stand_in);
+      r.node_states = {msg::NodeState::kActive, msg::NodeState::kPending};
+      r.roles = {f.role};
+      r.replan_after_step = true;
+      node = 0;
+    }
+    r.node = node;
+    r.node_states[*node] = msg::NodeState::kActive;
+    r.command_incarnation = f.incarnation;
+    r.command_id = f.command_id;
+    r.agent_incarnation = f.agent_incarnation;
+    r.sent_arguments = f.arguments;
+    r.step_started = f.started;
+    r.adopted_step = true;
+    r.sent_at = now;
+    command_owner_[{f.incarnation, f.command_id}] = key;
+    if (st.state == msg::RequestState::kCanceling) {
+      r.canceling = true;
+      r.cancel->store(true);
+      r.cancel_started = now;
+      out_.send_command(command_for(r, msg::CommandKind::kStop));
+      publish(r);
+      return;
+    }
+    r.status.state = msg::RequestState::kExecuting;
+    query_result(r, now);  // what did the step do?
+    publish(r);
+    return;
+  }
+  if (st.state == msg::RequestState::kCanceling) {
+    finish(r, msg::RequestState::kCanceled, st.reason);
+    return;
+  }
+  const bool failed_node = std::find(r.node_states.begin(), r.node_states.end(),
+                                     msg::NodeState::kFailed) != r.node_states.end();
+  if (!r.plan || failed_node || st.state == msg::RequestState::kAccepted ||
+      st.state == msg::RequestState::kPlanning) {
+    replan();
+    return;
+  }
+  // Between two steps of the plan: continue after the last step of this revision that ran.
+  uint32_t next = 0;
+  for (auto e = r.executed.rbegin(); e != r.executed.rend() && next == 0; ++e) {
+    if (e->revision != r.revision) continue;
+    for (const auto& n : r.plan->nodes) {
+      if (n.kind == msg::NodeKind::kAction && n.step_id == e->step_id && !n.edges.empty()) {
+        next = n.edges.front().child;
+      }
+    }
+    break;
+  }
+  if (r.robot.empty() || next == 0) {
+    start_execution(r, now);
+    return;
+  }
+  r.status.state = msg::RequestState::kExecuting;
+  dispatch(r, next, now);
+}
+
+void Engine::resume_unrun_step(Record& r, const std::string& why, TimePoint now) {
+  spdlog::info("request {}: step {} of the earlier server run did not run ({}); sending it again",
+               r.request.request_id, r.plan->nodes[*r.node].step_id, why);
+  command_owner_.erase({r.command_incarnation, r.command_id});
+  const uint32_t node = *r.node;
+  r.adopted_step = false;
+  r.node.reset();
+  if (r.replan_after_step) {
+    r.replan_after_step = false;
+    start_planning(r, now);
+    return;
+  }
+  r.node_states[node] = msg::NodeState::kPending;
+  dispatch(r, node, now);
 }
 
 void Engine::abort_all(const std::string& reason, TimePoint) {

@@ -62,6 +62,12 @@ struct RequestKey {
   auto operator<=>(const RequestKey&) const = default;
 };
 
+/// A request key as one string (slot ring, journal, request origins): the two parts joined by
+/// a byte that neither holds in practice, so distinct clients' equal request ids stay distinct.
+inline std::string to_string(const RequestKey& key) {
+  return key.client_id + '\x1f' + key.request_id;
+}
+
 class Engine {
  public:
   using Clock = std::chrono::steady_clock;
@@ -86,6 +92,15 @@ class Engine {
   void on_agent_status(const msg::AgentStatus& status, TimePoint now);
   void on_agent_lost(const std::string& robot, msg::Role role, TimePoint now);
   void on_tick(TimePoint now);
+  /// Resumes a request an earlier server run was executing (a standby taking over, or this
+  /// server restarted with its journal) from its last status: its executed history, sensing
+  /// outcomes, world effects, robot and slot. The command it had in flight is asked about
+  /// (COMMAND_QUERY under that run's id), never re-sent: the agent's answer says whether the
+  /// step ran. With `plan` of the status's revision execution continues on it (clients keep
+  /// following the same plan); without, the rest is replanned from the history. A request
+  /// already known (active or finished) is left alone.
+  void adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& status,
+             std::optional<msg::Plan> plan, TimePoint now);
   /// Ends every unfinished request in ABORTED (server shutdown).
   void abort_all(const std::string& reason, TimePoint now);
 
@@ -101,6 +116,8 @@ class Engine {
   /// re-delivery from a different request under the same name. The journal keeps it.
   uint64_t fingerprint(const RequestKey& key) const;
   const AgentRegistry& agents() const { return agents_; }
+  /// The request of an active request (nullptr when not active): what the journal keeps.
+  const msg::PlanRequest* request(const RequestKey& key) const;
 
  private:
   struct Record;
@@ -108,6 +125,8 @@ class Engine {
   Record* find_active(const RequestKey& key);
   void refuse_reused_id(const msg::PlanRequest& request, const msg::ExecutionStatus& earlier);
   void query_result(Record& r, TimePoint now);
+  /// An adopted step the agent reports it never ran: send it again under this run's id.
+  void resume_unrun_step(Record& r, const std::string& why, TimePoint now);
   void replan_or_fail(Record& r, const std::string& reason, TimePoint now);
   /// Remembers a finished request's status, the last `finished_kept` of them.
   void keep_finished(const msg::ExecutionStatus& status, uint64_t fingerprint);
@@ -132,8 +151,10 @@ class Engine {
   uint64_t incarnation_;
   uint64_t next_command_id_ = 1;
   std::map<RequestKey, std::unique_ptr<Record>> active_;
-  std::unordered_map<uint64_t, RequestKey> command_owner_;  // command id -> request
-  std::map<std::string, RequestKey> robot_holder_;          // robot -> executing request
+  // (server incarnation, command id) -> request: this run's commands and, for resumed
+  // requests, the earlier run's command in flight.
+  std::map<std::pair<uint64_t, uint64_t>, RequestKey> command_owner_;
+  std::map<std::string, RequestKey> robot_holder_;  // robot -> executing request
   struct Finished {
     msg::ExecutionStatus status;
     uint64_t fingerprint = 0;  // of the request's content; 0: unknown (from the journal)

@@ -21,8 +21,9 @@ namespace {
 constexpr std::string_view kTopKeys[] = {
     "dds",           "workers", "default_time_limit", "max_replans", "instances_kept",
     "finished_kept", "journal", "world_sources",      "robots",      "domains",
-    "supervision",
+    "supervision",   "standby",
 };
+constexpr std::string_view kStandbyKeys[] = {"lease", "claim_after", "priority", "announce_period"};
 constexpr std::string_view kDdsKeys[] = {"domain_id", "config"};
 constexpr std::string_view kDomainKeys[] = {
     "name", "file", "roles", "geometry", "standing_problem", "world_facts"};
@@ -113,6 +114,20 @@ FullConfig read_config(const YAML::Node& root, const std::filesystem::path& base
   if (root["world_sources"]) {
     out.server.world_sources =
         value<std::vector<std::string>>(root["world_sources"], "world_sources");
+  }
+  if (const YAML::Node sb = root["standby"]) {
+    util::check_keys(sb, kStandbyKeys, "standby");
+    auto& c = out.server.standby;
+    c.lease = value_or<double>(sb, "lease", c.lease);
+    c.claim_after = value_or<double>(sb, "claim_after", c.claim_after);
+    c.priority = value_or<int32_t>(sb, "priority", c.priority);
+    c.announce_period = value_or<double>(sb, "announce_period", c.announce_period);
+    if (!(c.lease > 0) || !(c.announce_period > 0) || !(c.announce_period < c.lease) ||
+        !(c.claim_after >= 0)) {
+      fail(sb,
+           "standby: lease and announce_period must be > 0 with announce_period < lease, "
+           "and claim_after >= 0 (seconds)");
+    }
   }
   if (root["robots"]) out.server.robots = value<std::vector<std::string>>(root["robots"], "robots");
   const YAML::Node domains = root["domains"];

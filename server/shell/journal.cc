@@ -7,6 +7,9 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
+#include "server/engine/engine.h"
+#include "server/shell/resume_json.h"
+
 namespace kvp::server {
 
 namespace {
@@ -14,14 +17,17 @@ namespace {
 using nlohmann::json;
 
 // Requests are named by (client_id, request_id); the journal keys them the same way.
-std::string key_of(const msg::ExecutionStatus& s) { return s.client_id + '\x1f' + s.request_id; }
+std::string key_of(const msg::ExecutionStatus& s) {
+  return to_string(RequestKey{s.client_id, s.request_id});
+}
 
-std::string started_line(const msg::ExecutionStatus& s) {
-  return json{{"event", "started"},
-              {"request_id", s.request_id},
-              {"client_id", s.client_id},
-              {"revision", s.revision}}
-      .dump(-1, ' ', false, json::error_handler_t::replace);
+std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+std::string progress_line(const msg::ExecutionStatus& s) {
+  return dump(json{{"event", "progress"}, {"status", resumable_to_json(s)}});
+}
+std::string request_line(const msg::PlanRequest& r) {
+  return dump(json{{"event", "request"}, {"request", request_to_json(r)}});
 }
 
 std::string ended_line(const msg::ExecutionStatus& s, uint64_t fingerprint) {
@@ -54,6 +60,7 @@ std::expected<Journal, std::string> Journal::open(const std::string& path, size_
   Journal j(path, kept);
   Recovered r;
   std::map<std::string, msg::ExecutionStatus> live;
+  std::map<std::string, msg::PlanRequest> live_requests;
   std::deque<msg::ExecutionStatus> ended;
   std::deque<uint64_t> fingerprints;
   if (std::ifstream in(path); in) {
@@ -63,13 +70,27 @@ std::expected<Journal, std::string> Journal::open(const std::string& path, size_
       try {
         const json e = json::parse(line);
         const auto event = e.at("event").get<std::string>();
+        if (event == "request") {
+          auto r = request_from_json(e.at("request"));
+          const auto key = to_string(RequestKey{r.client_id, r.request_id});
+          live_requests[key] = r;
+          j.live_[key].request_line = line;
+          continue;
+        }
+        if (event == "progress") {
+          auto st = resumable_from_json(e.at("status"));
+          live[key_of(st)] = st;
+          j.live_[key_of(st)].progress_line = line;
+          continue;
+        }
         auto s = status_of(e);
         if (s.request_id.empty()) throw std::runtime_error("no request_id");
-        if (event == "started") {
+        if (event == "started") {  // an older journal's line
           live[key_of(s)] = s;
-          j.live_[key_of(s)] = started_line(s);
+          j.live_[key_of(s)].progress_line = line;
         } else if (event == "ended") {
           live.erase(key_of(s));
+          live_requests.erase(key_of(s));
           j.live_.erase(key_of(s));
           if (!msg::is_terminal(s.state)) s.state = msg::RequestState::kAborted;
           const uint64_t fp = std::stoull(e.value("fingerprint", std::string("0")), nullptr, 16);
@@ -93,7 +114,12 @@ std::expected<Journal, std::string> Journal::open(const std::string& path, size_
   if (!j.rewrite()) return std::unexpected(fmt::format("journal {}: cannot write it", path));
   r.ended.assign(ended.begin(), ended.end());
   r.fingerprints.assign(fingerprints.begin(), fingerprints.end());
-  for (auto& [id, s] : live) r.interrupted.push_back(std::move(s));
+  for (auto& [id, s] : live) {
+    auto req = live_requests.find(id);
+    r.interrupted_requests.push_back(
+        req == live_requests.end() ? std::nullopt : std::optional<msg::PlanRequest>(req->second));
+    r.interrupted.push_back(std::move(s));
+  }
   if (recovered) *recovered = std::move(r);
   return j;
 }
@@ -105,14 +131,17 @@ bool Journal::rewrite() {
     std::ofstream o(tmp, std::ios::trunc);
     if (!o) return false;
     for (const auto& [id, line] : ended_) o << line << '\n';
-    for (const auto& [id, line] : live_) o << line << '\n';
+    for (const auto& [id, l] : live_) {
+      if (!l.request_line.empty()) o << l.request_line << '\n';
+      if (!l.progress_line.empty()) o << l.progress_line << '\n';
+    }
     o.flush();
     if (!o) return false;
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path_, ec);
   if (ec) return false;
-  lines_ = ended_.size() + live_.size();
+  lines_ = ended_.size() + 2 * live_.size();
   out_.open(path_, std::ios::app);
   return static_cast<bool>(out_);
 }
@@ -126,17 +155,22 @@ void Journal::append(const std::string& line) {
     return;
   }
   ++lines_;
-  // Every request adds two lines; rewriting keeps the file to a few times what is remembered.
-  if (lines_ > 4 * (kept_ + live_.size()) + 64 && !rewrite()) {
+  // Every request adds a few lines per step; rewriting keeps the file to a few times what is
+  // remembered.
+  if (lines_ > 4 * (kept_ + 8 * live_.size()) + 64 && !rewrite()) {
     spdlog::error("journal {}: rewrite failed", path_);
   }
 }
 
-void Journal::started(const msg::ExecutionStatus& s) {
-  auto line = started_line(s);
+void Journal::progress(const msg::ExecutionStatus& s, const msg::PlanRequest* request) {
   auto& live = live_[key_of(s)];
-  if (live == line) return;
-  live = line;  // a later line for the same request (a new revision) replaces the earlier
+  if (live.request_line.empty() && request != nullptr) {
+    live.request_line = request_line(*request);
+    append(live.request_line);
+  }
+  auto line = progress_line(s);
+  if (live.progress_line == line) return;
+  live.progress_line = line;  // a later line for the same request replaces the earlier
   append(line);
 }
 

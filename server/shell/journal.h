@@ -4,16 +4,20 @@
 // again a request that a client's writer still offers (double execution), and never tell the
 // clients of the requests it was running that they ended.
 //
-// One JSON object per line, appended and flushed as requests start and end:
+// One JSON object per line, appended and flushed as requests start, make progress and end:
 //
-//   {"event":"started","request_id":"c/1","client_id":"c","revision":0}
+//   {"event":"request","request":{...the PlanRequest...}}
+//   {"event":"progress","status":{...resumable status: server/shell/resume_json.h...}}
 //   {"event":"ended","request_id":"c/1","client_id":"c","state":4,"revision":1,"reason":""}
 //
-// (state: the wire's REQUEST_* value). open() reads the file back: the ended requests (the
-// last `kept`) and the ones started but never ended, which were running when the server
-// stopped. It then rewrites the file with just those, and rewrites it again whenever it has
-// grown to several times that, so the file stays bounded. A line that does not parse (a torn
-// last line after a crash) is skipped and counted.
+// (state: the wire's REQUEST_* value; "started" lines of older journals are still read). A
+// progress line is written whenever the resumable part of a live request's status changes:
+// before each step's command is sent (its command in flight) and after each step that ran.
+// open() reads the file back: the ended requests (the last `kept`) and the ones started but
+// never ended, with their request and last progress, which a restarted server resumes. It then
+// rewrites the file with just those, and rewrites it again whenever it has grown to several times
+// that, so the file stays bounded. A line that does not parse (a torn last line after a crash) is
+// skipped and counted.
 //
 // Not thread-safe: the server's I/O thread owns it.
 
@@ -22,6 +26,7 @@
 #include <expected>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,7 +40,8 @@ class Journal {
     std::vector<msg::ExecutionStatus> ended;  ///< oldest first, at most `kept`
     std::vector<uint64_t> fingerprints;       ///< of `ended`'s requests (0: not journaled)
     std::vector<msg::ExecutionStatus>
-        interrupted;           ///< started, never ended (request_id, client_id)
+        interrupted;  ///< started, never ended: the last progress (resumable status)
+    std::vector<std::optional<msg::PlanRequest>> interrupted_requests;  ///< of `interrupted`
     size_t skipped_lines = 0;  ///< lines that did not parse
   };
 
@@ -44,9 +50,9 @@ class Journal {
   static std::expected<Journal, std::string> open(const std::string& path, size_t kept,
                                                   Recovered* recovered = nullptr);
 
-  /// A request started, or runs a new revision (a line is appended when it differs from the
-  /// request's last "started" line).
-  void started(const msg::ExecutionStatus& s);
+  /// A live request's status: its request is journaled once (`request`, when given and not
+  /// yet journaled), its resumable status whenever it differs from the last one journaled.
+  void progress(const msg::ExecutionStatus& s, const msg::PlanRequest* request);
   /// A request ended; `fingerprint` (Engine::fingerprint) lets a restarted server tell a
   /// re-delivery of it from a different request under its name.
   void ended(const msg::ExecutionStatus& s, uint64_t fingerprint = 0);
@@ -64,7 +70,10 @@ class Journal {
   size_t kept_;
   std::ofstream out_;
   size_t lines_ = 0;
-  std::map<std::string, std::string> live_;  // (client_id, request_id) -> its "started" line
+  struct Live {
+    std::string request_line, progress_line;
+  };
+  std::map<std::string, Live> live_;  // (client_id, request_id) -> its lines
   std::deque<std::pair<std::string, std::string>>
       ended_;  // ((client_id, request_id), "ended" line), oldest first
 };

@@ -2,6 +2,9 @@
 // kvp-server's DDS shell, usable in-process: subscribes to world state, plan requests, cancels,
 // step results and agent status; publishes plans, step commands and execution status. Planning
 // runs on a worker pool; one I/O thread owns the readers, the writers and the execution engine.
+// Several servers may share a domain: one is active, the others are hot standbys that follow
+// its statuses and take over its requests when it is gone (leadership.h, server/README.md).
+// A server writes no command, plan or status before it is the active one.
 //
 //   auto server = kvp::server::Server::create(config, planner);
 //   if (!server) return fail(server.error().message);
@@ -20,6 +23,7 @@
 #include "idl/dds/error.h"
 #include "idl/dds/participant.h"
 #include "server/engine/engine.h"
+#include "server/shell/leadership.h"
 #include "server/shell/planner.h"
 
 namespace kvp::server {
@@ -36,6 +40,8 @@ struct ServerConfig {
   size_t instances_kept = 200;
   /// The journal file (server/shell/journal.h); empty: none, a restart forgets everything.
   std::string journal;
+  /// Several servers on one domain: one active, the others hot standbys (leadership.h).
+  StandbyConfig standby;
 };
 
 struct ServerCounters {
@@ -46,7 +52,10 @@ struct ServerCounters {
   std::atomic<uint64_t> rejected_world_states{0};
   std::atomic<uint64_t> slots{0};        ///< plan/status instance keys handed out (slot_ring.h)
   std::atomic<uint64_t> recovered{0};    ///< finished requests read back from the journal
-  std::atomic<uint64_t> interrupted{0};  ///< requests the journal shows running: ended ABORTED
+  std::atomic<uint64_t> interrupted{0};  ///< requests the journal shows running: resumed
+  std::atomic<uint64_t> resumed{0};      ///< requests resumed (journal or takeover)
+  std::atomic<uint64_t> takeovers{0};    ///< times this run became the active server
+  std::atomic<bool> active{false};       ///< whether this run is the active server now
 };
 
 class Server {
@@ -61,6 +70,9 @@ class Server {
   void stop();
   bool running() const { return running_.load(); }
   const ServerCounters& counters() const { return counters_; }
+  /// Fault injection (tests): this server's domain stops receiving (`deaf`) and/or sending
+  /// (`mute`) for `seconds` (Cyclone's dds_domain_set_deafmute).
+  void set_deafmute(bool deaf, bool mute, double seconds);
 
  private:
   struct Impl;

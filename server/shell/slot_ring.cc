@@ -17,6 +17,13 @@ uint32_t SlotRing::slot(const std::string& request_id) {
   return slot;
 }
 
+void SlotRing::adopt(const std::string& request_id, uint32_t slot, bool is_finished) {
+  if (owner_.contains(request_id)) return;
+  owner_.emplace(request_id, Owner{slot, false});
+  if (slot >= next_) next_ = slot + 1;
+  if (is_finished) finished(request_id);
+}
+
 void SlotRing::finished(const std::string& request_id) {
   auto it = owner_.find(request_id);
   if (it == owner_.end() || it->second.finished) return;

@@ -31,6 +31,10 @@ class SlotRing {
   /// The request has ended (its terminal status is being written). Repeated calls are no-ops.
   void finished(const std::string& request_id);
 
+  /// Takes over a request's slot from an earlier server run (a standby taking over): the
+  /// request keeps the instance its clients read. No-op for a request that has a slot.
+  void adopt(const std::string& request_id, uint32_t slot, bool finished);
+
   /// Distinct slots handed out so far: the number of instances a reader can ever see.
   size_t slots() const { return next_; }
   /// Requests that own a slot now, live or finished.

@@ -2,8 +2,10 @@
 //   kvp-server --config deploy/server.yaml [--domain-id N] [--dds-config FILE] [--journal FILE]
 // Runs until SIGINT/SIGTERM; active requests then end ABORTED.
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <thread>
 
 #include <spdlog/spdlog.h>
@@ -16,6 +18,8 @@
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
+std::atomic<int> g_partition{0};  // lock-free: set from a signal handler
+void on_partition_signal(int) { g_partition.store(1); }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,6 +38,11 @@ int main(int argc, char** argv) {
   app.add_option("--journal", journal,
                  "file that keeps finished and running requests across restarts (overrides the "
                  "configuration)");
+  std::string partition;
+  app.add_option("--test-partition", partition,
+                 "fault injection for tests: SECONDS:deaf|mute|both cuts this server off the "
+                 "network (Cyclone's deaf/mute) for SECONDS s each time it receives SIGUSR1")
+      ->group("");  // not for deployments: hidden from --help
   app.add_flag("-v,--verbose", verbose, "debug logging");
   app.set_version_flag("--version", "kvp-server " KVP_VERSION);
   CLI11_PARSE(app, argc, argv);
@@ -61,10 +70,29 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  double cut_for = 0;
+  bool deaf = false, mute = false;
+  if (!partition.empty()) {
+    char how[8] = {};
+    if (std::sscanf(partition.c_str(), "%lf:%7s", &cut_for, how) != 2 || cut_for <= 0) {
+      spdlog::error("--test-partition: expected SECONDS:deaf|mute|both, got '{}'", partition);
+      return 2;
+    }
+    deaf = std::strcmp(how, "deaf") == 0 || std::strcmp(how, "both") == 0;
+    mute = std::strcmp(how, "mute") == 0 || std::strcmp(how, "both") == 0;
+    std::signal(SIGUSR1, on_partition_signal);
+  }
   (*server)->start();
   std::printf("kvp-server: up (DDS domain %u)\n", config->server.dds.domain_id);
   std::fflush(stdout);
-  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  while (!g_stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (g_partition.exchange(0) != 0) {  // SIGUSR1 with --test-partition
+      spdlog::warn("test partition: {}{} for {:.1f} s", deaf ? "deaf" : "", mute ? " mute" : "",
+                   cut_for);
+      (*server)->set_deafmute(deaf, mute, cut_for);
+    }
+  }
   (*server)->stop();
   std::printf("kvp-server: stopped\n");
   return 0;

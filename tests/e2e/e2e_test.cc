@@ -325,7 +325,7 @@ TEST(EndToEnd, BadRequestsAreAnsweredAndTheServerKeepsServing) {
   EXPECT_TRUE(d.server->wait(0ms) == std::nullopt) << "the server exited";
 }
 
-TEST(EndToEnd, AServerKilledMidPlanComesBackFromItsJournalWithoutRunningTheRequestAgain) {
+TEST(EndToEnd, AServerKilledMidStepComesBackFromItsJournalAndFinishesTheRequest) {
   const std::string journal = (std::filesystem::temp_directory_path() /
                                ("kvp-e2e-journal-" + std::to_string(::getpid()) + ".jsonl"))
                                   .string();
@@ -337,31 +337,13 @@ TEST(EndToEnd, AServerKilledMidPlanComesBackFromItsJournalWithoutRunningTheReque
   ASSERT_TRUE(handle);
   d.server->kill(SIGKILL);  // no shutdown: the journal shows the request as running
 
-  // The restarted server ends it ABORTED, and does not take it up again although the client's
-  // writer still offers it.
+  // The restarted server resumes it from the journal (the step in flight is asked about, not
+  // run again) and the client, still waiting, sees it succeed.
   d.start_server();
   ASSERT_TRUE(d.server && d.server->wait_for_line("up", 20s));
   auto outcome = handle->result().get();
-  ASSERT_TRUE(outcome) << outcome.error().message;
-  EXPECT_EQ(outcome->state, msg::RequestState::kAborted);
-  EXPECT_NE(outcome->reason.find("restarted"), std::string::npos) << outcome->reason;
-  // Had the server taken the request up again, its latest status would not stay ABORTED.
-  auto participant = dds::Participant::create({.domain_id = d.domain});
-  ASSERT_TRUE(participant);
-  auto statuses = dds::Reader<msg::ExecutionStatus>::create(*participant);
-  ASSERT_TRUE(statuses);
-  std::optional<msg::ExecutionStatus> last;
-  for (const auto until = std::chrono::steady_clock::now() + 2s;
-       std::chrono::steady_clock::now() < until;) {
-    if (auto got = statuses->take()) {
-      for (auto& s : *got) {
-        if (s.info.valid_data && s.data.request_id == "cut-short") last = s.data;
-      }
-    }
-    std::this_thread::sleep_for(20ms);
-  }
-  ASSERT_TRUE(last);
-  EXPECT_EQ(last->state, msg::RequestState::kAborted) << "the request was started again";
+  test::expect_truthful_force_sensing(outcome);
+  EXPECT_TRUE(d.server->wait_for_line("interrupted ones resumed", 1s)) << d.server->output();
 
   // The restarted server serves requests again. (Not an execution from force-02's initial
   // state: the aborted run may have left a container in the hand, which world_facts do not

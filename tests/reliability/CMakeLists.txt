@@ -20,6 +20,12 @@ target_link_libraries(kvp_reliability_tests PRIVATE kvp_fleet GTest::gtest_main)
 kvp_warnings(kvp_reliability_tests)
 kvp_discover_tests(kvp_reliability_tests LABELS integration reliability TIMEOUT 180)
 
+# Standby servers (issue 14): takeover mid-step, resume from the journal.
+add_executable(kvp_standby_tests standby_test.cc)
+target_link_libraries(kvp_standby_tests PRIVATE kvp_fleet GTest::gtest_main)
+kvp_warnings(kvp_standby_tests)
+kvp_discover_tests(kvp_standby_tests LABELS integration reliability standby TIMEOUT 300)
+
 # Repeated runs under loss: the soak test (label soak) and the loss benchmark share soak.cc.
 add_library(kvp_soak STATIC soak.cc)
 target_link_libraries(kvp_soak PUBLIC kvp_fleet)

@@ -77,7 +77,7 @@ Fleet::~Fleet() {
   client_.reset();
   agents_.clear();
   sim_.reset();
-  server_.reset();
+  servers_.clear();
   std::error_code ec;
   fs::remove_all(dir_, ec);
 }
@@ -88,20 +88,33 @@ std::vector<std::string> Fleet::dds_args() const {
   return a;
 }
 
-bool Fleet::start_server() {
+std::filesystem::path Fleet::journal(size_t index) const {
+  return dir_ / fmt::format("journal-{}.jsonl", index);
+}
+
+bool Fleet::start_server(size_t index, const std::vector<std::string>& extra) {
   std::vector<std::string> argv = {KVP_SERVER_BIN, "--config", server_yaml_};
   for (auto& a : dds_args()) argv.push_back(a);
   for (auto& a : options_.server_args) argv.push_back(a);
-  server_.reset();
-  if (auto p = ChildProcess::spawn(argv)) server_.emplace(std::move(*p));
-  return server_ && server_->wait_for_line("up", 30s);
+  if (options_.journal) argv.insert(argv.end(), {"--journal", journal(index).string()});
+  for (auto& a : extra) argv.push_back(a);
+  servers_.erase(index);
+  if (auto p = ChildProcess::spawn(argv)) servers_.emplace(index, std::move(*p));
+  auto* s = server(index);
+  return s && s->wait_for_line("up", 30s);
 }
 
-void Fleet::kill_server(int signal) {
-  if (!server_) return;
-  server_->kill(signal);
-  (void)server_->wait(10s);
-  server_.reset();
+void Fleet::kill_server(int signal, size_t index) {
+  auto* s = server(index);
+  if (!s) return;
+  s->kill(signal);
+  (void)s->wait(10s);
+  servers_.erase(index);
+}
+
+ChildProcess* Fleet::server(size_t index) {
+  auto it = servers_.find(index);
+  return it == servers_.end() ? nullptr : &it->second;
 }
 
 bool Fleet::start_sim() {
@@ -242,6 +255,30 @@ std::vector<std::string> Fleet::repeated_executions() const {
     for (const auto& a : e.arguments) args += (args.empty() ? "" : ", ") + a;
     out.push_back(fmt::format("server run {} request {} r{}:{} {}({}) x{}", e.incarnation,
                               e.request_id, e.revision, e.step_id, e.action, args, list.size()));
+  }
+  return out;
+}
+
+std::vector<std::string> Fleet::repeated_across_runs() const {
+  std::map<std::tuple<std::string, uint32_t, uint32_t>, std::vector<const Execution*>> by_step;
+  const auto all = executions();
+  for (const auto& e : all) by_step[{e.request_id, e.revision, e.step_id}].push_back(&e);
+  std::vector<std::string> out;
+  for (const auto& [key, list] : by_step) {
+    if (list.size() < 2) continue;
+    const auto& e = *list.front();
+    std::string runs;
+    for (const auto* x : list) runs += (runs.empty() ? "" : ", ") + x->incarnation;
+    out.push_back(fmt::format("request {} r{}:{} {} x{} (server runs {})", e.request_id, e.revision,
+                              e.step_id, e.action, list.size(), runs));
+  }
+  return out;
+}
+
+std::vector<std::string> Fleet::issuing_runs() const {
+  std::vector<std::string> out;
+  for (const auto& e : executions()) {
+    if (std::find(out.begin(), out.end(), e.incarnation) == out.end()) out.push_back(e.incarnation);
   }
   return out;
 }

@@ -33,7 +33,9 @@ struct FleetOptions {
   /// Appended to deploy/server.yaml (e.g. "supervision: {robot_wait: 30}").
   std::string server_yaml_extra;
   std::vector<std::string> server_args;  ///< extra kvp-server arguments
-  std::vector<std::string> agent_args;   ///< extra kvp-agent arguments
+  /// Each server (by index) journals to its own file in the fleet's folder (journal(i)).
+  bool journal = false;
+  std::vector<std::string> agent_args;  ///< extra kvp-agent arguments
 };
 
 /// One step an agent started, from its execution log.
@@ -59,8 +61,11 @@ class Fleet {
   /// The DDS configuration every process uses ("" when lossless: the embedded default).
   const std::string& dds_config() const { return dds_config_; }
 
-  bool start_server();  ///< waits for "up"
-  void kill_server(int signal = 9);
+  /// Starts server `index` (several may run: one active, the others standbys); waits for "up".
+  /// `extra`: arguments for this server only.
+  bool start_server(size_t index = 0, const std::vector<std::string>& extra = {});
+  void kill_server(int signal = 9, size_t index = 0);
+  std::filesystem::path journal(size_t index) const;
   bool start_sim();  ///< waits until the test's reader sees the simulator's truth
   void kill_sim(int signal = 15);
   bool start_agent(const std::string& role);
@@ -69,7 +74,7 @@ class Fleet {
   bool start_all(std::chrono::seconds discovery = std::chrono::seconds(60));
 
   client::Client& client() { return *client_; }
-  test::ChildProcess* server() { return server_ ? &*server_ : nullptr; }
+  test::ChildProcess* server(size_t index = 0);
   test::ChildProcess* agent(const std::string& role);
 
   /// A plan-and-execute request for the fleet's robot with a problem file from deploy/.
@@ -85,6 +90,11 @@ class Fleet {
   /// "server run X request r r2:3 action(args) x2". A server run with no memory of an earlier
   /// one (no journal) may run a request of the same name again: that is another request.
   std::vector<std::string> repeated_executions() const;
+  /// Steps started more than once by any server runs together, by (request, revision, step):
+  /// what a standby that takes over (or a server resuming from its journal) must never cause.
+  std::vector<std::string> repeated_across_runs() const;
+  /// The server runs (incarnations) whose commands the agents executed, in order of first use.
+  std::vector<std::string> issuing_runs() const;
   /// The simulator's latest ground truth seen by the test.
   std::optional<msg::WorldState> truth(std::chrono::milliseconds wait);
 
@@ -97,7 +107,8 @@ class Fleet {
   std::optional<dds::Participant> participant_;
   std::optional<dds::Reader<msg::WorldState>> worlds_;
   std::optional<msg::WorldState> truth_;
-  std::optional<test::ChildProcess> server_, sim_;
+  std::map<size_t, test::ChildProcess> servers_;
+  std::optional<test::ChildProcess> sim_;
   std::map<std::string, test::ChildProcess> agents_;
   std::unique_ptr<client::Client> client_;
 };

@@ -5,9 +5,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 
 #include "server/shell/journal.h"
+#include "server/shell/resume_json.h"
 
 using namespace kvp;
 using server::Journal;
@@ -50,10 +52,10 @@ TEST(Journal, ARestartFindsTheFinishedAndTheInterruptedRequests) {
   {
     auto j = Journal::open(f.path, 10);
     ASSERT_TRUE(j) << j.error();
-    j->started(status("a", msg::RequestState::kAccepted));
-    j->started(status("b", msg::RequestState::kAccepted));
+    j->progress(status("a", msg::RequestState::kAccepted), nullptr);
+    j->progress(status("b", msg::RequestState::kAccepted), nullptr);
     j->ended(status("a", msg::RequestState::kFailed, "step 3 failed: \"gripper\"\nslipped"));
-    j->started(status("c", msg::RequestState::kAccepted));
+    j->progress(status("c", msg::RequestState::kAccepted), nullptr);
     // The server is killed here: b and c never end.
   }
   Journal::Recovered r;
@@ -97,12 +99,12 @@ TEST(Journal, TheFileStaysBoundedWhileRequestsComeAndGo) {
   {
     auto j = Journal::open(f.path, kept);
     ASSERT_TRUE(j);
-    j->started(status("long-running", msg::RequestState::kAccepted));
+    j->progress(status("long-running", msg::RequestState::kAccepted), nullptr);
     for (int i = 0; i < 5000; ++i) {
       const auto id = "r" + std::to_string(i);
-      j->started(status(id, msg::RequestState::kAccepted));
+      j->progress(status(id, msg::RequestState::kAccepted), nullptr);
       j->ended(status(id, msg::RequestState::kSucceeded));
-      ASSERT_LE(j->lines(), 4 * (kept + 2) + 64 + 1) << i;
+      ASSERT_LE(j->lines(), 4 * (kept + 8 * 2) + 64 + 1) << i;
     }
   }
   Journal::Recovered r;
@@ -120,4 +122,114 @@ TEST(Journal, AnUnwritablePlaceIsAnErrorNamingTheFile) {
   auto j = Journal::open("/nonexistent-dir/journal.jsonl", 10);
   ASSERT_FALSE(j);
   EXPECT_NE(j.error().find("/nonexistent-dir/journal.jsonl"), std::string::npos) << j.error();
+}
+
+namespace {
+
+// A random resumable status and request (seeded): strings with quotes, newlines and bytes
+// beyond ASCII, every outcome kind, several revisions.
+std::string random_text(std::mt19937& rng, size_t max) {
+  // Valid UTF-8 only: the wire rejects anything else before it could reach the journal.
+  static const std::vector<std::string> alphabet = {
+      "a", "b", " ",  "X",  "_",  "-",  "(",        ")",           "[",
+      ",", ".", "\"", "\\", "\n", "\t", "\xc3\xa9", "\xe2\x82\xac"};
+  std::string out;
+  const size_t n = rng() % (max + 1);
+  for (size_t i = 0; i < n; ++i) out += alphabet[rng() % alphabet.size()];
+  return out;
+}
+
+msg::Outcome random_outcome(std::mt19937& rng) {
+  msg::Outcome o;
+  o.kind = static_cast<msg::OutcomeKind>(rng() % 3);
+  if (o.kind == msg::OutcomeKind::kBool) o.flag = rng() % 2;
+  if (o.kind == msg::OutcomeKind::kValue) o.value = random_text(rng, 8);
+  return o;
+}
+
+msg::ExecutionStatus random_resumable(std::mt19937& rng, const std::string& id) {
+  msg::ExecutionStatus s = status(id, msg::RequestState::kExecuting, random_text(rng, 40));
+  s.slot = rng() % 1000;
+  s.server_incarnation = (static_cast<uint64_t>(rng()) << 32) | rng();
+  s.executing_robot = random_text(rng, 10);
+  const size_t steps = rng() % 12;
+  for (size_t i = 0; i < steps; ++i) {
+    s.executed.push_back(
+        {static_cast<uint32_t>(1 + rng() % 3),
+         static_cast<uint32_t>(rng() % 40),
+         random_text(rng, 12),
+         {random_text(rng, 6), random_text(rng, 6)},
+         random_text(rng, 20),
+         random_outcome(rng),
+         random_text(rng, 8),
+         static_cast<msg::Role>(rng() % 4),
+         {static_cast<int32_t>(rng() % 100000), static_cast<uint32_t>(rng() % 1000000000u)},
+         {static_cast<int32_t>(rng() % 100000), static_cast<uint32_t>(rng() % 1000000000u)}});
+  }
+  if (rng() % 2) {
+    s.in_flight = {(static_cast<uint64_t>(rng()) << 32) | rng(),
+                   1 + rng() % 1000,
+                   rng(),
+                   static_cast<uint32_t>(rng() % 40),
+                   static_cast<msg::Role>(rng() % 4),
+                   random_text(rng, 12),
+                   {random_text(rng, 6)},
+                   random_text(rng, 10),
+                   {static_cast<int32_t>(rng() % 100000), 5}};
+  }
+  s.effects = {{random_text(rng, 10), (static_cast<uint64_t>(rng()) << 32) | rng()}};
+  s.branches = {{static_cast<uint32_t>(rng() % 40), random_outcome(rng)}};
+  s.replans_left = rng() % 5;
+  return s;
+}
+
+}  // namespace
+
+TEST(Journal, AnInterruptedRequestComesBackWithItsRequestAndItsLastProgress) {
+  TempFile f("journal-progress");
+  std::mt19937 rng(20261217u);
+  std::vector<msg::ExecutionStatus> last;
+  std::vector<msg::PlanRequest> requests;
+  {
+    auto j = Journal::open(f.path, 10);
+    ASSERT_TRUE(j);
+    for (int i = 0; i < 20; ++i) {
+      msg::PlanRequest r;
+      r.request_id = "req" + std::to_string(i);
+      r.client_id = "cl";
+      r.slot = i;
+      r.robot_ids = {random_text(rng, 6)};
+      r.domain = random_text(rng, 10);
+      r.problem = random_text(rng, 200);
+      r.goal = random_text(rng, 20);
+      r.options = {0.5 * (rng() % 10), msg::Mode::kPlanAndExecute,
+                   static_cast<uint32_t>(rng() % 4)};
+      r.stamp = {static_cast<int32_t>(rng() % 100000), 7};
+      requests.push_back(r);
+      msg::ExecutionStatus s;
+      for (int k = 0; k < 3; ++k) {  // progress replaces earlier progress
+        s = random_resumable(rng, r.request_id);
+        j->progress(s, &r);
+      }
+      last.push_back(s);
+    }
+  }
+  Journal::Recovered r;
+  auto j = Journal::open(f.path, 10, &r);
+  ASSERT_TRUE(j);
+  EXPECT_EQ(r.skipped_lines, 0u);
+  ASSERT_EQ(r.interrupted.size(), 20u);
+  ASSERT_EQ(r.interrupted_requests.size(), 20u);
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < requests.size(); ++i) index[requests[i].request_id] = i;
+  for (size_t k = 0; k < r.interrupted.size(); ++k) {
+    const auto& got = r.interrupted[k];
+    const size_t i = index.at(got.request_id);
+    auto want = last[i];
+    want.stamp = {};  // not journaled: resuming does not need them
+    want.progress = 0;
+    EXPECT_EQ(got, want) << got.request_id;
+    ASSERT_TRUE(r.interrupted_requests[k]);
+    EXPECT_EQ(*r.interrupted_requests[k], requests[i]);
+  }
 }

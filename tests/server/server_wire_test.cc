@@ -77,6 +77,7 @@ TEST(ServerWire, LateJoinersGetLiveRequestsAndTheLastFinishedWhileSlotsAreReused
   config.instances_kept = 1;  // keep one finished request beyond the one finishing
   config.robots = {"r1"};     // no agents: a request to execute on r1 stays live, waiting
   config.engine.robot_wait = 30.0;
+  config.standby.claim_after = 0;  // alone on its domain: active at once
   auto srv = server::Server::create(config, std::make_shared<server::CorePlanner>(force_core()));
   ASSERT_TRUE(srv) << srv.error().message;
   (*srv)->start();
@@ -142,20 +143,26 @@ TEST(ServerWire, ARestartedServerRemembersFromItsJournalAndNeverRunsARequestTwic
     done.client_id = "wire-test";
     done.revision = 1;
     done.state = msg::RequestState::kAccepted;
-    j->started(done);
+    j->progress(done, nullptr);
     done.state = msg::RequestState::kSucceeded;
     j->ended(done);
     msg::ExecutionStatus running = done;
     running.request_id = "was-running";
     running.state = msg::RequestState::kAccepted;
-    j->started(running);
+    j->progress(running, nullptr);
   }
   server::ServerConfig config;
   config.dds.domain_id = 131;
   config.journal = journal_path;
+  config.standby.claim_after = 0;
   auto srv = server::Server::create(config, std::make_shared<server::CorePlanner>(force_core()));
   ASSERT_TRUE(srv) << srv.error().message;
   (*srv)->start();
+  // The journal is acted on when the server becomes active (at its first round, here).
+  for (int i = 0; i < 200 && !(*srv)->counters().active.load(); ++i) {
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE((*srv)->counters().active.load());
   EXPECT_EQ((*srv)->counters().recovered.load(), 1u);
   EXPECT_EQ((*srv)->counters().interrupted.load(), 1u);
 
@@ -169,7 +176,7 @@ TEST(ServerWire, ARestartedServerRemembersFromItsJournalAndNeverRunsARequestTwic
   EXPECT_EQ(seen["done-before"].state, msg::RequestState::kSucceeded);
   ASSERT_TRUE(seen.contains("was-running"));
   EXPECT_EQ(seen["was-running"].state, msg::RequestState::kAborted);
-  EXPECT_NE(seen["was-running"].reason.find("restarted"), std::string::npos)
+  EXPECT_NE(seen["was-running"].reason.find("no request to resume"), std::string::npos)
       << seen["was-running"].reason;
 
   // A client's writer still offers the finished request: the server hears it and ignores it.

@@ -14,32 +14,28 @@
 
 namespace kvp::test {
 
+// From the status's executed steps (every step that ran, across plan revisions: a replanned or
+// resumed request has steps of several revisions), not from the last plan's node ids.
 inline void expect_truthful_force_sensing(const client::Result<client::Outcome>& outcome) {
   ASSERT_TRUE(outcome) << outcome.error().message;
   ASSERT_TRUE(outcome->succeeded()) << static_cast<int>(outcome->state) << ": " << outcome->reason;
-  ASSERT_TRUE(outcome->plan);
-  const auto& plan = *outcome->plan;
   std::map<std::string, bool> taken;
-  for (const auto& b : outcome->status.branches) {
-    for (const auto& n : plan.nodes) {
-      if (n.step_id == b.step_id) taken[n.sensed] = b.outcome.flag;
+  std::map<std::string, int> transfers;  // container -> transfers
+  for (const auto& e : outcome->status.executed) {
+    if (!e.sensed.empty()) taken[e.sensed] = e.outcome.flag;
+    if (e.action == "transferFast") {
+      EXPECT_EQ(e.arguments.at(0), "c2");
     }
+    if (e.action == "transferUpright") {
+      EXPECT_NE(e.arguments.at(0), "c2");
+    }
+    if (e.action.starts_with("transfer")) transfers[e.arguments.at(0)] += 1;
   }
   ASSERT_EQ(taken.size(), 3u);
   EXPECT_TRUE(taken["isSpillable(c1)"]);
   EXPECT_FALSE(taken["isSpillable(c2)"]);
   EXPECT_TRUE(taken["isSpillable(c3)"]);
-  std::map<uint32_t, msg::NodeState> states;
-  for (const auto& n : outcome->status.nodes) states[n.step_id] = n.state;
-  for (const auto& n : plan.nodes) {
-    if (states[n.step_id] != msg::NodeState::kDone) continue;
-    if (n.action == "transferFast") {
-      EXPECT_EQ(n.arguments[0], "c2");
-    }
-    if (n.action == "transferUpright") {
-      EXPECT_NE(n.arguments[0], "c2");
-    }
-  }
+  for (const char* c : {"c1", "c2", "c3"}) EXPECT_EQ(transfers[c], 1) << c << " transferred";
 }
 
 }  // namespace kvp::test
