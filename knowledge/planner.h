@@ -49,6 +49,9 @@ struct PlannerOptions {
   /// component its conditions touch to be the same (planner_internal.h, ReuseCond). Off: no reuse
   /// in tasks with Kx sets (the behaviour before).
   bool reuse_with_kx = true;
+  /// Re-searches from one state after a found path's branch outcome proved unsolvable (each
+  /// marks one more state dead). Reaching the bound is a limit (kLimitReached), never a proof.
+  int and_or_attempts = 10'000;
 };
 
 struct PlannerStats {

@@ -1,4 +1,6 @@
 // Planner: AND-OR search over branch outcomes, greedy action elimination, plan-tree compaction.
+#include <string>
+
 #include "knowledge/planner_internal.h"
 
 namespace kvp::knowledge::planner_internal {
@@ -24,7 +26,7 @@ std::optional<int> Planner::solve(const KnowledgeState& s, int tier, int depth) 
       return r;
     }
   }
-  for (int attempt = 0; attempt < 10000; ++attempt) {
+  for (int attempt = 0; attempt < opt_.and_or_attempts; ++attempt) {
     Path path;
     path.end = s;
     bool ok = true, exhausted = false;
@@ -67,6 +69,11 @@ std::optional<int> Planner::solve(const KnowledgeState& s, int tier, int depth) 
     if (node || limit_hit_) return node;
     // A branch outcome turned out unsolvable (now in dead_): search again around it.
   }
+  // Every attempt marked one more state dead, so a further one could still succeed: giving up
+  // here proves nothing (returning without the flag made run() report "unsolvable").
+  limit_hit_ = true;
+  limit_reason_ = "AND-OR attempt limit reached (" + std::to_string(opt_.and_or_attempts) +
+                  " re-searches from one state after unsolvable branch outcomes)";
   return std::nullopt;
 }
 

@@ -298,6 +298,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   // The planner's own clock is a second line: the watchdog's stop flag is the limit.
   popt.time_limit_s = std::max(0.0, options.time_limit_s - since(start));
   popt.node_limit = options.node_limit;
+  popt.and_or_attempts = options.and_or_attempts;
   popt.cancel = &watchdog.stop();
   t0 = Clock::now();
   const kn::PlanResult r = kn::plan(tr->task, oracle, popt);

@@ -49,7 +49,10 @@ struct PddlSolveOptions {
   /// exits from it.
   std::function<void(const std::string& reason, std::size_t peak_rss_bytes)> on_unresponsive;
   double unresponsive_grace_s = 0.3;
-  long node_limit = 20'000'000;               ///< Planner generated-state limit.
+  long node_limit = 20'000'000;  ///< Planner generated-state limit.
+  /// Planner re-searches from one state after unsolvable branch outcomes
+  /// (knowledge::PlannerOptions::and_or_attempts); reaching it is a `kLimit`.
+  int and_or_attempts = 10'000;
   const std::atomic<bool>* cancel = nullptr;  ///< Not owned; checked by the watchdog.
   TranslateOptions translate;                 ///< How constructs beyond PKS are handled.
   bool validate = true;                       ///< Run the independent validator on a plan.
