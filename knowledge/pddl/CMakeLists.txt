@@ -1,6 +1,7 @@
 # kvp_pddl: the contingent PDDL front end (CLG dialect): parser, checker, grounder,
 # plan-tree validator. See README.md.
 add_library(kvp_pddl
+  belief_search.cc
   checker.cc
   dot_reader.cc
   error.cc

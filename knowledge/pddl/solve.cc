@@ -308,6 +308,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   sol.evaluated = r.stats.evaluated;
   sol.reused = r.stats.reused;
   sol.planner_state_bytes = r.stats.peak_memory_bytes;
+  std::optional<PlanTree> fallback_plan;  // from the exact belief-state search
   switch (r.status) {
     case kn::PlanStatus::kSolved:
       break;
@@ -315,10 +316,31 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
       // Exhausting the knowledge-level search proves nothing about the PDDL problem when the
       // translation lost information on the way.
       if (!sol.incomplete.empty()) {
+        // The exact fallback (belief_search.h) on small tasks: a plan, or a proof.
+        BeliefSearchOptions bopt = options.belief_search;
+        bopt.cancel = &watchdog.stop();
+        BeliefSearchResult b = belief_search(*task, bopt);
+        sol.notes.push_back(b.summary);
+        sol.expanded += b.expanded;
+        sol.generated += b.generated;
+        if (b.status == BeliefStatus::kSolved) {
+          fallback_plan = std::move(b.plan);
+          break;
+        }
+        if (b.status == BeliefStatus::kUnsolvable) {
+          sol.status = PddlStatus::kUnsolvable;
+          sol.reason = "no contingent plan exists (" + b.summary + ")";
+          return finish();
+        }
+        if (watchdog.stop().load()) {
+          sol.status = PddlStatus::kLimit;
+          sol.reason = limit_reason("in the exact belief-state search");
+          return finish();
+        }
         sol.status = PddlStatus::kNoPlanFound;
         std::string why;
         for (const std::string& i : sol.incomplete) why += (why.empty() ? "" : "; ") + i;
-        sol.reason = "no plan found (incomplete: " + why + ")";
+        sol.reason = "no plan found (incomplete: " + why + "; " + b.summary + ")";
         return finish();
       }
       sol.status = PddlStatus::kUnsolvable;
@@ -333,7 +355,8 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
       return reject(make_error(problem_path, {}, "inconsistent initial knowledge: " + r.reason));
   }
 
-  auto plan = to_pddl_plan(*task, *tr, r.plan);
+  auto plan = fallback_plan ? std::expected<PlanTree, std::string>(std::move(*fallback_plan))
+                            : to_pddl_plan(*task, *tr, r.plan);
   if (!plan) {
     sol.status = PddlStatus::kInvalidPlan;
     sol.reason = plan.error();

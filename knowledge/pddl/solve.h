@@ -27,6 +27,7 @@
 #include <string_view>
 #include <vector>
 
+#include "knowledge/pddl/belief_search.h"
 #include "knowledge/pddl/error.h"
 #include "knowledge/pddl/plan_tree.h"
 #include "knowledge/pddl/translate.h"
@@ -55,7 +56,10 @@ struct PddlSolveOptions {
   int and_or_attempts = 10'000;
   const std::atomic<bool>* cancel = nullptr;  ///< Not owned; checked by the watchdog.
   TranslateOptions translate;                 ///< How constructs beyond PKS are handled.
-  bool validate = true;                       ///< Run the independent validator on a plan.
+  /// The exact fallback run when the knowledge-level search is exhausted on an approximated
+  /// translation (belief_search.h); its `cancel` is set by solve_pddl.
+  BeliefSearchOptions belief_search;
+  bool validate = true;  ///< Run the independent validator on a plan.
   /// Validator bounds (exhaustive up to max_enumerated initial states, then `samples` seeded
   /// random ones). Its branch_sources are filled by solve_pddl from the translation's links.
   ValidationOptions validation;

@@ -105,6 +105,7 @@ TEST(NoOverclaimTest, AnApproximationThatLosesThePlanSaysNoPlanFound) {
 
     PddlSolveOptions opt;
     opt.time_limit_s = 20;
+    opt.belief_search.max_initial_states = 0;  // no exact fallback: the translation alone
     auto s = solve_pddl(d, p, opt);
     ASSERT_TRUE(s.has_value()) << s.error().to_string();
     // Either the planner finds a plan (a better translation), or it must not claim that none

@@ -149,9 +149,12 @@ TEST(SolvePddlTest, GeneralClausesPropagatedAsFactsBecomeKnown) {
 }
 
 // trap has no plan, but its conditional effects on the unknown lever are approximated, so
-// the exhausted search proves nothing and the answer says so.
+// the exhausted search proves nothing and the answer says so (here with the exact fallback
+// off; with it, see ApproximatedButSmallIsProvenByTheBeliefSearch).
 TEST(SolvePddlTest, UnsolvableButApproximatedIsNoPlanFound) {
-  const PddlSolution s = solve_ok("trap_domain.pddl", "trap_problem.pddl");
+  PddlSolveOptions no_fallback;
+  no_fallback.belief_search.max_initial_states = 0;
+  const PddlSolution s = solve_ok("trap_domain.pddl", "trap_problem.pddl", no_fallback);
   EXPECT_EQ(s.status, PddlStatus::kNoPlanFound) << s.reason;
   EXPECT_EQ(s.reason.rfind("no plan found (incomplete: ", 0), 0u) << s.reason;
   EXPECT_FALSE(s.incomplete.empty());
@@ -159,6 +162,21 @@ TEST(SolvePddlTest, UnsolvableButApproximatedIsNoPlanFound) {
   const json j = check_json(s);
   EXPECT_TRUE(j["plan"].is_null());
   EXPECT_TRUE(j["validation"].is_null());
+}
+
+// The exact belief-state fallback (belief_search.h) decides trap: no plan exists, proven
+// on the PDDL semantics; a bound on its search makes it a limit or "no plan found" instead.
+TEST(SolvePddlTest, ApproximatedButSmallIsProvenByTheBeliefSearch) {
+  const PddlSolution s = solve_ok("trap_domain.pddl", "trap_problem.pddl");
+  EXPECT_EQ(s.status, PddlStatus::kUnsolvable) << s.reason;
+  EXPECT_NE(s.reason.find("exact belief-state search"), std::string::npos) << s.reason;
+  EXPECT_FALSE(s.incomplete.empty());
+  check_json(s);
+  PddlSolveOptions tiny;
+  tiny.belief_search.max_nodes = 0;  // the first world interned is already too many
+  const PddlSolution t = solve_ok("trap_domain.pddl", "trap_problem.pddl", tiny);
+  EXPECT_EQ(t.status, PddlStatus::kNoPlanFound) << t.reason;
+  EXPECT_NE(t.reason.find("stopped"), std::string::npos) << t.reason;
 }
 
 TEST(SolvePddlTest, CancelledSearchIsALimit) {
