@@ -95,6 +95,7 @@ class Search {
     if (fresh) {
       worlds_.push_back(s);
       succ_.emplace_back(task_.actions.size(), kUnset);
+      bytes_ += s.size() / 8 + task_.actions.size() * sizeof(int) + 96;
     }
     return it->second;
   }
@@ -148,9 +149,9 @@ class Search {
     if (opt_.cancel && opt_.cancel->load(std::memory_order_relaxed)) {
       limit_ = true;
       limit_reason_ = "cancelled";
-    } else if (worlds_.size() > opt_.max_nodes) {
+    } else if (bytes_ > opt_.max_bytes) {
       limit_ = true;
-      limit_reason_ = fmt::format("more than {} worlds", opt_.max_nodes);
+      limit_reason_ = fmt::format("memory bound of {} MB reached", opt_.max_bytes >> 20);
     }
     return limit_;
   }
@@ -203,16 +204,20 @@ class Search {
     auto blocked = [&](const Belief& x) { return dead_.count(x) || banned.count(x); };
     std::vector<Node> nodes{{start, -1, {}}};
     std::unordered_set<Belief, BeliefHash> closed{start};
+    // The beliefs held by this search count towards max_bytes until it returns.
+    std::size_t held = 0, counted = 0;
+    struct Release {
+      std::size_t& total;
+      std::size_t& counted;
+      ~Release() { total -= counted; }
+    } release{bytes_, counted};
     using Key = std::tuple<int, int>;  // (h, id): FIFO among equal h
     std::priority_queue<Key, std::vector<Key>, std::greater<>> open;
     open.push({heuristic(start), 0});
     while (!open.empty()) {
+      bytes_ += held - counted;
+      counted = held;
       if (stop()) return std::nullopt;
-      if (nodes.size() > opt_.max_nodes) {
-        limit_ = true;
-        limit_reason_ = fmt::format("more than {} beliefs in one search", opt_.max_nodes);
-        return std::nullopt;
-      }
       const int id = std::get<1>(open.top());
       open.pop();
       ++expanded_;
@@ -223,6 +228,7 @@ class Search {
         ++generated_;
         closed.insert(n);
         nodes.push_back({n, id, m});
+        held += 2 * (n.size() * sizeof(int) + 64);  // in `nodes` and in `closed`
         const int idx = static_cast<int>(nodes.size()) - 1;
         if (goal(n) || solved_.count(n)) {
           found = idx;
@@ -329,6 +335,7 @@ class Search {
   bool limit_ = false, incomplete_ = false;
   std::string limit_reason_;
   long expanded_ = 0, generated_ = 0;
+  std::size_t bytes_ = 0;  // estimate, see BeliefSearchOptions::max_bytes
 };
 
 }  // namespace

@@ -30,9 +30,10 @@ struct BeliefSearchOptions {
   /// Run only when :init has at most this many consistent initial states (a belief holds up
   /// to that many worlds).
   std::size_t max_initial_states = 20'000;
-  /// Bound on the search nodes (beliefs) held by one best-first search, and on the distinct
-  /// worlds interned overall: beyond either the search stops with kLimit (memory).
-  std::size_t max_nodes = 2'000'000;
+  /// Bound on the memory held, bytes (estimated: the interned worlds with their successor
+  /// tables, plus the beliefs of the current best-first searches); beyond it the search stops
+  /// with kLimit.
+  std::size_t max_bytes = std::size_t{1} << 30;
   int max_nesting = 2000;                     ///< Nested branch outcomes (recursion depth).
   const std::atomic<bool>* cancel = nullptr;  ///< Not owned; checked once per expansion.
 };
@@ -41,7 +42,7 @@ enum class BeliefStatus {
   kSolved,      ///< `plan` reaches the goal from every initial state.
   kUnsolvable,  ///< Proven: every search was exhaustive, no plan exists.
   kIncomplete,  ///< No plan found, nothing proven (a cycle or the nesting bound was involved).
-  kLimit,       ///< Cancelled, or max_nodes reached.
+  kLimit,       ///< Cancelled, or max_bytes reached.
   kTooLarge,    ///< More initial states than max_initial_states: not run.
 };
 

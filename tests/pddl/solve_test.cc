@@ -173,7 +173,7 @@ TEST(SolvePddlTest, ApproximatedButSmallIsProvenByTheBeliefSearch) {
   EXPECT_FALSE(s.incomplete.empty());
   check_json(s);
   PddlSolveOptions tiny;
-  tiny.belief_search.max_nodes = 0;  // the first world interned is already too many
+  tiny.belief_search.max_bytes = 0;  // the first world interned is already too much
   const PddlSolution t = solve_ok("trap_domain.pddl", "trap_problem.pddl", tiny);
   EXPECT_EQ(t.status, PddlStatus::kNoPlanFound) << t.reason;
   EXPECT_NE(t.reason.find("stopped"), std::string::npos) << t.reason;
