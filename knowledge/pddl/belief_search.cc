@@ -160,6 +160,8 @@ class Search {
   template <typename F>
   void successors(const Belief& b, F&& f) {
     for (int a = 0; a < static_cast<int>(task_.actions.size()); ++a) {
+      // One expansion of a large belief can take long: the caller's stop() sees the flag.
+      if (opt_.cancel && opt_.cancel->load(std::memory_order_relaxed)) return;
       Belief n;
       n.reserve(b.size());
       bool ok = true;
@@ -241,6 +243,8 @@ class Search {
         return nodes;
       }
     }
+    // An expansion cut short by the cancel flag is not an exhausted search.
+    if (stop()) return std::nullopt;
     exhausted = true;
     return std::nullopt;
   }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -141,6 +142,22 @@ TEST(BeliefSearchTest, RandomTasksPlansPassTheValidator) {
   }
   EXPECT_GT(solved, 5);
   EXPECT_GT(unsolvable, 0);
+}
+
+// A stopped search proves nothing: with the cancel flag set, the unsolvable switches are a
+// limit, not "unsolvable".
+TEST(BeliefSearchTest, CancelledIsALimitNeverAProof) {
+  const auto [domain, problem] = switches(4, false);
+  Files files("cancel");
+  auto input = load_pddl(files.write("d.pddl", domain), files.write("p.pddl", problem));
+  ASSERT_TRUE(input.has_value()) << input.error().to_string();
+  auto task = ground(*input);
+  ASSERT_TRUE(task.has_value()) << task.error().to_string();
+  EXPECT_EQ(belief_search(*task).status, BeliefStatus::kUnsolvable);
+  std::atomic<bool> cancel{true};
+  BeliefSearchOptions opt;
+  opt.cancel = &cancel;
+  EXPECT_EQ(belief_search(*task, opt).status, BeliefStatus::kLimit);
 }
 
 TEST(BeliefSearchTest, LocalizeIsSolvedAndValidated) {
