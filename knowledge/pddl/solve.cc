@@ -320,6 +320,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
         BeliefSearchOptions bopt = options.belief_search;
         bopt.cancel = &watchdog.stop();
         BeliefSearchResult b = belief_search(*task, bopt);
+        sol.times.plan_s = since(t0);  // both searches
         sol.notes.push_back(b.summary);
         sol.expanded += b.expanded;
         sol.generated += b.generated;
