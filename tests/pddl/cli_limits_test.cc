@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <fcntl.h>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -57,7 +58,9 @@ std::string clg(const std::string& instance, const std::string& file) {
   const std::string family = instance.rfind("clog", 0) == 0
                                  ? "clog"
                                  : instance.substr(0, instance.find_first_of("0123456789-"));
-  return std::string(KVP_SHARED_DATA) + "/contingent-clg/" + family + "/" + instance + "/" + file;
+  std::string folder = family;  // RockSample8-14 is in rocksample/
+  for (char& c : folder) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return std::string(KVP_SHARED_DATA) + "/contingent-clg/" + folder + "/" + instance + "/" + file;
 }
 
 // The hardest instances of the suite (issue 16: wumpus 10 to 25 time out at 60 s), so the
@@ -111,6 +114,28 @@ TEST(KvpPlanPddlLimits, JsonHasStatsAndDocumentedStatuses) {
   EXPECT_EQ(e["status"], "input-error");
   EXPECT_EQ(e["error"]["line"], 7);
   EXPECT_EQ(e["error"]["column"], 1);
+}
+
+// The exact belief-state fallback through kvp-plan: localize (lost by the knowledge-level
+// translation) exits 0 with a validated plan; RockSample8-14 (no move is ever applicable)
+// exits 1, "unsolvable", proven by the fallback, not "no-plan-found" (exit 3) as before.
+TEST(KvpPlanPddlLimits, ExactFallbackSolvesLocalizeAndProvesRockSample8_14) {
+  const CliRun loc = run_plan({clg("localize7", "d.pddl"), clg("localize7", "p.pddl"), "--format",
+                               "json", "--time-limit", "60"});
+  ASSERT_EQ(loc.exit_code, 0) << loc.out;
+  const auto l = nlohmann::json::parse(loc.out);
+  EXPECT_EQ(l["status"], "solved");
+  EXPECT_EQ(l["validation"]["valid"], true);
+  EXPECT_EQ(l["validation"]["exhaustive"], true);
+  EXPECT_FALSE(l["incomplete"].empty());  // the translation alone would have lost it
+
+  const CliRun rs = run_plan({clg("RockSample8-14", "d.pddl"), clg("RockSample8-14", "p.pddl"),
+                              "--format", "json", "--time-limit", "60"});
+  EXPECT_EQ(rs.exit_code, 1) << rs.out;
+  const auto r = nlohmann::json::parse(rs.out);
+  EXPECT_EQ(r["status"], "unsolvable");
+  EXPECT_NE(r["reason"].get<std::string>().find("exact belief-state search"), std::string::npos)
+      << r["reason"];
 }
 
 }  // namespace
