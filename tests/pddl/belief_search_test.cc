@@ -6,14 +6,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "knowledge/pddl/grounder.h"
+#include "knowledge/pddl/initial_states.h"
 #include "knowledge/pddl/load.h"
 #include "knowledge/pddl/solve.h"
 #include "knowledge/pddl/validator.h"
@@ -82,13 +86,69 @@ TEST(BeliefSearchTest, SolvesWhatTheApproximationLosesAndProvesOnlyWhatHolds) {
   }
 }
 
+// An independent, naive check of "no plan exists": is there a plan of at most `depth` steps
+// from `belief` (every world satisfies the goal, or some action applies in every world and
+// each of its outcomes has a plan of depth - 1)? Memoised on (belief, depth); tiny tasks only.
+class Naive {
+ public:
+  explicit Naive(const GroundTask& t) : t_(t) {}
+  bool plan_within(std::vector<State> b, int depth) {
+    std::sort(b.begin(), b.end());
+    b.erase(std::unique(b.begin(), b.end()), b.end());
+    bool goal = true;
+    for (const State& w : b) goal = goal && t_.goal.holds(w);
+    if (goal) return true;
+    if (depth == 0) return false;
+    std::string key = std::to_string(depth) + ":";
+    for (const State& w : b)
+      for (bool v : w) key += v ? '1' : '0';
+    if (auto it = memo_.find(key); it != memo_.end()) return it->second;
+    bool found = false;
+    for (const GroundAction& a : t_.actions) {
+      std::vector<State> next;
+      bool ok = true;
+      for (const State& w : b) {
+        if (!a.precondition.holds(w)) {
+          ok = false;
+          break;
+        }
+        State n = w;
+        for (const GroundEffect& e : a.effects)
+          if (e.condition.holds(w))
+            for (int d : e.del) n[static_cast<std::size_t>(d)] = false;
+        for (const GroundEffect& e : a.effects)
+          if (e.condition.holds(w))
+            for (int d : e.add) n[static_cast<std::size_t>(d)] = true;
+        next.push_back(std::move(n));
+      }
+      if (!ok) continue;
+      std::vector<State> yes, no;
+      for (const State& n : next) {
+        (a.observe && n[static_cast<std::size_t>(*a.observe)] ? yes : no).push_back(n);
+      }
+      if ((yes.empty() || plan_within(yes, depth - 1)) &&
+          (no.empty() || plan_within(no, depth - 1))) {
+        found = true;
+        break;
+      }
+    }
+    memo_[key] = found;
+    return found;
+  }
+
+ private:
+  const GroundTask& t_;
+  std::unordered_map<std::string, bool> memo_;
+};
+
 // Seeded random contingent tasks: unknown atoms (some in a oneof), actions with random
 // preconditions and conditional effects, sensing actions. Every plan found must pass the
-// validator exhaustively; both outcomes must occur.
+// validator exhaustively; every "no plan exists" must survive the naive depth-8 search; both
+// outcomes must occur.
 TEST(BeliefSearchTest, RandomTasksPlansPassTheValidator) {
   std::mt19937_64 rng(20261217);
-  int solved = 0, unsolvable = 0;
-  for (int round = 0; round < 60; ++round) {
+  int solved = 0, unsolvable = 0, naive_agrees = 0;
+  for (int round = 0; round < 200; ++round) {
     const int atoms = std::uniform_int_distribution<int>(3, 6)(rng);
     auto atom = [&](int i) { return "(a" + std::to_string(i) + ")"; };
     auto lit = [&]() {
@@ -136,12 +196,29 @@ TEST(BeliefSearchTest, RandomTasksPlansPassTheValidator) {
       ASSERT_TRUE(v.has_value()) << v.error().to_string();
       EXPECT_TRUE(v->valid) << (v->failure ? v->failure->to_string() : "");
       EXPECT_TRUE(v->exhaustive);
+      // The naive search must be able to say yes, or its "no" below would mean nothing.
+      std::vector<State> b0;
+      InitialStates(*task).enumerate(1000, [&](const State& w) {
+        b0.push_back(w);
+        return true;
+      });
+      naive_agrees += Naive(*task).plan_within(b0, 8) ? 1 : 0;
     } else if (r.status == BeliefStatus::kUnsolvable) {
       ++unsolvable;
+      // No plan of up to 8 steps either (checked independently).
+      std::vector<State> b0;
+      InitialStates(*task).enumerate(1000, [&](const State& w) {
+        b0.push_back(w);
+        return true;
+      });
+      EXPECT_FALSE(Naive(*task).plan_within(b0, 8)) << "belief_search claims no plan";
     }
   }
   EXPECT_GT(solved, 5);
   EXPECT_GT(unsolvable, 0);
+  EXPECT_GT(naive_agrees, 0);
+  std::printf("random tasks: %d solved (%d confirmed by the naive search), %d unsolvable\n", solved,
+              naive_agrees, unsolvable);
 }
 
 // A stopped search proves nothing: with the cancel flag set, the unsolvable switches are a
