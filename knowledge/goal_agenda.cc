@@ -172,12 +172,24 @@ std::vector<std::vector<int>> goal_agenda(const RelaxedTask& r, const KnowledgeS
     if (out.empty()) out.push_back({});
     return out;
   };
-  auto plain = tiers_of(orders(false));
-  if (plain.size() > 1 || ng < 2) return plain;
-  // No order from landmarks: degrade to the goal-consistent ones (an order there is a
-  // preference, not a necessity; the planner falls back to the whole goal if a tier fails).
-  auto preferred = tiers_of(orders(true));
-  return preferred.size() > 1 ? preferred : plain;
+  auto plain_before = orders(false);
+  auto plain = tiers_of(plain_before);
+  if (ng < 2) return plain;
+  // Landmarks often order only some goals (a reversed stack of even height: only the middle
+  // block's place has a single support). Add the goal-consistent orders (a preference, not a
+  // necessity; the planner falls back to the whole goal if a tier fails) to the necessary
+  // ones; if together they form a cycle, keep whichever alone orders more.
+  auto consistent_before = orders(true);
+  auto both = plain_before;
+  for (int j = 0; j < ng; ++j) {
+    for (int i : consistent_before[j])
+      if (std::find(both[j].begin(), both[j].end(), i) == both[j].end()) both[j].push_back(i);
+    std::sort(both[j].begin(), both[j].end());
+  }
+  auto merged = tiers_of(both);
+  if (merged.size() > 1) return merged;
+  auto preferred = tiers_of(consistent_before);
+  return preferred.size() > plain.size() ? preferred : plain;
 }
 
 }  // namespace kvp::knowledge

@@ -80,9 +80,9 @@ std::optional<Path> Planner::hill_climb(const KnowledgeState& start, int tier, b
       KnowledgeState cur = nodes[qi].state;
       FFHeuristic::Helpful cur_help = help[qi];
       successors(cur, &cur_help, [&](const Move& m, KnowledgeState&& n) {
-        if (improved || seen.count(n) || dead_.count(n)) return;
+        // One hash per successor: insert() both tests and records it.
+        if (improved || (!dead_.empty() && dead_.count(n)) || !seen.insert(n).second) return;
         ++stats_.generated;
-        seen.insert(n);
         nodes.push_back({std::move(n), static_cast<int>(qi), m});
         const KnowledgeState& ns = nodes.back().state;
         int idx = static_cast<int>(nodes.size()) - 1;
@@ -156,10 +156,10 @@ std::optional<Path> Planner::best_first(const KnowledgeState& start, int tier, b
     successors(cur, nullptr, [&](const Move& m, KnowledgeState&& n) {
       // Limits are also checked per successor: on large tasks (cloghuge) one expansion
       // evaluates hundreds of successors and takes longer than the 0.5 s a limit allows.
-      if (found || out_of_limits() || closed.count(n) || dead_.count(n)) return;
-      ++stats_.generated;
+      if (found || out_of_limits() || (!dead_.empty() && dead_.count(n))) return;
       int idx = static_cast<int>(nodes.size());
-      closed.emplace(n, idx);
+      if (!closed.emplace(n, idx).second) return;
+      ++stats_.generated;
       nodes.push_back({std::move(n), id, m});
       help.emplace_back();
       const KnowledgeState& ns = nodes.back().state;

@@ -1,7 +1,7 @@
 #include "knowledge/relaxation.h"
 
 #include <algorithm>
-#include <queue>
+#include <functional>
 
 #include "knowledge/semantics.h"
 
@@ -196,50 +196,74 @@ FFHeuristic::FFHeuristic(const RelaxedTask& r)
       op_cost_(r.ops().size()),
       action_mark_(r.task().actions().size(), 0),
       op_mark_(r.ops().size(), 0),
-      fact_mark_(r.num_facts(), 0) {}
+      fact_mark_(r.num_facts(), 0),
+      goal_mark_(r.num_facts(), 0) {
+  const auto& ops = r.ops();
+  for (size_t o = 0; o < ops.size(); ++o) {
+    pre_count_.push_back(static_cast<int>(ops[o].pre.size()));
+    op_base_cost_.push_back(ops[o].cost);
+    add_begin_.push_back(static_cast<int>(add_flat_.size()));
+    add_flat_.insert(add_flat_.end(), ops[o].add.begin(), ops[o].add.end());
+    if (ops[o].pre.empty()) no_pre_ops_.push_back(static_cast<int>(o));
+  }
+  add_begin_.push_back(static_cast<int>(add_flat_.size()));
+  for (int f = 0; f < r.num_facts(); ++f) {
+    pre_of_begin_.push_back(static_cast<int>(pre_of_flat_.size()));
+    const auto& of = r.pre_of()[f];
+    pre_of_flat_.insert(pre_of_flat_.end(), of.begin(), of.end());
+  }
+  pre_of_begin_.push_back(static_cast<int>(pre_of_flat_.size()));
+}
 
 int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal, Helpful* helpful) {
   ++evaluations_;
   const auto& ops = r_.ops();
   std::fill(cost_.begin(), cost_.end(), kInfinity);
-  for (size_t o = 0; o < ops.size(); ++o) {
-    unsat_[o] = static_cast<int>(ops[o].pre.size());
-    op_cost_[o] = 0;
-  }
-  using Entry = std::pair<int, int>;  // cost, fact
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  std::copy(pre_count_.begin(), pre_count_.end(), unsat_.begin());
+  std::fill(op_cost_.begin(), op_cost_.end(), 0);
+  // Dijkstra over facts (h_add costs); the heap is a reused buffer. Ties on equal cost are
+  // broken by fact id, as the std::priority_queue of pairs did before.
+  heap_.clear();
+  auto push = [&](int c, int f) {
+    heap_.emplace_back(c, f);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>{});
+  };
   r_.initial_facts(s, init_);
   for (int f : init_) {
     if (cost_[f] == 0) continue;
     cost_[f] = 0;
     supporter_[f] = -1;
-    queue.push({0, f});
+    push(0, f);
   }
   auto fire = [&](int o) {
-    const auto& op = ops[o];
-    int c = op_cost_[o] + op.cost;
-    for (int g : op.add)
+    int c = op_cost_[o] + op_base_cost_[o];
+    for (int i = add_begin_[o], e = add_begin_[o + 1]; i < e; ++i) {
+      int g = add_flat_[i];
       if (c < cost_[g]) {
         cost_[g] = c;
         supporter_[g] = o;
-        queue.push({c, g});
+        push(c, g);
       }
+    }
   };
-  for (size_t o = 0; o < ops.size(); ++o)
-    if (unsat_[o] == 0) fire(static_cast<int>(o));
+  for (int o : no_pre_ops_) fire(o);
+  ++stamp_;
   size_t goals_left = 0;
   for (int g : goal)
-    if (g >= 0) ++goals_left;
-  ++stamp_;
+    if (g >= 0 && goal_mark_[g] != stamp_) {
+      goal_mark_[g] = stamp_;
+      ++goals_left;
+    }
   std::vector<int>& seen = fact_mark_;
-  while (!queue.empty() && goals_left > 0) {
-    auto [c, f] = queue.top();
-    queue.pop();
+  while (!heap_.empty() && goals_left > 0) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>{});
+    auto [c, f] = heap_.back();
+    heap_.pop_back();
     if (c > cost_[f] || seen[f] == stamp_) continue;
     seen[f] = stamp_;
-    for (int g : goal)
-      if (g == f) --goals_left;
-    for (int o : r_.pre_of()[f]) {
+    if (goal_mark_[f] == stamp_) --goals_left;
+    for (int i = pre_of_begin_[f], e = pre_of_begin_[f + 1]; i < e; ++i) {
+      int o = pre_of_flat_[i];
       // h_add: an operator costs the sum of its preconditions' costs (saturating).
       op_cost_[o] = std::min(op_cost_[o] + c, kInfinity / 4);
       if (--unsat_[o] == 0) fire(o);

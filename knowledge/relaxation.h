@@ -90,8 +90,16 @@ class FFHeuristic {
 
  private:
   const RelaxedTask& r_;
+  // The operators in flat arrays (CSR), so one evaluation walks contiguous memory: at 200
+  // objects (3200 actions) an evaluation touches every reachable operator, and pointer chasing
+  // through RelaxedTask::Op vectors was most of its time.
+  std::vector<int> pre_count_, op_base_cost_;
+  std::vector<int> add_begin_, add_flat_;        // op o adds add_flat_[add_begin_[o] ..]
+  std::vector<int> pre_of_begin_, pre_of_flat_;  // fact f is a precondition of ..
+  std::vector<int> no_pre_ops_;                  // operators without preconditions
   std::vector<int> cost_, supporter_, unsat_, op_cost_, init_;
-  std::vector<int> action_mark_, op_mark_, fact_mark_;
+  std::vector<int> action_mark_, op_mark_, fact_mark_, goal_mark_;
+  std::vector<std::pair<int, int>> heap_;  // (cost, fact), a min-heap
   int stamp_ = 0;
   long evaluations_ = 0;
 };
