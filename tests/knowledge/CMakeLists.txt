@@ -8,7 +8,11 @@ add_executable(kvp_knowledge_tests
   kx_reuse_test.cc
   validator_dag_test.cc
   explain_test.cc
+  stacking_random_test.cc
+  ${PROJECT_SOURCE_DIR}/tests/bench/knowledge/stacking_families.cc
 )
+# stacking_random_test.cc uses the benchmark's stack generator and exhaustive optimum.
+target_include_directories(kvp_knowledge_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/bench/knowledge)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(kvp_knowledge_tests PRIVATE kvp_knowledge kvp_test_support
                       GTest::gtest_main nlohmann_json::nlohmann_json)

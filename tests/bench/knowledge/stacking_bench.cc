@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
       "{:<18} {:>4} {:>4} {:>5} {:>9} {:>9} {:>9} {:>10} {:>8} {:>7} {:>9} {:>6} {:>6} {:>15}",
       "family", "n", "seed", "tiers", "search_s", "expanded", "evaluated", "memory_B", "rss_MB",
       "pickups", "optimum", "ratio", "valid", "status");
-  if (permute) fmt::print(" {:>9} {:>7} {:>6}", "perm_s", "perm_pu", "t_x");
+  if (permute) fmt::print(" {:>9} {:>9} {:>7} {:>6}", "perm_s", "perm_exp", "perm_pu", "t_x");
   fmt::print("\n");
   for (const auto& fam : families)
     for (int n : sizes)
@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
           for (int i = 0; i < n; ++i) names.push_back(fmt::format("b{}", perm[i]));
           Run q = run(*domain, kvp::bench::problem_text(inst, names, rng() | 1), time_limit);
           if (q.status == PlanStatus::kSolved && !q.valid) ++invalid;
-          fmt::print(" {:>9.4f} {:>7} {:>6.2f}", q.search_s, q.pickups,
+          fmt::print(" {:>9.4f} {:>9} {:>7} {:>6.2f}", q.search_s, q.expanded, q.pickups,
                      r.search_s > 0 ? q.search_s / r.search_s : 0.0);
         }
         fmt::print("\n");
