@@ -16,7 +16,9 @@ namespace kvp::knowledge {
 
 /// Tiers of goal indices (into Task::goal()): tier k holds goals whose landmark predecessors
 /// are all in tiers < k. Goals the relaxation ignores (negative queries) go to the last tier.
-/// With no ordering found the result is one tier with every goal.
+/// The necessary (landmark) orders are merged with goal-consistent preferences (achievers
+/// that would rest on something the goal must change are set aside) when the union is
+/// acyclic. With no ordering found the result is one tier with every goal.
 std::vector<std::vector<int>> goal_agenda(const RelaxedTask& relaxed, const KnowledgeState& init);
 
 }  // namespace kvp::knowledge
