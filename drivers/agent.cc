@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include <unistd.h>
+
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
@@ -301,7 +303,10 @@ void Agent::publish(msg::StepResult result) {
 
 void Agent::log_execution(const msg::StepCommand& c) {
   if (execution_log_ == nullptr) return;
+  // robot and role name the agent when several agents of a process share one log file.
   const nlohmann::json line = {
+      {"robot", config_.robot_id},
+      {"role", role_name(config_.role)},
       {"agent_incarnation", fmt::format("{:016x}", incarnation_)},
       {"incarnation", fmt::format("{:016x}", c.incarnation)},
       {"command_id", c.command_id},
@@ -312,8 +317,14 @@ void Agent::log_execution(const msg::StepCommand& c) {
       {"arguments", c.arguments},
   };
   const std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  std::fprintf(execution_log_, "%s\n", text.c_str());
-  std::fflush(execution_log_);
+  // One write(2) per line on an O_APPEND descriptor (fopen "a"), not stdio's buffer-sized
+  // pieces: agents of one process (or several processes) sharing the file never interleave
+  // within a line.
+  const std::string record = text + "\n";
+  if (::write(::fileno(execution_log_), record.data(), record.size()) !=
+      static_cast<ssize_t>(record.size())) {
+    spdlog::error("agent: short write to the execution log {}", config_.execution_log);
+  }
 }
 
 msg::StepResult Agent::result_for(CommandLedger::Id id, msg::StepState state) const {

@@ -13,7 +13,7 @@ constexpr const char* kLoopbackXml =
     R"(<General><Interfaces><NetworkInterface name="lo"/></Interfaces>)"
     R"(<AllowMulticast>false</AllowMulticast></General>)"
     R"(<Discovery><ParticipantIndex>auto</ParticipantIndex>)"
-    R"(<MaxAutoParticipantIndex>100</MaxAutoParticipantIndex>)"
+    R"(<MaxAutoParticipantIndex>119</MaxAutoParticipantIndex>)"
     R"(<Peers><Peer Address="127.0.0.1"/></Peers></Discovery>)"
     R"(</Domain></CycloneDDS>)";
 
