@@ -426,7 +426,9 @@ void Client::run() {
                                        s.data.progress,
                                        s.data.reason,
                                        s.data.stamp,
-                                       im.last_plan.contains(id)};
+                                       im.last_plan.contains(id),
+                                       s.data.robot_id,
+                                       s.data.queue_position};
             im.trim_caches_locked();
           }
           to = targets(id, s.info.valid_data ? s.data.client_id : std::string());

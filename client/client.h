@@ -57,6 +57,10 @@ struct RequestInfo {
   std::string reason;
   msg::Time stamp;
   bool has_plan = false;
+  /// Fleet dispatch: the robot executing the request or the one it waits for (empty before
+  /// one is chosen), and how many requests are served on it first (0: executing).
+  std::string robot_id;
+  uint32_t queue_position = 0;
 };
 
 class Client {

@@ -16,6 +16,7 @@ kvp_warnings(kvp_server_core)
 add_library(kvp_server STATIC
   engine/agent_registry.cc
   engine/engine.cc
+  engine/dispatch.cc
   shell/config.cc
   shell/supervision_config.cc
   shell/core_planner.cc

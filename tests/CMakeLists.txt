@@ -25,7 +25,7 @@ function(kvp_discover_tests target)
 endfunction()
 
 foreach(sub support util layering idl knowledge geometry motion server client drivers pddl e2e
-    reliability security install bench)
+    reliability fleet security install bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

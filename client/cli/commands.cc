@@ -80,6 +80,11 @@ int finish(const Result<Outcome>& outcome, std::ostream& out, std::ostream& err)
   return exit_code(outcome->state);
 }
 
+// "r3" while executing on r3, "r3 (#2)" when two requests are served on r3 before it.
+std::string robot_text(const std::string& robot, uint32_t queue_position) {
+  return queue_position == 0 ? robot : fmt::format("{} (#{})", robot, queue_position);
+}
+
 }  // namespace
 
 int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, std::ostream& out,
@@ -221,6 +226,8 @@ int run_status(const CommonOptions& common, const std::string& request_id, std::
         "request:  {}\nclient:   {}\nstate:    {}\nrevision: {}\nprogress: {:.0f}%\n",
         s->request_id, s->client_id, to_string(s->state), s->revision, s->progress * 100.0f);
     if (!s->reason.empty()) out << "reason:   " << s->reason << "\n";
+    if (!s->robot_id.empty())
+      out << "robot:    " << robot_text(s->robot_id, s->queue_position) << "\n";
     const auto plan = handle->latest_plan();
     for (auto id : s->active_steps) {
       out << "running:  " << describe_step(plan ? &*plan : nullptr, id) << "\n";
@@ -241,12 +248,13 @@ int run_status(const CommonOptions& common, const std::string& request_id, std::
     out << "no requests\n";
     return kExitOk;
   }
-  out << fmt::format("{:<40} {:<10} {:>3} {:>5}  {}\n", "REQUEST", "STATE", "REV", "DONE",
-                     "CLIENT / REASON");
+  out << fmt::format("{:<40} {:<10} {:>3} {:>5}  {:<16} {}\n", "REQUEST", "STATE", "REV", "DONE",
+                     "ROBOT (QUEUE)", "CLIENT / REASON");
   for (const auto& r : list) {
-    out << fmt::format("{:<40} {:<10} {:>3} {:>4.0f}%  {}{}\n", r.request_id, to_string(r.state),
-                       r.revision, r.progress * 100.0f, r.client_id,
-                       r.reason.empty() ? "" : " / " + r.reason);
+    out << fmt::format("{:<40} {:<10} {:>3} {:>4.0f}%  {:<16} {}{}\n", r.request_id,
+                       to_string(r.state), r.revision, r.progress * 100.0f,
+                       r.robot_id.empty() ? "-" : robot_text(r.robot_id, r.queue_position),
+                       r.client_id, r.reason.empty() ? "" : " / " + r.reason);
   }
   return kExitOk;
 }

@@ -360,6 +360,8 @@ void to_c(const ExecutionStatus& in, kvp_msgs_msg_dds__ExecutionStatus_& out) {
   seq_to_c(in.branches, out.branches);
   out.progress = in.progress;
   to_c_time(in.stamp, out.stamp);
+  out.robot_id = to_c_str(in.robot_id);
+  out.queue_position = in.queue_position;
 }
 ExecutionStatus from_c(const kvp_msgs_msg_dds__ExecutionStatus_& in) {
   ExecutionStatus s;
@@ -374,6 +376,8 @@ ExecutionStatus from_c(const kvp_msgs_msg_dds__ExecutionStatus_& in) {
   s.branches = seq_from_c<BranchTaken>(in.branches);
   s.progress = in.progress;
   s.stamp = from_c_time(in.stamp);
+  s.robot_id = from_c_str(in.robot_id);
+  s.queue_position = in.queue_position;
   return s;
 }
 

@@ -260,6 +260,10 @@ struct ExecutionStatus {
   std::vector<BranchTaken> branches;
   float progress = 0;
   Time stamp;
+  // Fleet dispatch: the robot executing the request or the one it waits for ("" before one is
+  // chosen); 0 = executing (or no robot yet), n >= 1 = n requests served on it before this one.
+  std::string robot_id;
+  uint32_t queue_position = 0;
   bool operator==(const ExecutionStatus&) const = default;
 };
 

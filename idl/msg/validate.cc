@@ -295,6 +295,7 @@ Valid validate(const ExecutionStatus& m) {
   KVP_TRY(check_text(m.client_id, kMaxIdBytes, "execution_status.client_id"));
   KVP_TRY(check_enum(m.state, kRequestStateMax, "execution_status.state"));
   KVP_TRY(check_text(m.reason, kMaxReasonBytes, "execution_status.reason"));
+  KVP_TRY(check_text(m.robot_id, kMaxIdBytes, "execution_status.robot_id"));
   KVP_TRY(check_count(m.nodes, kMaxPlanNodes, "execution_status.nodes"));
   KVP_TRY(check_count(m.branches, kMaxPlanNodes, "execution_status.branches"));
   KVP_TRY(check_count(m.active_steps, kMaxPlanNodes, "execution_status.active_steps"));

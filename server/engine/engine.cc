@@ -339,37 +339,67 @@ void Engine::on_plan(PlanJobResult result, TimePoint now) {
   start_execution(r, now);
 }
 
-std::optional<std::string> Engine::choose_robot(const Record& r, TimePoint now, bool* wait) const {
+std::optional<dispatch::Candidate> Engine::choose_robot(const Record& r, TimePoint now,
+                                                        bool* wait) const {
   *wait = false;
-  std::vector<std::string> candidates;
+  std::vector<std::string> names;
   if (!r.request.robot_ids.empty()) {
-    candidates = r.request.robot_ids;
+    names = r.request.robot_ids;
   } else {
-    for (const auto& robot : agents_.robots()) candidates.push_back(robot);
+    for (const auto& robot : agents_.robots()) names.push_back(robot);
   }
-  bool any_able = false;
-  for (const auto& robot : candidates) {
-    if (!agents_.able(robot, r.roles)) continue;
-    any_able = true;
+  std::vector<dispatch::Candidate> candidates;
+  std::optional<size_t> current;
+  const auto waiting_for = robot_queues_.robot_of(r.key);
+  for (const auto& robot : names) {
+    if (std::any_of(candidates.begin(), candidates.end(),
+                    [&](const dispatch::Candidate& c) { return c.robot_id == robot; })) {
+      continue;  // named twice
+    }
     auto holder = robot_holder_.find(robot);
-    if (holder == robot_holder_.end() || holder->second == r.key) return robot;
+    dispatch::Candidate c;
+    c.robot_id = robot;
+    c.able = agents_.able(robot, r.roles);
+    c.busy = holder != robot_holder_.end() && holder->second != r.key;
+    c.ahead = robot_queues_.ahead_of(robot, r.key);
+    // The engine has no world state (the shell keeps it): no distance, so the cost is decided
+    // by idle/busy and the queues, then the robot id.
+    if (waiting_for == robot) current = candidates.size();
+    candidates.push_back(std::move(c));
   }
-  // Able but busy robots: wait for one. None able: wait a little for agents to appear.
-  *wait = any_able || now - r.accepted_at < std::chrono::duration<double>(config_.robot_wait);
+  if (auto best = dispatch::choose(candidates, current)) return candidates[*best];
+  // None able: wait a little for agents to appear.
+  *wait = now - r.accepted_at < std::chrono::duration<double>(config_.robot_wait);
   return std::nullopt;
 }
 
 void Engine::start_execution(Record& r, TimePoint now) {
-  if (r.robot.empty() || !agents_.able(r.robot, r.roles)) {
-    if (!r.robot.empty()) robot_holder_.erase(r.robot);
+  // Requests that ended, are being canceled or hold a robot no longer wait: once per tick (all
+  // calls of one on_tick share `now`), so that a queue never waits behind a request gone.
+  if (now != queues_pruned_at_) {
+    queues_pruned_at_ = now;
+    robot_queues_.retain([&](const RequestKey& key) {
+      auto it = active_.find(key);
+      return it != active_.end() && it->second->waiting_for_robot && !it->second->canceling;
+    });
+  }
+  auto held = r.robot.empty() ? robot_holder_.end() : robot_holder_.find(r.robot);
+  const bool holding = held != robot_holder_.end() && held->second == r.key;
+  if (!holding || !agents_.able(r.robot, r.roles)) {
+    if (holding) robot_holder_.erase(held);
+    r.robot.clear();
     bool wait = false;
     auto robot = choose_robot(r, now, &wait);
     if (!robot) {
+      robot_queues_.remove(r.key);
       if (wait) {
+        const bool changed = !r.waiting_for_robot || !r.status.robot_id.empty();
         r.waiting_for_robot = true;
         r.status.state = msg::RequestState::kExecuting;
         r.status.reason = "waiting for a robot able to execute the plan";
-        publish(r);
+        r.status.robot_id.clear();
+        r.status.queue_position = 0;
+        if (changed) publish(r);
         return;
       }
       std::string missing;
@@ -389,12 +419,30 @@ void Engine::start_execution(Record& r, TimePoint now) {
                             r.request.robot_ids.front(), missing, config_.robot_wait));
       return;
     }
-    r.robot = *robot;
+    if (!dispatch::free_now(*robot)) {
+      // Queue on the cheapest robot: the status names it and how many are served before us.
+      robot_queues_.enqueue(robot->robot_id, r.key);
+      const uint32_t position = static_cast<uint32_t>((robot->busy ? 1 : 0) + robot->ahead);
+      const bool changed = !r.waiting_for_robot || r.status.robot_id != robot->robot_id ||
+                           r.status.queue_position != position;
+      r.waiting_for_robot = true;
+      r.status.state = msg::RequestState::kExecuting;
+      r.status.reason = fmt::format("waiting for robot {} ({} ahead)", robot->robot_id, position);
+      r.status.robot_id = robot->robot_id;
+      r.status.queue_position = position;
+      if (changed) publish(r);
+      return;
+    }
+    r.robot = robot->robot_id;
   }
+  robot_queues_.remove(r.key);
   r.waiting_for_robot = false;
   robot_holder_[r.robot] = r.key;
+  r.status.robot_id = r.robot;
+  r.status.queue_position = 0;
   r.status.state = msg::RequestState::kExecuting;
-  r.status.reason = r.revision > 1 ? r.status.reason : "";
+  // A replan's reason stays (why it replanned); the wait is over.
+  if (r.revision <= 1 || r.status.reason.starts_with("waiting for ")) r.status.reason.clear();
   dispatch(r, 0, now);
 }
 

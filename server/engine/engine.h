@@ -35,6 +35,7 @@
 #include <unordered_map>
 
 #include "server/engine/agent_registry.h"
+#include "server/engine/dispatch.h"
 #include "server/engine/outbox.h"
 
 namespace kvp::server {
@@ -123,7 +124,10 @@ class Engine {
                    const std::string& signature = "");
   void finish(Record& r, msg::RequestState state, const std::string& reason);
   void publish(Record& r);
-  std::optional<std::string> choose_robot(const Record& r, TimePoint now, bool* wait) const;
+  // The cheapest able robot for `r` by dispatch.h's cost (among the robots it names, else
+  // every robot seen), with whether it is busy and how many wait ahead; nullopt when none is
+  // able (`*wait`: keep waiting for one, within supervision.robot_wait).
+  std::optional<dispatch::Candidate> choose_robot(const Record& r, TimePoint now, bool* wait) const;
 
   Outbox& out_;
   EngineConfig config_;
@@ -134,6 +138,9 @@ class Engine {
   std::map<RequestKey, std::unique_ptr<Record>> active_;
   std::unordered_map<uint64_t, RequestKey> command_owner_;  // command id -> request
   std::map<std::string, RequestKey> robot_holder_;          // robot -> executing request
+  // Requests with a plan waiting for a robot, per robot in arrival order (start_execution).
+  dispatch::RobotQueues<RequestKey> robot_queues_;
+  TimePoint queues_pruned_at_{};  // the on_tick time of the last pruning of robot_queues_
   struct Finished {
     msg::ExecutionStatus status;
     uint64_t fingerprint = 0;  // of the request's content; 0: unknown (from the journal)

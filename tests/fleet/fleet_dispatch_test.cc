@@ -1,0 +1,50 @@
+// Fleet dispatch in real processes: requests outnumbering the robots queue (their status and
+// `kvp status` show the robot and the place in its queue), every robot serves, and two requests
+// never hold one robot at once (the agents' execution logs). DDS domain 211.
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "command.h"
+#include "fleet_run.h"
+
+namespace kvp::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(FleetDispatch, RequestsOutnumberingRobotsQueueAndNeverShareARobot) {
+  RobotFleet fleet({.domain = 211, .robots = 3, .containers = 12});
+  ASSERT_TRUE(fleet.start(60s));
+  std::vector<msg::PlanRequest> requests;
+  for (int i = 1; i <= 12; ++i) requests.push_back(fleet.request(fmt::format("q-{}", i), i));
+  std::string table;
+  const auto run = run_all(fleet, requests, 240s, [&] {
+    // `kvp status` lists each request's robot and queue place while they run.
+    for (int i = 0; i < 100 && table.find("(#") == std::string::npos; ++i) {
+      table = run_command(fmt::format("{} --domain-id 211 --timeout 10 status", KVP_CLI_BIN)).out;
+      std::this_thread::sleep_for(50ms);
+    }
+  });
+  for (const auto& [id, state] : run.outcome) EXPECT_EQ(state, msg::RequestState::kSucceeded) << id;
+  EXPECT_EQ(run.outcome.size(), 12u);
+  EXPECT_GT(run.queued_statuses, 0) << "12 requests over 3 robots: some must have queued";
+  EXPECT_NE(table.find("ROBOT (QUEUE)"), std::string::npos) << table;
+  EXPECT_NE(table.find("(#"), std::string::npos) << "kvp status never showed a queue:\n" << table;
+  std::set<std::string> robots;
+  for (const auto& [id, robot] : run.robot) robots.insert(robot);
+  EXPECT_EQ(robots.size(), 3u) << "every robot must serve";
+  // grasp, lift, transfer, putDown per container.
+  EXPECT_GE(fleet.started_steps().size(), 4u * 12);
+  EXPECT_EQ(fleet.repeated_executions(), std::vector<std::string>{});
+  EXPECT_EQ(overlapping_requests(fleet), std::vector<std::string>{});
+}
+
+}  // namespace
+}  // namespace kvp::test
