@@ -21,6 +21,7 @@
 #include <numeric>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <unistd.h>
@@ -182,7 +183,14 @@ int main(int argc, char** argv) {
     }
   }
   fmt::print("| steps started | {} |\n", steps.size());
-  fmt::print("| steps started twice | {} |\n", twice.size());
+  fmt::print("| steps started twice (same server run) | {} |\n", twice.size());
+  // Across server runs: what a takeover must not do (the standby re-running a step).
+  std::map<std::tuple<std::string, uint32_t, uint32_t>, int> across;
+  for (const auto& st : steps) across[{st.request_id, st.revision, st.step_id}] += 1;
+  const auto across_twice =
+      std::count_if(across.begin(), across.end(), [](const auto& e) { return e.second > 1; });
+  fmt::print("| (request, revision, step) started more than once, any server run | {} |\n",
+             across_twice);
   fmt::print("| wall time, first request sent to last ended | {:.1f} s |\n", run_s);
   fmt::print("| requests/s | {:.2f} |\n", ended / run_s);
   fmt::print("| robots used / requests per robot (min/median/max) | {} / {}/{}/{} |\n",
@@ -207,6 +215,7 @@ int main(int argc, char** argv) {
       a0.n, mib(a0.min), mib(a0.median), mib(a0.max), mib(a1.min), mib(a1.median), mib(a1.max));
   fmt::print("| agents, total | {:.1f} | {:.1f} |\n", mib(a0.total), mib(a1.total));
   for (const auto& t : twice) std::fprintf(stderr, "twice: %s\n", t.c_str());
-  const bool ok = states[msg::RequestState::kSucceeded] == requests && twice.empty();
+  const bool ok =
+      states[msg::RequestState::kSucceeded] == requests && twice.empty() && across_twice == 0;
   return ok ? 0 : 1;
 }
