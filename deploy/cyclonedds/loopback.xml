@@ -5,8 +5,9 @@
      MaxAutoParticipantIndex 119: Cyclone takes one participant index per process (not per
      participant), so this is 120 processes per domain on this host; 119 is the highest index
      whose ports (7400 + 250 * domain + 10/11 + 2 * index) stay below the next domain's, so
-     tests on neighbouring domain ids never share a port. Its cost (each participant sends its
-     SPDP to all 120 ports, 100 -> 119: +19 %) is measured in tests/bench/README.md, "fleet". -->
+     tests on neighbouring domain ids never share a port. Its cost: each participant sends its
+     SPDP to all 120 ports (+19 % SPDP packets against 100); discovery time and memory of 50
+     robots showed no difference (tests/bench/README.md, "fleet"). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>
