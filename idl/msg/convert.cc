@@ -387,7 +387,6 @@ void to_c(const ExecutionStatus& in, kvp_msgs_msg_dds__ExecutionStatus_& out) {
   out.progress = in.progress;
   to_c_time(in.stamp, out.stamp);
   out.server_incarnation = in.server_incarnation;
-  out.executing_robot = to_c_str(in.executing_robot);
   seq_to_c(in.executed, out.executed);
   out.in_flight.incarnation = in.in_flight.incarnation;
   out.in_flight.command_id = in.in_flight.command_id;
@@ -400,6 +399,8 @@ void to_c(const ExecutionStatus& in, kvp_msgs_msg_dds__ExecutionStatus_& out) {
   to_c_time(in.in_flight.started, out.in_flight.started);
   seq_to_c(in.effects, out.effects);
   out.replans_left = in.replans_left;
+  out.robot_id = to_c_str(in.robot_id);
+  out.queue_position = in.queue_position;
 }
 ExecutionStatus from_c(const kvp_msgs_msg_dds__ExecutionStatus_& in) {
   ExecutionStatus s;
@@ -415,7 +416,6 @@ ExecutionStatus from_c(const kvp_msgs_msg_dds__ExecutionStatus_& in) {
   s.progress = in.progress;
   s.stamp = from_c_time(in.stamp);
   s.server_incarnation = in.server_incarnation;
-  s.executing_robot = from_c_str(in.executing_robot);
   s.executed = seq_from_c<ExecutedStep>(in.executed);
   s.in_flight.incarnation = in.in_flight.incarnation;
   s.in_flight.command_id = in.in_flight.command_id;
@@ -428,6 +428,8 @@ ExecutionStatus from_c(const kvp_msgs_msg_dds__ExecutionStatus_& in) {
   s.in_flight.started = from_c_time(in.in_flight.started);
   s.effects = seq_from_c<WorldDependency>(in.effects);
   s.replans_left = in.replans_left;
+  s.robot_id = from_c_str(in.robot_id);
+  s.queue_position = in.queue_position;
   return s;
 }
 

@@ -288,11 +288,14 @@ struct ExecutionStatus {
   Time stamp;
   // Resumable state (idl/README.md, "Standby servers").
   uint64_t server_incarnation = 0;
-  std::string executing_robot;
   std::vector<ExecutedStep> executed;
   InFlight in_flight;
   std::vector<WorldDependency> effects;
   uint32_t replans_left = 0;
+  // Fleet dispatch: the robot executing the request or the one it waits for ("" before one is
+  // chosen); 0 = executing (or no robot yet), n >= 1 = n requests served on it before this one.
+  std::string robot_id;
+  uint32_t queue_position = 0;
   bool operator==(const ExecutionStatus&) const = default;
 };
 

@@ -295,6 +295,7 @@ Valid validate(const ExecutionStatus& m) {
   KVP_TRY(check_text(m.client_id, kMaxIdBytes, "execution_status.client_id"));
   KVP_TRY(check_enum(m.state, kRequestStateMax, "execution_status.state"));
   KVP_TRY(check_text(m.reason, kMaxReasonBytes, "execution_status.reason"));
+  KVP_TRY(check_text(m.robot_id, kMaxIdBytes, "execution_status.robot_id"));
   KVP_TRY(check_count(m.nodes, kMaxPlanNodes, "execution_status.nodes"));
   KVP_TRY(check_count(m.branches, kMaxPlanNodes, "execution_status.branches"));
   KVP_TRY(check_count(m.active_steps, kMaxPlanNodes, "execution_status.active_steps"));
@@ -309,7 +310,6 @@ Valid validate(const ExecutionStatus& m) {
   if (!std::isfinite(m.progress) || m.progress < 0 || m.progress > 1) {
     return bad("execution_status.progress", "must be within 0..1");
   }
-  KVP_TRY(check_text(m.executing_robot, kMaxIdBytes, "execution_status.executing_robot"));
   KVP_TRY(check_count(m.executed, kMaxPlanNodes, "execution_status.executed"));
   for (size_t i = 0; i < m.executed.size(); ++i) {
     const auto& e = m.executed[i];

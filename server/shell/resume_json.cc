@@ -84,7 +84,8 @@ json resumable_to_json(const msg::ExecutionStatus& s) {
           {"state", static_cast<int>(s.state)},
           {"reason", s.reason},
           {"server_incarnation", s.server_incarnation},
-          {"executing_robot", s.executing_robot},
+          {"robot_id", s.robot_id},
+          {"queue_position", s.queue_position},
           {"executed", executed},
           {"in_flight",
            {{"incarnation", f.incarnation},
@@ -112,7 +113,8 @@ msg::ExecutionStatus resumable_from_json(const json& j) {
   s.state = static_cast<msg::RequestState>(state);
   s.reason = j.at("reason").get<std::string>();
   s.server_incarnation = j.at("server_incarnation").get<uint64_t>();
-  s.executing_robot = j.at("executing_robot").get<std::string>();
+  s.robot_id = j.at("robot_id").get<std::string>();
+  s.queue_position = j.at("queue_position").get<uint32_t>();
   for (const auto& e : j.at("executed")) {
     s.executed.push_back({e.at("revision").get<uint32_t>(), e.at("step_id").get<uint32_t>(),
                           e.at("action").get<std::string>(),

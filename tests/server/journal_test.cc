@@ -151,7 +151,8 @@ msg::ExecutionStatus random_resumable(std::mt19937& rng, const std::string& id) 
   msg::ExecutionStatus s = status(id, msg::RequestState::kExecuting, random_text(rng, 40));
   s.slot = rng() % 1000;
   s.server_incarnation = (static_cast<uint64_t>(rng()) << 32) | rng();
-  s.executing_robot = random_text(rng, 10);
+  s.robot_id = random_text(rng, 10);
+  s.queue_position = rng() % 3;
   const size_t steps = rng() % 12;
   for (size_t i = 0; i < steps; ++i) {
     s.executed.push_back(
