@@ -12,7 +12,7 @@ add_library(kvp_client STATIC
   render_svg.cc
   render_text.cc
   request.cc)
-target_link_libraries(kvp_client PUBLIC kvp_idl nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog)
+target_link_libraries(kvp_client PUBLIC kvp_idl kvp_plan_schema nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog)
 kvp_expose_headers(kvp_client client)
 kvp_warnings(kvp_client)
 

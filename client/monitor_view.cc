@@ -9,6 +9,7 @@
 
 #include "client/render.h"
 #include "idl/msg/names.h"
+#include "idl/schema/plan_json.h"
 
 namespace kvp::client {
 namespace {
@@ -41,8 +42,9 @@ struct FrameWriter {
 
   void node_line(const msg::PlanNode& n, int depth, bool skipped) {
     const auto state = state_of(n, skipped);
-    std::string text = fmt::format("{} {}{}", node_marker(state),
-                                   std::string(static_cast<size_t>(depth) * 2, ' '), node_text(n));
+    std::string text =
+        fmt::format("{} {}{}", node_marker(state), std::string(static_cast<size_t>(depth) * 2, ' '),
+                    node_text(n, plan.revision));
     if (state == msg::NodeState::kActive) text += "  <== current";
     if (style.color) {
       const char* on = state == msg::NodeState::kActive    ? kReverse
@@ -68,7 +70,7 @@ struct FrameWriter {
       const auto& n = plan.nodes[index];
       if (!printed.insert(index).second) {
         out += fmt::format("    {}-> [{}]\n", std::string(static_cast<size_t>(depth) * 2, ' '),
-                           n.step_id);
+                           schema::step_ref(plan.revision, n.step_id));
         return;
       }
       node_line(n, depth, skipped);
@@ -141,7 +143,12 @@ std::string render_monitor_frame(const std::string& request_id, const msg::Plan*
   if (status && status->revision == plan->revision) {
     for (const auto& n : status->nodes) w.states[n.step_id] = n.state;
     w.active.insert(status->active_steps.begin(), status->active_steps.end());
-    for (const auto& b : status->branches) w.taken[b.step_id] = b.outcome;
+    // A status lists the branches of every revision: only this revision's name its nodes.
+    for (const auto& b : status->branches) {
+      if ((b.revision != 0 ? b.revision : status->revision) == plan->revision) {
+        w.taken[b.step_id] = b.outcome;
+      }
+    }
   }
   if (!plan->nodes.empty()) w.chain(0, 0, false);
   out += w.out;

@@ -17,13 +17,18 @@ namespace kvp::client {
 /// branch node (e.g. "spillable(cup1)"), "Goal!" for a goal.
 std::string node_label(const msg::PlanNode& node);
 
-/// One line of text about a node: "[step] action args  (robot/role)  senses f(a)",
-/// "[step] branch on f(a)" or "[step] Goal!".
-std::string node_text(const msg::PlanNode& node);
+/// One line of text about a node of plan revision `revision`: "[r2:3] action args
+/// (robot/role)  senses f(a)", "[r2:3] branch on f(a)" or "[r2:3] Goal!". Step ids are only
+/// unique within a revision, so they are always shown with it.
+std::string node_text(const msg::PlanNode& node, uint32_t revision);
 
 /// True for a node whose edges are chosen by an outcome: a NODE_BRANCH, or (older producers)
 /// an action with several or outcome-labelled edges.
 bool is_branching(const msg::PlanNode& node);
+
+/// The facts the world state replaced, one line each ("  on(c2, ?): problem source, world
+/// target") under a header saying how many; "" when none.
+std::string render_world_overrides(const msg::Plan& plan);
 
 /// An indented tree: one line per node (node_text), straight chains at one indentation, each
 /// branch's edges introduced by their outcome label ("true:", "false:", a constant) and
@@ -31,9 +36,12 @@ bool is_branching(const msg::PlanNode& node);
 /// a header line naming request, revision and status.
 std::string render_text(const msg::Plan& plan);
 
-/// Everything in the plan, motions included, as JSON (enumerations by name, see names.h).
-nlohmann::json plan_to_json(const msg::Plan& plan);
-/// The inverse of plan_to_json; kInvalidArgument names the first bad field.
+/// Everything in the plan, motions included, as a kvp-plan-1 document
+/// (idl/schema/kvp-plan-1.schema.json; enumerations by name, see names.h); with `status`, where
+/// its execution stands (steps executed, branches taken, each named "r<revision>:<step>").
+nlohmann::json plan_to_json(const msg::Plan& plan, const msg::ExecutionStatus* status = nullptr,
+                            const std::string& producer = "kvp");
+/// The plan of a kvp-plan-1 document; kInvalidArgument names the first bad field.
 Result<msg::Plan> plan_from_json(const nlohmann::json& json);
 
 /// Graphviz DOT, PO-PRP / CPOR form:

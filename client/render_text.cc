@@ -4,6 +4,7 @@
 
 #include "client/render.h"
 #include "idl/msg/names.h"
+#include "idl/schema/plan_json.h"
 
 namespace kvp::client {
 namespace {
@@ -25,14 +26,14 @@ struct TextWriter {
       if (index >= plan.nodes.size()) return;
       const auto& node = plan.nodes[index];
       if (!printed.insert(index).second) {
-        line(depth, fmt::format("-> [{}]", node.step_id));
+        line(depth, fmt::format("-> [{}]", schema::step_ref(plan.revision, node.step_id)));
         return;
       }
       if (node.kind == msg::NodeKind::kGoal) {
-        line(depth, fmt::format("[{}] Goal!", node.step_id));
+        line(depth, fmt::format("[{}] Goal!", schema::step_ref(plan.revision, node.step_id)));
         return;
       }
-      std::string text = node_text(node);
+      std::string text = node_text(node, plan.revision);
       line(depth, text);
       if (node.edges.empty()) return;
       if (!is_branching(node)) {
@@ -51,11 +52,12 @@ struct TextWriter {
 
 }  // namespace
 
-std::string node_text(const msg::PlanNode& node) {
+std::string node_text(const msg::PlanNode& node, uint32_t revision) {
+  const std::string ref = schema::step_ref(revision, node.step_id);
   if (node.kind == msg::NodeKind::kBranch) {
-    return fmt::format("[{}] branch on {}", node.step_id, node_label(node));
+    return fmt::format("[{}] branch on {}", ref, node_label(node));
   }
-  std::string text = fmt::format("[{}] {}", node.step_id, node_label(node));
+  std::string text = fmt::format("[{}] {}", ref, node_label(node));
   if (node.kind == msg::NodeKind::kGoal) return text;
   if (!node.robot_id.empty() && node.role != msg::Role::kNone) {
     text += fmt::format("  ({}/{})", node.robot_id, to_string(node.role));
@@ -80,12 +82,24 @@ bool is_branching(const msg::PlanNode& node) {
   return !node.edges.empty() && node.edges.front().outcome.kind != msg::OutcomeKind::kNone;
 }
 
+std::string render_world_overrides(const msg::Plan& plan) {
+  if (plan.world_overrides.empty()) return "";
+  std::string out = fmt::format(
+      "the world state replaced {} fact{} of the problem (kvp plan --no-world plans without):\n",
+      plan.world_overrides.size(), plan.world_overrides.size() == 1 ? "" : "s");
+  for (const auto& o : plan.world_overrides) {
+    out += fmt::format("  {}: problem {}, world {}\n", o.fact, o.problem_value, o.world_value);
+  }
+  return out;
+}
+
 std::string render_text(const msg::Plan& plan) {
   TextWriter w{plan, {}, {}};
   w.out =
       fmt::format("plan for {} (revision {}, {}, {} nodes, planned in {:.3f} s)\n", plan.request_id,
                   plan.revision, to_string(plan.status), plan.nodes.size(), plan.planning_time);
   if (!plan.reason.empty()) w.out += fmt::format("reason: {}\n", plan.reason);
+  w.out += render_world_overrides(plan);
   if (!plan.nodes.empty()) w.chain(0, 0);
   return w.out;
 }

@@ -92,6 +92,9 @@ run_scenario() {
     "${kvp[@]}" export "$id" --format "$fmt" --output "$out/$name-plan.$fmt" ||
       echo "   (no $fmt export: see above)"
   done
+  # Where the execution ended: every step with its revision, robot, role, times and outcome.
+  "${kvp[@]}" status "$id" --format json >"$out/$name-status.json" ||
+    echo "   (no status: see above)"
   for p in "${scenario_pids[@]}"; do kill "$p" 2>/dev/null || true; done
   for p in "${scenario_pids[@]}"; do wait "$p" 2>/dev/null || true; done
   pids=("${started[@]}")
@@ -110,6 +113,13 @@ echo "== the MOBILE MANIPULATION plan's swept volumes (kvp-plan with geometry, n
   "$root/deploy/domains/problems/stacking-03.kvp" --world "$root/deploy/scenarios/mobile_manipulation.yaml" \
   --validate --gltf "$out/mobile_manipulation-swept.glb" | sed -n '/^motions/,$p'
 echo "   swept volumes of every arm motion in $out/mobile_manipulation-swept.glb"
+
+echo
+echo "== every plan JSON of the demo against the plan schema (idl/schema/kvp-plan-1.schema.json)"
+"$build/server/kvp-plan" "$root/deploy/domains/force_sensing.kvp" \
+  "$root/deploy/domains/problems/force-03.kvp" --format json >"$out/force_sensing-kvp-plan.json"
+python3 "$root/tests/schema/validate_plan.py" "$root/idl/schema/kvp-plan-1.schema.json" \
+  "$out"/*-plan.json "$out"/*-status.json
 
 echo
 echo "== demo done: outputs in $out"

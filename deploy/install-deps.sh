@@ -23,6 +23,8 @@ packages=(
   libyaml-cpp-dev libfmt-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
   # plan rendering (dot -> SVG) and process tools used by the tests
   graphviz procps iproute2
+  # the tests and the demo check every plan JSON against idl/schema/kvp-plan-1.schema.json
+  python3-jsonschema
 )
 
 missing=()

@@ -39,3 +39,4 @@ target_compile_definitions(kvp_idl PRIVATE
   KVP_LOOPBACK_CONFIG_FILE="${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 kvp_expose_headers(kvp_idl idl)
 kvp_warnings(kvp_idl)
+add_subdirectory(schema)

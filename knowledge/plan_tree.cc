@@ -162,40 +162,6 @@ std::string to_text(const Task& task, const PlanTree& plan) {
   return out;
 }
 
-std::string to_json(const Task& task, const PlanTree& plan) {
-  std::string out = fmt::format("{{\"root\": {}, \"nodes\": [", plan.root());
-  for (size_t i = 0; i < plan.nodes().size(); ++i) {
-    const PlanNode& n = plan.nodes()[i];
-    if (i) out += ", ";
-    switch (n.kind) {
-      case PlanNode::Kind::kGoal:
-        out += fmt::format("{{\"id\": {}, \"type\": \"goal\"}}", i);
-        break;
-      case PlanNode::Kind::kStep: {
-        out += fmt::format(
-            "{{\"id\": {}, \"type\": \"step\", \"action\": {}, \"name\": {}, "
-            "\"args\": [",
-            i, json_quote(task.action_name(n.action)), json_quote(task.actions()[n.action].name));
-        const auto& args = task.actions()[n.action].args;
-        for (size_t k = 0; k < args.size(); ++k)
-          out += (k ? ", " : "") + json_quote(task.object_name(args[k]));
-        out += "], \"payloads\": [";
-        for (size_t k = 0; k < n.payloads.size(); ++k)
-          out += (k ? ", " : "") + json_quote(n.payloads[k]);
-        out += fmt::format("], \"next\": {}}}", n.next);
-        break;
-      }
-      case PlanNode::Kind::kBranch:
-        out += fmt::format(
-            "{{\"id\": {}, \"type\": \"branch\", \"atom\": {}, \"true\": {}, "
-            "\"false\": {}}}",
-            i, json_quote(task.atom_name(n.atom)), n.if_true, n.if_false);
-        break;
-    }
-  }
-  return out + "]}";
-}
-
 std::string to_dot(const Task& task, const PlanTree& plan) {
   auto dot_quote = [](const std::string& s) {
     std::string o = "\"";

@@ -4,8 +4,10 @@
 ///
 /// A PlanTree is stored as a DAG: identical sub-plans (e.g. the rest of the plan after a
 /// branch whose outcome no later step depends on) are one node referenced by several parents.
-/// Printed forms unfold nothing: text and JSON name shared nodes, DOT draws the DAG. The size of
-/// the unfolded tree (what executing every branch would traverse) is reported by tree_size().
+/// Printed forms unfold nothing: text names shared nodes, DOT draws the DAG. (The JSON form is
+/// the wire's plan schema, idl/schema/, written above this layer: server/tools/plan_documents.h.)
+/// The size of the unfolded tree (what executing every branch would traverse) is reported by
+/// tree_size().
 ///
 /// DOT follows PO-PRP and CPOR: `N [label="action"]`, branch (observation) nodes as boxes, goal
 /// leaves `Goal!` with `peripheries=2`, outcome labels on the edges out of a branch node.
@@ -63,8 +65,6 @@ class PlanTree {
 /// Numbered steps, indented per branch; a node reached a second time is printed as
 /// `-> see N` (N its label).
 std::string to_text(const Task& task, const PlanTree& plan);
-/// `{"root": 0, "nodes": [{"id": 0, "type": "step", "action": "...", "next": 1}, ...]}`
-std::string to_json(const Task& task, const PlanTree& plan);
 std::string to_dot(const Task& task, const PlanTree& plan);
 
 /// JSON string literal (quotes included).

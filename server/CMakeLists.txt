@@ -42,7 +42,7 @@ target_link_libraries(kvp-scene PRIVATE kvp_server kvp_version CLI11::CLI11)
 kvp_warnings(kvp-scene)
 
 # kvp-plan: plan from files (KVP language or PDDL), optionally with geometry and motions.
-add_executable(kvp-plan tools/kvp_plan_main.cc)
-target_link_libraries(kvp-plan PRIVATE kvp_server kvp_pddl kvp_version CLI11::CLI11)
+add_executable(kvp-plan tools/kvp_plan_main.cc tools/plan_documents.cc)
+target_link_libraries(kvp-plan PRIVATE kvp_server kvp_pddl kvp_plan_schema kvp_version CLI11::CLI11)
 target_compile_definitions(kvp-plan PRIVATE KVP_MODELS_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
 kvp_warnings(kvp-plan)

@@ -24,7 +24,7 @@ function(kvp_discover_tests target)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
 endfunction()
 
-foreach(sub support util layering idl knowledge geometry motion server client drivers pddl e2e
+foreach(sub support util layering idl schema knowledge geometry motion server client drivers pddl e2e
     reliability security install bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})

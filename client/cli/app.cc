@@ -24,6 +24,8 @@ void add_plan_options(CLI::App& cmd, PlanArgs& args) {
   cmd.add_option("--format", args.format, "how to print the plan")
       ->check(CLI::IsMember({"text", "json", "dot"}));
   cmd.add_option("-o,--output", args.output, "write the plan to this file instead of stdout");
+  cmd.add_flag("--no-world", args.no_world,
+               "plan from the problem alone: the world state overrides none of its facts");
   cmd.add_option("--deadline", args.deadline, "seconds until the request must end; 0: none")
       ->check(CLI::NonNegativeNumber);
 }
@@ -63,6 +65,9 @@ int run_app(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   std::string status_id;
   auto* status = app.add_subcommand("status", "list requests, or show one");
   status->add_option("id", status_id, "request id; none: list every request heard of");
+  std::string status_format = "text";
+  status->add_option("--format", status_format, "one request: text, or json (kvp-plan-1)")
+      ->check(CLI::IsMember({"text", "json"}));
 
   MonitorArgs monitor_args;
   auto* monitor = app.add_subcommand("monitor", "live view of a running plan");
@@ -115,7 +120,7 @@ int run_app(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     return run_plan(common, execute_args, true, out, err);
   }
   if (cancel->parsed()) return run_cancel(common, cancel_id, cancel_reason, out, err);
-  if (status->parsed()) return run_status(common, status_id, out, err);
+  if (status->parsed()) return run_status(common, status_id, status_format, out, err);
   if (monitor->parsed()) return run_monitor(common, monitor_args, stdout_is_tty, out, err);
   if (exp->parsed()) return run_export(common, export_args, out, err);
   err << "kvp: error: no command\n";

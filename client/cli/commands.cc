@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -11,6 +12,7 @@
 #include "client/monitor_view.h"
 #include "client/render.h"
 #include "idl/msg/names.h"
+#include "idl/schema/plan_json.h"
 
 namespace kvp::client::cli {
 namespace {
@@ -36,46 +38,87 @@ Result<void> write_output(const std::string& path, const std::string& text, std:
   return {};
 }
 
+// `producer` and `status` only matter for JSON: the kvp-plan-1 document names what wrote it and,
+// given a status, where the execution stands.
 Result<std::string> render(const msg::Plan& plan, const std::string& format,
+                           const std::string& producer,
+                           const msg::ExecutionStatus* status = nullptr,
                            const std::string& dot_program = "dot") {
-  if (format == "json") return plan_to_json(plan).dump(2) + "\n";
+  if (format == "json") return plan_to_json(plan, status, producer).dump(2) + "\n";
   if (format == "dot") return render_dot(plan);
   if (format == "svg") return render_svg(plan, dot_program);
   return render_text(plan);
 }
 
-std::string describe_step(const msg::Plan* plan, uint32_t step_id) {
-  if (plan) {
+// A step of plan revision `revision`, always named with it ("[r2:3] grasp c2"): step ids of two
+// revisions are different steps. The label comes from the plan of that revision, if known.
+std::string describe_step(const msg::Plan* plan, uint32_t revision, uint32_t step_id) {
+  const std::string ref = schema::step_ref(revision, step_id);
+  if (plan && plan->revision == revision) {
     for (const auto& n : plan->nodes) {
-      if (n.step_id == step_id) return fmt::format("[{}] {}", step_id, node_label(n));
+      if (n.step_id == step_id) return fmt::format("[{}] {}", ref, node_label(n));
     }
   }
-  return fmt::format("[{}]", step_id);
+  return fmt::format("[{}]", ref);
 }
 
-// One line per status update of `kvp execute`.
-std::string status_line(const msg::ExecutionStatus& s, const msg::Plan* plan) {
+// The revision a branch was taken in (an older server's status says none: its own).
+uint32_t branch_revision(const msg::BranchTaken& b, const msg::ExecutionStatus& s) {
+  return b.revision != 0 ? b.revision : s.revision;
+}
+
+// One line per status update of `kvp execute`; `plans` are the revisions printed so far.
+std::string status_line(const msg::ExecutionStatus& s, const std::map<uint32_t, msg::Plan>& plans) {
+  auto plan_of = [&](uint32_t revision) -> const msg::Plan* {
+    auto it = plans.find(revision);
+    return it == plans.end() ? nullptr : &it->second;
+  };
   std::string line =
       fmt::format("[{}] revision {} {:3.0f}%", to_string(s.state), s.revision, s.progress * 100.0f);
-  for (auto id : s.active_steps) line += "  running " + describe_step(plan, id);
+  for (auto id : s.active_steps) {
+    line += "  running " + describe_step(plan_of(s.revision), s.revision, id);
+  }
   if (!s.branches.empty()) {
     line += "  branches:";
     for (const auto& b : s.branches) {
-      line += fmt::format(" [{}]={}", b.step_id, outcome_label(b.outcome));
+      line += fmt::format(" [{}]={}", schema::step_ref(branch_revision(b, s), b.step_id),
+                          outcome_label(b.outcome));
     }
   }
   if (!s.reason.empty()) line += "  (" + s.reason + ")";
   return line + "\n";
 }
 
-int finish(const Result<Outcome>& outcome, std::ostream& out, std::ostream& err) {
+// The server names a position in the problem text it was sent "request:ID:L:C" (in a goal
+// "request:ID:goal:L:C", left as it is: the goal came from the command line). The CLI knows the
+// file that text came from, and says that instead: "my.kvp:11:12".
+std::string in_user_terms(std::string text, const std::string& request_id,
+                          const std::string& problem_file) {
+  if (problem_file.empty() || request_id.empty()) return text;
+  const std::string prefix = "request:" + request_id + ":";
+  for (size_t at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at)) {
+    const size_t after = at + prefix.size();
+    if (after < text.size() && text[after] >= '0' && text[after] <= '9') {
+      text.replace(at, prefix.size(), problem_file + ":");
+      at += problem_file.size() + 1;
+    } else {
+      at = after;
+    }
+  }
+  return text;
+}
+
+int finish(const Result<Outcome>& outcome, std::ostream& out, std::ostream& err,
+           const std::string& problem_file) {
   if (!outcome) return report(err, outcome.error());
+  const std::string reason =
+      in_user_terms(outcome->reason, outcome->status.request_id, problem_file);
   out << "result: " << to_string(outcome->state);
-  if (!outcome->reason.empty()) out << ": " << outcome->reason;
+  if (!reason.empty()) out << ": " << reason;
   out << "\n";
   if (!outcome->succeeded()) {
     err << "kvp: request " << outcome->status.request_id << " ended " << to_string(outcome->state)
-        << (outcome->reason.empty() ? "" : ": " + outcome->reason) << "\n";
+        << (reason.empty() ? "" : ": " + reason) << "\n";
   }
   return exit_code(outcome->state);
 }
@@ -92,6 +135,7 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
   req.options.time_limit = args.time_limit;
   req.options.max_replans = args.max_replans;
   req.options.mode = execute ? msg::Mode::kPlanAndExecute : msg::Mode::kPlanOnly;
+  req.options.ignore_world = args.no_world;
   if (!args.problem_file.empty()) {
     auto text = read_file(args.problem_file);
     if (!text) return report(err, text.error());
@@ -111,15 +155,21 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
   uint32_t printed_revision = 0;
   uint64_t next_status = 0, seen = 0;
   std::string last_line;
-  auto print_plan = [&](const msg::Plan& plan) -> int {
-    if (plan.revision <= printed_revision) return kExitOk;
+  std::map<uint32_t, msg::Plan> plans;  // every revision printed, to name their steps
+  auto print_plan = [&](const msg::Plan& received) -> int {
+    if (received.revision <= printed_revision) return kExitOk;
+    msg::Plan plan = received;
+    plan.reason = in_user_terms(plan.reason, plan.request_id, args.problem_file);
     printed_revision = plan.revision;
+    plans[plan.revision] = plan;
     if (plan.revision > 1) info << fmt::format("replanned: revision {}\n", plan.revision);
-    auto text = render(plan, args.format);
+    auto text = render(plan, args.format, execute ? "kvp execute" : "kvp plan");
     if (!text) return report(err, text.error());
     if (auto ok = write_output(args.output, *text, out); !ok) return report(err, ok.error());
     if (!args.output.empty())
       info << fmt::format("plan revision {} written to {}\n", plan.revision, args.output);
+    // The text form lists them itself; a file or a machine-readable plan says it beside.
+    if (args.format != "text" || !args.output.empty()) info << render_world_overrides(plan);
     return kExitOk;
   };
   info << fmt::format("request {} sent to domain {}\n", handle->request_id(), common.domain_id);
@@ -148,7 +198,7 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
     if (execute) {
       for (const auto& s : handle->statuses_since(next_status, next_status)) {
         // A server may repeat a status unchanged (e.g. while waiting for a robot): print once.
-        auto line = status_line(s, plan ? &*plan : nullptr);
+        auto line = in_user_terms(status_line(s, plans), s.request_id, args.problem_file);
         if (line != last_line) info << line;
         last_line = std::move(line);
       }
@@ -161,7 +211,7 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
   if (outcome && outcome->plan) {
     if (int rc = print_plan(*outcome->plan); rc != kExitOk) return rc;
   }
-  return finish(outcome, info, err);
+  return finish(outcome, info, err, args.problem_file);
 }
 
 int run_cancel(const CommonOptions& common, const std::string& request_id,
@@ -199,8 +249,8 @@ int run_cancel(const CommonOptions& common, const std::string& request_id,
   return exit_code(outcome->state);
 }
 
-int run_status(const CommonOptions& common, const std::string& request_id, std::ostream& out,
-               std::ostream& err) {
+int run_status(const CommonOptions& common, const std::string& request_id,
+               const std::string& format, std::ostream& out, std::ostream& err) {
   auto client = make_client(common);
   if (!client) return report(err, client.error());
   if (!request_id.empty()) {
@@ -217,17 +267,45 @@ int run_status(const CommonOptions& common, const std::string& request_id, std::
               fmt::format("no status of request {} within {:.1f} s", request_id, common.timeout)};
       return report(err, classify_missing(**client, request_id, e));
     }
+    const auto plan = handle->latest_plan();
+    if (format == "json") {
+      // The latest plan with where its execution stands; before any plan, an empty pending one.
+      msg::Plan shown;
+      if (plan) {
+        shown = *plan;
+      } else {
+        shown.request_id = s->request_id;
+        shown.client_id = s->client_id;
+        shown.revision = s->revision;
+      }
+      out << plan_to_json(shown, &*s, "kvp status").dump(2) << "\n";
+      return kExitOk;
+    }
     out << fmt::format(
         "request:  {}\nclient:   {}\nstate:    {}\nrevision: {}\nprogress: {:.0f}%\n",
         s->request_id, s->client_id, to_string(s->state), s->revision, s->progress * 100.0f);
     if (!s->reason.empty()) out << "reason:   " << s->reason << "\n";
-    const auto plan = handle->latest_plan();
+    const msg::Plan* p = plan ? &*plan : nullptr;
     for (auto id : s->active_steps) {
-      out << "running:  " << describe_step(plan ? &*plan : nullptr, id) << "\n";
+      out << "running:  " << describe_step(p, s->revision, id) << "\n";
     }
     for (const auto& b : s->branches) {
-      out << fmt::format("branch:   {} -> {}\n", describe_step(plan ? &*plan : nullptr, b.step_id),
+      out << fmt::format("branch:   {} -> {}\n",
+                         describe_step(p, branch_revision(b, *s), b.step_id),
                          outcome_label(b.outcome));
+    }
+    for (const auto& e : s->executed) {
+      std::string line =
+          fmt::format("executed: [{}] {}", schema::step_ref(e.revision, e.step_id), e.action);
+      for (const auto& a : e.arguments) line += " " + a;
+      line += fmt::format("  ({}/{})  {}", e.robot_id, to_string(e.role), to_string(e.state));
+      if (e.end != msg::Time{}) {
+        const double took =
+            (e.end.sec - e.start.sec) + (double(e.end.nanosec) - e.start.nanosec) * 1e-9;
+        line += fmt::format(" in {:.2f} s", took);
+      }
+      if (e.outcome.kind != msg::OutcomeKind::kNone) line += " -> " + outcome_label(e.outcome);
+      out << line << "\n";
     }
     return kExitOk;
   }
@@ -349,7 +427,9 @@ int run_export(const CommonOptions& common, const ExportArgs& args, std::ostream
             fmt::format("no plan of request {} within {:.1f} s", args.request_id, common.timeout)};
     return report(err, classify_missing(**client, args.request_id, e));
   }
-  auto text = render(*plan, args.format, args.dot_program);
+  const auto status = handle->latest_status();
+  auto text =
+      render(*plan, args.format, "kvp export", status ? &*status : nullptr, args.dot_program);
   if (!text) return report(err, text.error());
   if (auto ok = write_output(args.output, *text, out); !ok) return report(err, ok.error());
   if (!args.output.empty() && args.output != "-") {

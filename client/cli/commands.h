@@ -22,6 +22,7 @@ struct PlanArgs {
   std::string request_id;       // empty: generated
   std::string format = "text";  // of the printed plan: text, json, dot
   std::string output;           // plan file; empty: stdout
+  bool no_world = false;        // plan from the problem alone (PlanOptions ignore_world)
   double deadline = 0;          // seconds until the terminal state; 0: none
   bool detach = false;          // execute: Ctrl-C leaves the request running
 };
@@ -45,8 +46,9 @@ int run_plan(const CommonOptions& common, const PlanArgs& args, bool execute, st
              std::ostream& err);
 int run_cancel(const CommonOptions& common, const std::string& request_id,
                const std::string& reason, std::ostream& out, std::ostream& err);
-int run_status(const CommonOptions& common, const std::string& request_id, std::ostream& out,
-               std::ostream& err);
+/// `format`: text, or json (one request: its latest plan and execution as a kvp-plan-1 document).
+int run_status(const CommonOptions& common, const std::string& request_id,
+               const std::string& format, std::ostream& out, std::ostream& err);
 int run_monitor(const CommonOptions& common, const MonitorArgs& args, bool stdout_is_tty,
                 std::ostream& out, std::ostream& err);
 int run_export(const CommonOptions& common, const ExportArgs& args, std::ostream& out,

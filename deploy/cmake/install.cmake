@@ -5,9 +5,10 @@
 #   P/include/kvp_msgs/*.h              the IDL's generated C types, P/include/kvp/version.h
 #   P/bin/kvp-server kvp-plan kvp-scene kvp kvp-agent kvp-sim
 #   P/share/kvp/idl/kvp_msgs/*.idl      the topic contract
+#   P/share/kvp/schema/kvp-plan-1.schema.json   the plan's JSON form
 #   P/share/kvp/{server.yaml,domains,models,scenarios,cyclonedds}   the default configuration
 #   P/lib/cmake/kvp/kvpConfig.cmake     find_package(kvp): kvp::knowledge, kvp::geometry,
-#                                       kvp::motion, kvp::server_core, kvp::server, kvp::idl,
+#                                       kvp::plan_schema, kvp::motion, kvp::server_core, kvp::server, kvp::idl,
 #                                       kvp::client, kvp::drivers, kvp::drivers_sim, kvp::pddl,
 #                                       kvp::util, kvp::version
 # tests/install/ builds a program against it (ctest -R install).
@@ -16,7 +17,7 @@ include(CMakePackageConfigHelpers)
 # Target -> exported name (kvp::<name>). A library linked by an exported one, even PRIVATE
 # (they are static), must be exported too.
 set(kvp_exported
-  kvp_util:util kvp_version:version kvp_idl:idl kvp_knowledge:knowledge kvp_pddl:pddl
+  kvp_util:util kvp_version:version kvp_idl:idl kvp_plan_schema:plan_schema kvp_knowledge:knowledge kvp_pddl:pddl
   kvp_geometry:geometry kvp_motion:motion kvp_server_core:server_core kvp_server:server
   kvp_client:client kvp_drivers:drivers kvp_drivers_sim:drivers_sim)
 set(kvp_exported_targets "")
@@ -48,6 +49,9 @@ install(FILES ${PROJECT_BINARY_DIR}/include/version/kvp/version.h
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/idl/kvp_msgs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kvp/idl/kvp_msgs
   FILES_MATCHING PATTERN "*.idl")
+# The plan's JSON form (kvp plan/export/status --format json, kvp-plan --format json).
+install(FILES ${PROJECT_SOURCE_DIR}/idl/schema/kvp-plan-1.schema.json
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/kvp/schema)
 # server.yaml names its files relative to itself: the same layout under share/kvp.
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/server.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/kvp)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/domains ${PROJECT_SOURCE_DIR}/deploy/models

@@ -187,9 +187,44 @@ NodeStatus from_c_el(const kvp_msgs_msg_dds__NodeState_& in) {
 void to_c_el(const BranchTaken& in, kvp_msgs_msg_dds__BranchTaken_& out) {
   out.step_id = in.step_id;
   to_c_el(in.outcome, out.outcome);
+  out.revision = in.revision;
 }
 BranchTaken from_c_el(const kvp_msgs_msg_dds__BranchTaken_& in) {
-  return {in.step_id, from_c_el(in.outcome)};
+  return {in.step_id, from_c_el(in.outcome), in.revision};
+}
+void to_c_el(const ExecutedStep& in, kvp_msgs_msg_dds__ExecutedStep_& out) {
+  out.revision = in.revision;
+  out.step_id = in.step_id;
+  out.action = to_c_str(in.action);
+  str_seq_to_c(in.arguments, out.arguments);
+  out.robot_id = to_c_str(in.robot_id);
+  out.role = static_cast<uint8_t>(in.role);
+  to_c_time(in.start, out.start);
+  to_c_time(in.end, out.end);
+  out.state = static_cast<uint8_t>(in.state);
+  to_c_el(in.outcome, out.outcome);
+}
+ExecutedStep from_c_el(const kvp_msgs_msg_dds__ExecutedStep_& in) {
+  ExecutedStep e;
+  e.revision = in.revision;
+  e.step_id = in.step_id;
+  e.action = from_c_str(in.action);
+  e.arguments = str_seq_from_c(in.arguments);
+  e.robot_id = from_c_str(in.robot_id);
+  e.role = static_cast<Role>(in.role);
+  e.start = from_c_time(in.start);
+  e.end = from_c_time(in.end);
+  e.state = static_cast<NodeState>(in.state);
+  e.outcome = from_c_el(in.outcome);
+  return e;
+}
+void to_c_el(const WorldOverride& in, kvp_msgs_msg_dds__WorldOverride_& out) {
+  out.fact = to_c_str(in.fact);
+  out.problem_value = to_c_str(in.problem_value);
+  out.world_value = to_c_str(in.world_value);
+}
+WorldOverride from_c_el(const kvp_msgs_msg_dds__WorldOverride_& in) {
+  return {from_c_str(in.fact), from_c_str(in.problem_value), from_c_str(in.world_value)};
 }
 
 template <class CSeq, class V>
@@ -239,6 +274,7 @@ void to_c(const PlanRequest& in, kvp_msgs_msg_dds__PlanRequest_& out) {
   out.options.time_limit = in.options.time_limit;
   out.options.mode = static_cast<uint8_t>(in.options.mode);
   out.options.max_replans = in.options.max_replans;
+  out.options.ignore_world = in.options.ignore_world;
   to_c_time(in.stamp, out.stamp);
 }
 PlanRequest from_c(const kvp_msgs_msg_dds__PlanRequest_& in) {
@@ -250,7 +286,8 @@ PlanRequest from_c(const kvp_msgs_msg_dds__PlanRequest_& in) {
   r.domain = from_c_str(in.domain);
   r.problem = from_c_str(in.problem);
   r.goal = from_c_str(in.goal);
-  r.options = {in.options.time_limit, static_cast<Mode>(in.options.mode), in.options.max_replans};
+  r.options = {in.options.time_limit, static_cast<Mode>(in.options.mode), in.options.max_replans,
+               in.options.ignore_world};
   r.stamp = from_c_time(in.stamp);
   return r;
 }
@@ -265,6 +302,7 @@ void to_c(const Plan& in, kvp_msgs_msg_dds__Plan_& out) {
   out.planning_time = in.planning_time;
   seq_to_c(in.nodes, out.nodes);
   to_c_time(in.stamp, out.stamp);
+  seq_to_c(in.world_overrides, out.world_overrides);
 }
 Plan from_c(const kvp_msgs_msg_dds__Plan_& in) {
   Plan p;
@@ -277,6 +315,7 @@ Plan from_c(const kvp_msgs_msg_dds__Plan_& in) {
   p.planning_time = in.planning_time;
   p.nodes = seq_from_c<PlanNode>(in.nodes);
   p.stamp = from_c_time(in.stamp);
+  p.world_overrides = seq_from_c<WorldOverride>(in.world_overrides);
   return p;
 }
 
@@ -360,6 +399,7 @@ void to_c(const ExecutionStatus& in, kvp_msgs_msg_dds__ExecutionStatus_& out) {
   seq_to_c(in.branches, out.branches);
   out.progress = in.progress;
   to_c_time(in.stamp, out.stamp);
+  seq_to_c(in.executed, out.executed);
 }
 ExecutionStatus from_c(const kvp_msgs_msg_dds__ExecutionStatus_& in) {
   ExecutionStatus s;
@@ -374,6 +414,7 @@ ExecutionStatus from_c(const kvp_msgs_msg_dds__ExecutionStatus_& in) {
   s.branches = seq_from_c<BranchTaken>(in.branches);
   s.progress = in.progress;
   s.stamp = from_c_time(in.stamp);
+  s.executed = seq_from_c<ExecutedStep>(in.executed);
   return s;
 }
 

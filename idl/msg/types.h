@@ -122,6 +122,7 @@ struct PlanOptions {
   double time_limit = 0;  // seconds; 0: server default
   Mode mode = Mode::kPlanOnly;
   uint32_t max_replans = 0;
+  bool ignore_world = false;  ///< plan from the problem alone (no world-state overrides)
   bool operator==(const PlanOptions&) const = default;
 };
 struct PlanRequest {
@@ -164,6 +165,11 @@ struct PlanNode {
   std::string sensed;  ///< what a sensing step senses / what a branch node decides on
   bool operator==(const PlanNode&) const = default;
 };
+/// A fact the world state replaced (WorldOverride_ in Plan.idl).
+struct WorldOverride {
+  std::string fact, problem_value, world_value;
+  bool operator==(const WorldOverride&) const = default;
+};
 struct Plan {
   uint32_t slot = 0;  // key: the server's slot for the request (idl/README.md, "Keys")
   std::string request_id;
@@ -174,6 +180,7 @@ struct Plan {
   double planning_time = 0;     // seconds
   std::vector<PlanNode> nodes;  // nodes[0] is the root
   Time stamp;
+  std::vector<WorldOverride> world_overrides;
   bool operator==(const Plan&) const = default;
 };
 
@@ -244,9 +251,25 @@ struct NodeStatus {
   bool operator==(const NodeStatus&) const = default;
 };
 struct BranchTaken {
-  uint32_t step_id = 0;
+  uint32_t step_id = 0;  ///< of `revision`
   Outcome outcome;
+  uint32_t revision =
+      0;  ///< the plan revision step_id belongs to (0: an older server's, the status's)
   bool operator==(const BranchTaken&) const = default;
+};
+/// A step sent to an agent, as it ran (ExecutedStep_ in ExecutionStatus.idl).
+struct ExecutedStep {
+  uint32_t revision = 0;
+  uint32_t step_id = 0;
+  std::string action;
+  std::vector<std::string> arguments;  ///< as sent: run-time values filled in
+  std::string robot_id;
+  Role role = Role::kNone;
+  Time start;  ///< wall clock, UTC
+  Time end;    ///< zero while the step runs
+  NodeState state = NodeState::kActive;
+  Outcome outcome;
+  bool operator==(const ExecutedStep&) const = default;
 };
 struct ExecutionStatus {
   uint32_t slot = 0;  // key: the server's slot for the request, the same as its Plan's
@@ -260,6 +283,7 @@ struct ExecutionStatus {
   std::vector<BranchTaken> branches;
   float progress = 0;
   Time stamp;
+  std::vector<ExecutedStep> executed;  ///< every revision's steps sent so far, in start order
   bool operator==(const ExecutionStatus&) const = default;
 };
 

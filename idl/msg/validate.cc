@@ -258,6 +258,14 @@ Valid validate(const Plan& m) {
       }
     }
   }
+  KVP_TRY(check_count(m.world_overrides, kMaxPlanNodes, "plan.world_overrides"));
+  for (size_t i = 0; i < m.world_overrides.size(); ++i) {
+    const auto& o = m.world_overrides[i];
+    const auto where = fmt::format("plan.world_overrides[{}]", i);
+    KVP_TRY(check_text(o.fact, kMaxReasonBytes, where + ".fact"));
+    KVP_TRY(check_text(o.problem_value, kMaxReasonBytes, where + ".problem_value"));
+    KVP_TRY(check_text(o.world_value, kMaxReasonBytes, where + ".world_value"));
+  }
   return {};
 }
 
@@ -308,6 +316,17 @@ Valid validate(const ExecutionStatus& m) {
   }
   if (!std::isfinite(m.progress) || m.progress < 0 || m.progress > 1) {
     return bad("execution_status.progress", "must be within 0..1");
+  }
+  KVP_TRY(check_count(m.executed, kMaxPlanNodes, "execution_status.executed"));
+  for (size_t i = 0; i < m.executed.size(); ++i) {
+    const auto& e = m.executed[i];
+    const auto where = fmt::format("execution_status.executed[{}]", i);
+    KVP_TRY(check_text(e.action, kMaxIdBytes, where + ".action"));
+    KVP_TRY(check_names(e.arguments, kMaxArguments, where + ".arguments"));
+    KVP_TRY(check_text(e.robot_id, kMaxIdBytes, where + ".robot_id"));
+    KVP_TRY(check_enum(e.role, kRoleMax, where + ".role"));
+    KVP_TRY(check_enum(e.state, kNodeStateMax, where + ".state"));
+    KVP_TRY(check_outcome(e.outcome, where + ".outcome"));
   }
   return {};
 }

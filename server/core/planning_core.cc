@@ -156,8 +156,7 @@ std::expected<k::KnowledgeState, std::string> replay(const k::Task& task,
 }
 
 // A goal-only request: the standing problem with the request's goal. The goal is parsed as the
-// goal section of a one-line problem header, so its errors point into the request's goal text
-// (line 2 is the goal's first line).
+// goal section of a one-line problem header (goal_position maps its errors back to the goal).
 std::expected<k::ast::Problem, k::Error> standing_problem(
     const DomainSpec& spec, const std::optional<k::ast::Problem>& parsed, const Request& request) {
   const std::string goal_file = fmt::format("request:{}:goal", request.request_id);
@@ -175,7 +174,17 @@ std::expected<k::ast::Problem, k::Error> standing_problem(
   if (!goal) return std::unexpected(goal.error());
   k::ast::Problem standing = *parsed;
   standing.goal = std::move(goal->goal);
+  // The standing problem compiled at create(), so what fails now is the goal's: its errors name
+  // the request's goal, never the server's file (a client must not learn server paths).
+  standing.file = goal_file;
   return standing;
+}
+
+// A goal is parsed below a one-line header: its line L is line L+1 of what was parsed. The
+// error then says request:ID:goal:L:C, L and C in the goal text as sent.
+k::Error goal_position(k::Error e, const std::string& goal_file) {
+  if (e.file == goal_file && e.line > 1) e.line -= 1;
+  return e;
 }
 
 // The request's problem (its text, or the standing problem with its goal), compiled.
@@ -183,11 +192,19 @@ std::expected<LoadedProblem, std::string> load_problem(
     const DomainSpec& spec, const k::ast::Domain& domain,
     const std::optional<k::ast::Problem>& standing, const Request& request) {
   const std::string file = fmt::format("request:{}", request.request_id);
-  auto problem = request.problem.empty() ? standing_problem(spec, standing, request)
-                                         : k::parse_problem(request.problem, file);
-  if (!problem) return std::unexpected(problem.error().to_string());
+  const std::string goal_file = fmt::format("request:{}:goal", request.request_id);
+  const bool goal_only = request.problem.empty();
+  auto problem = goal_only ? standing_problem(spec, standing, request)
+                           : k::parse_problem(request.problem, file);
+  if (!problem) {
+    return std::unexpected(
+        (goal_only ? goal_position(problem.error(), goal_file) : problem.error()).to_string());
+  }
   auto compiled = k::compile(domain, *problem);
-  if (!compiled) return std::unexpected(compiled.error().to_string());
+  if (!compiled) {
+    return std::unexpected(
+        (goal_only ? goal_position(compiled.error(), goal_file) : compiled.error()).to_string());
+  }
   return LoadedProblem{std::move(*problem),
                        std::make_unique<k::CompiledProblem>(std::move(*compiled))};
 }
@@ -233,7 +250,7 @@ std::optional<std::string> PlanningCore::contradiction(const Request& request) c
                              request.seen, *s);
   if (changes.empty()) return std::nullopt;
   std::string out;
-  for (const auto& c : changes) out += (out.empty() ? "" : "; ") + c;
+  for (const auto& c : changes) out += (out.empty() ? "" : "; ") + c.text;
   return out;
 }
 
@@ -268,7 +285,7 @@ Plan PlanningCore::plan(const Request& request) const {
     if (!s) return invalid("cannot replan: " + s.error());
     start = std::move(*s);
   }
-  std::vector<std::string> corrections;
+  std::vector<WorldOverride> corrections;
   if (domain.spec.uses_world() && !request.seen.empty()) {
     k::KnowledgeState s = start ? *start : task.initial_state();
     const auto& spec = domain.spec;
@@ -319,7 +336,6 @@ Plan PlanningCore::plan(const Request& request) const {
     }
     out.nodes = export_plan(task, result.plan, domain.spec.roles);
     out.text = k::to_text(task, result.plan);
-    out.json = k::to_json(task, result.plan);
     out.dot = k::to_dot(task, result.plan);
   }
   out.planning_time = seconds();

@@ -70,8 +70,10 @@ struct Plan {
   double planning_time = 0;  ///< s
   std::vector<Node> nodes;   ///< nodes[0] is the root; children come after their parents
   long expanded = 0;
-  std::string text, json, dot;                 ///< the knowledge-level plan printed (when solved)
-  std::vector<std::string> world_corrections;  ///< knowledge the world state overruled
+  std::string text, dot;  ///< the knowledge-level plan printed (when solved)
+  /// Knowledge the world state overruled (Request::seen): the plan starts from the world's
+  /// values. Empty when the request has no `seen` (e.g. PlanRequest ignore_world).
+  std::vector<WorldOverride> world_corrections;
 };
 
 }  // namespace kvp::server::core

@@ -40,9 +40,9 @@ std::string names(const k::Task& task, const std::vector<k::ObjectId>& ids) {
 
 }  // namespace
 
-std::vector<std::string> apply_seen(const k::Task& task, const std::string& relation,
-                                    const std::vector<SeenObject>& seen, k::KnowledgeState& s) {
-  std::vector<std::string> changes;
+std::vector<WorldOverride> apply_seen(const k::Task& task, const std::string& relation,
+                                      const std::vector<SeenObject>& seen, k::KnowledgeState& s) {
+  std::vector<WorldOverride> changes;
   if (relation.empty() || seen.empty()) return changes;
   std::map<std::string, k::ObjectId> object_ids;
   for (k::ObjectId o = 0; o < static_cast<k::ObjectId>(task.objects().size()); ++o) {
@@ -65,8 +65,9 @@ std::vector<std::string> apply_seen(const k::Task& task, const std::string& rela
       const k::ObjectId known = s.value(t->second);
       if (known == k::kNoObject || seen_at(known)) continue;
       s.set_value(t->second, at.size() == 1 ? at.front() : k::kNoObject);
-      changes.push_back(fmt::format("{} is at {}, not at {}", obj.object, names(task, at),
-                                    task.object_name(known)));
+      changes.push_back({task.term_name(t->second), task.object_name(known), names(task, at),
+                         fmt::format("{} is at {}, not at {}", obj.object, names(task, at),
+                                     task.object_name(known))});
       continue;
     }
     std::vector<k::ObjectId> known_true;
@@ -80,16 +81,24 @@ std::vector<std::string> apply_seen(const k::Task& task, const std::string& rela
         s.set_kf(a->second, k::Truth::kTrue);
       }
     }
-    changes.push_back(fmt::format("{} is at {}, not at {}", obj.object, names(task, at),
-                                  names(task, known_true)));
+    changes.push_back({fmt::format("{}({}, ?)", relation, obj.object), names(task, known_true),
+                       names(task, at),
+                       fmt::format("{} is at {}, not at {}", obj.object, names(task, at),
+                                   names(task, known_true))});
   }
   if (!changes.empty()) k::apply_kx_inference(task, s);
   return changes;
 }
 
-std::vector<std::string> apply_held(const k::Task& task, const WorldRelations& relations,
-                                    const std::vector<SeenObject>& seen, k::KnowledgeState& s) {
-  std::vector<std::string> changes;
+namespace {
+const char* truth_name(k::Truth t) {
+  return t == k::Truth::kTrue ? "true" : t == k::Truth::kFalse ? "false" : "unknown";
+}
+}  // namespace
+
+std::vector<WorldOverride> apply_held(const k::Task& task, const WorldRelations& relations,
+                                      const std::vector<SeenObject>& seen, k::KnowledgeState& s) {
+  std::vector<WorldOverride> changes;
   if (relations.held.empty() || seen.empty()) return changes;
   std::map<k::ObjectId, k::AtomId> held_atoms;  // object -> held(object)
   std::optional<k::AtomId> hand_empty;
@@ -115,10 +124,12 @@ std::vector<std::string> apply_held(const k::Task& task, const WorldRelations& r
     const k::Truth known = s.kf(atom->second);
     if (held && known != k::Truth::kTrue) {
       s.set_kf(atom->second, k::Truth::kTrue);
-      changes.push_back(fmt::format("{} is held by {}", obj.object, obj.held_by));
+      changes.push_back({task.atom_name(atom->second), truth_name(known), "true",
+                         fmt::format("{} is held by {}", obj.object, obj.held_by)});
     } else if (!held && obj.held_by.empty() && known == k::Truth::kTrue) {
       s.set_kf(atom->second, k::Truth::kFalse);
-      changes.push_back(fmt::format("{} is not held", obj.object));
+      changes.push_back({task.atom_name(atom->second), truth_name(known), "false",
+                         fmt::format("{} is not held", obj.object)});
       released = true;
     }
   }
@@ -126,18 +137,20 @@ std::vector<std::string> apply_held(const k::Task& task, const WorldRelations& r
     const k::Truth known = s.kf(*hand_empty);
     if (holds_any && known == k::Truth::kTrue) {
       s.set_kf(*hand_empty, k::Truth::kFalse);
-      changes.push_back(fmt::format("the hand is not empty"));
+      changes.push_back(
+          {task.atom_name(*hand_empty), truth_name(known), "false", "the hand is not empty"});
     } else if (!holds_any && released && known != k::Truth::kTrue) {
       s.set_kf(*hand_empty, k::Truth::kTrue);
-      changes.push_back(fmt::format("the hand is empty"));
+      changes.push_back(
+          {task.atom_name(*hand_empty), truth_name(known), "true", "the hand is empty"});
     }
   }
   if (!changes.empty()) k::apply_kx_inference(task, s);
   return changes;
 }
 
-std::vector<std::string> apply_world(const k::Task& task, const WorldRelations& relations,
-                                     const std::vector<SeenObject>& seen, k::KnowledgeState& s) {
+std::vector<WorldOverride> apply_world(const k::Task& task, const WorldRelations& relations,
+                                       const std::vector<SeenObject>& seen, k::KnowledgeState& s) {
   auto changes = apply_seen(task, relations.object_at, seen, s);
   auto held = apply_held(task, relations, seen, s);
   changes.insert(changes.end(), held.begin(), held.end());

@@ -25,6 +25,17 @@ struct SeenObject {
   std::string held_by;                 ///< the robot holding it; "" when nobody does
 };
 
+/// One fact where the world state replaced the knowledge: `fact` (e.g. "on(c2, ?)",
+/// "getObjectLocation(b1)", "holding(c1)"), what the knowledge said (`problem_value`: the
+/// problem after the steps executed, e.g. "source"; "unknown" when it did not know) and what
+/// the world shows (`world_value`, e.g. "target"); `text` says it in a sentence ("c2 is at
+/// target, not at source").
+struct WorldOverride {
+  std::string fact, problem_value, world_value;
+  std::string text;
+  bool operator==(const WorldOverride&) const = default;
+};
+
 /// The world's facts of a domain: where objects are, and what a hand holds.
 struct WorldRelations {
   std::string object_at;   ///< rel(o, l) or rel(o) = l; "" none
@@ -36,25 +47,25 @@ struct WorldRelations {
 };
 
 /// apply_seen for `object_at`, then apply_held: every correction the world makes to `s`.
-std::vector<std::string> apply_world(const knowledge::Task& task, const WorldRelations& relations,
-                                     const std::vector<SeenObject>& seen,
-                                     knowledge::KnowledgeState& s);
+std::vector<WorldOverride> apply_world(const knowledge::Task& task, const WorldRelations& relations,
+                                       const std::vector<SeenObject>& seen,
+                                       knowledge::KnowledgeState& s);
 
 /// Corrects what `s` knows of held objects where the world contradicts it: an object the world
 /// shows held by the robot becomes known held and the hand known not empty; an object known
 /// held that the world shows held by nobody becomes known not held, and the hand known empty
 /// once the world shows it holds nothing. Kx inference is applied afterwards.
-std::vector<std::string> apply_held(const knowledge::Task& task, const WorldRelations& relations,
-                                    const std::vector<SeenObject>& seen,
-                                    knowledge::KnowledgeState& s);
+std::vector<WorldOverride> apply_held(const knowledge::Task& task, const WorldRelations& relations,
+                                      const std::vector<SeenObject>& seen,
+                                      knowledge::KnowledgeState& s);
 
 /// Corrects `s` where it contradicts `seen`, for the relation named `relation` (predicate or
 /// function, see the file comment); Kx inference is applied afterwards. Objects, locations or
 /// atoms the task does not have are ignored (the world holds more than a problem). Returns one
-/// line per correction, e.g. "c2 is at target, not at source". Seen at one location, the object
-/// becomes known there; at several (coinciding) ones, its location becomes unknown.
-std::vector<std::string> apply_seen(const knowledge::Task& task, const std::string& relation,
-                                    const std::vector<SeenObject>& seen,
-                                    knowledge::KnowledgeState& s);
+/// override per correction (text e.g. "c2 is at target, not at source"). Seen at one location,
+/// the object becomes known there; at several (coinciding) ones, its location becomes unknown.
+std::vector<WorldOverride> apply_seen(const knowledge::Task& task, const std::string& relation,
+                                      const std::vector<SeenObject>& seen,
+                                      knowledge::KnowledgeState& s);
 
 }  // namespace kvp::server::core

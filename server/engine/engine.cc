@@ -121,6 +121,11 @@ struct Engine::Record {
   // The world contradiction the current plan revision was made for (its plan assumes the world
   // as seen, while the history alone still disagrees): not a reason to replan again.
   std::string world_accepted;
+  // What publish() reported last, to turn node-state changes into ExecutionStatus.executed
+  // entries: the plan revision, each node's state then, each node's entry in `executed` (-1).
+  uint32_t published_revision = 0;
+  std::vector<msg::NodeState> published_states;
+  std::vector<int> executed_entry;
 
   bool executes() const { return request.options.mode == msg::Mode::kPlanAndExecute; }
 };
@@ -171,7 +176,50 @@ void Engine::publish(Record& r) {
   s.revision = r.revision;
   s.active_steps.clear();
   s.nodes.clear();
+  const msg::Time now = msg::now();
   if (r.plan) {
+    // Step ids are per revision: every branch and executed step names the revision of the plan
+    // it was taken on (r.plan's, which r.revision passes while a replanning is under way).
+    const uint32_t rev = r.plan->revision;
+    for (auto& b : s.branches) {
+      if (b.revision == 0) b.revision = rev;
+    }
+    if (r.published_revision != rev || r.published_states.size() != r.plan->nodes.size()) {
+      r.published_revision = rev;
+      r.published_states.assign(r.plan->nodes.size(), msg::NodeState::kPending);
+      r.executed_entry.assign(r.plan->nodes.size(), -1);
+    }
+    // A step's start and end are the times of the first status showing it active and then
+    // ended: the engine publishes in the same call that sends or ends a step.
+    for (size_t i = 0; i < r.plan->nodes.size(); ++i) {
+      const auto& n = r.plan->nodes[i];
+      const auto state = r.node_states[i];
+      if (n.kind != msg::NodeKind::kAction || state == r.published_states[i]) continue;
+      r.published_states[i] = state;
+      if (state == msg::NodeState::kPending || state == msg::NodeState::kSkipped) continue;
+      if (r.executed_entry[i] < 0) {
+        msg::ExecutedStep e;
+        e.revision = rev;
+        e.step_id = n.step_id;
+        e.action = n.action;
+        e.arguments = r.node == i ? r.sent_arguments : n.arguments;
+        e.robot_id = r.robot;
+        e.role = n.role;
+        e.start = now;
+        r.executed_entry[i] = static_cast<int>(s.executed.size());
+        s.executed.push_back(std::move(e));
+      }
+      auto& e = s.executed[static_cast<size_t>(r.executed_entry[i])];
+      e.state = state;
+      if (state == msg::NodeState::kDone || state == msg::NodeState::kFailed) {
+        e.end = now;
+        // A succeeded step's sensing outcome is the last one the history took.
+        if (state == msg::NodeState::kDone && !r.history.empty() &&
+            r.history.back().action == n.action) {
+          e.outcome = r.history.back().outcome;
+        }
+      }
+    }
     for (size_t i = 0; i < r.plan->nodes.size(); ++i) {
       s.nodes.push_back({r.plan->nodes[i].step_id, r.node_states[i]});
     }
@@ -182,7 +230,7 @@ void Engine::publish(Record& r) {
                      ? 1.0f
                      : (total > 0 ? static_cast<float>(r.done_steps) / total : 0.0f);
   }
-  s.stamp = msg::now();
+  s.stamp = now;
   out_.publish_status(s);
 }
 

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "idl/msg/validate.h"
 #include "server/core/motion_payload.h"
 
 namespace kvp::server {
@@ -85,6 +86,10 @@ msg::Plan to_wire(const core::Plan& plan) {
     for (const auto& e : n.edges) w.edges.push_back({to_wire(e.outcome), e.child});
     out.nodes.push_back(std::move(w));
   }
+  for (const auto& o : plan.world_corrections) {
+    out.world_overrides.push_back(
+        {msg::bounded(o.fact), msg::bounded(o.problem_value), msg::bounded(o.world_value)});
+  }
   return out;
 }
 
@@ -140,7 +145,8 @@ std::optional<std::string> CorePlanner::world_contradiction(
     const msg::PlanRequest& request, const std::vector<ExecutedStep>& history,
     const std::vector<std::string>& exclude, const WorldView& world) {
   const auto* spec = core_->domain(request.domain);
-  if (spec == nullptr || !spec->uses_world()) return std::nullopt;
+  // A request planned from its problem alone is never replanned for what the world shows.
+  if (spec == nullptr || !spec->uses_world() || request.options.ignore_world) return std::nullopt;
   auto r = core_request(request, history);
   r.seen = seen_objects(world, spec->object_at_within, exclude);
   if (!request.robot_ids.empty()) r.robot_id = request.robot_ids.front();
@@ -156,7 +162,8 @@ PlanJobResult CorePlanner::plan(const PlanJob& job, const WorldView& world) {
   request.robot_id = job.robot_id;
   request.request_id = job.request_id;
   request.cancel = job.cancel.get();
-  if (const auto* spec = core_->domain(job.request.domain); spec && spec->uses_world()) {
+  const auto* spec = core_->domain(job.request.domain);
+  if (spec && spec->uses_world() && !job.request.options.ignore_world) {
     // Plans start from the world as it is, except for what the last step just moved.
     request.seen = seen_objects(
         world, spec->object_at_within,

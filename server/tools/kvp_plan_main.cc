@@ -35,6 +35,7 @@
 #include "server/core/motion_payload.h"
 #include "server/core/swept_export.h"
 #include "server/shell/world_file.h"
+#include "server/tools/plan_documents.h"
 
 namespace k = kvp::knowledge;
 namespace core = kvp::server::core;
@@ -62,15 +63,9 @@ struct Options {
   std::string world, robot = default_robot(), gltf;
 };
 
-std::string stats_json(const k::PlannerStats& s) {
-  return fmt::format(
-      "{{\"search_time_s\": {:.6f}, \"expanded\": {}, \"generated\": {}, \"evaluated\": {}, "
-      "\"plan_steps\": {}, \"branch_points\": {}, \"tree_steps\": {:.0f}, \"tree_leaves\": "
-      "{:.0f}, \"goal_tiers\": {}, \"searches\": {}, \"reused\": {}, \"extern_calls\": {}, "
-      "\"extern_cache_hits\": {}, \"peak_memory_bytes\": {}}}",
-      s.search_time_s, s.expanded, s.generated, s.evaluated, s.plan_steps, s.branch_points,
-      s.tree_steps, s.tree_leaves, s.goal_tiers, s.searches, s.reused, s.extern_calls,
-      s.extern_cache_hits, s.peak_memory_bytes);
+// --format json: one kvp-plan-1 document (idl/schema/kvp-plan-1.schema.json) on stdout.
+void print_document(const kvp::schema::PlanDocument& doc) {
+  fmt::print("{}\n", kvp::schema::to_json(doc).dump(2));
 }
 
 // PDDL exit statuses (knowledge/pddl/README.md).
@@ -96,8 +91,17 @@ int pddl_exit_code(kvp::pddl::PddlStatus s) {
 
 int bad_input(const Options& o, const std::string& message) {
   std::fprintf(stderr, "%s\n", message.c_str());
+  if (o.format == "json")
+    print_document(kvp::server::tools::input_error_document("", 0, 0, message, message));
+  return 2;
+}
+
+// An input error with its position (file:line:column).
+int bad_input(const Options& o, const k::Error& e) {
+  std::fprintf(stderr, "%s\n", e.to_string().c_str());
   if (o.format == "json") {
-    fmt::print("{{\"status\": \"invalid_input\", \"error\": {}}}\n", k::json_quote(message));
+    print_document(kvp::server::tools::input_error_document(e.file, e.line, e.column, e.message,
+                                                            e.to_string()));
   }
   return 2;
 }
@@ -107,11 +111,10 @@ int bad_input(const Options& o, const std::string& message) {
 int pddl_bad_input(const Options& o, const kvp::pddl::Error& e) {
   std::fprintf(stderr, "%s\n", e.to_string().c_str());
   if (o.format == "json") {
-    fmt::print(
-        "{{\"status\": \"input-error\", \"reason\": {}, \"error\": {{\"file\": {}, \"line\": {}, "
-        "\"column\": {}, \"message\": {}}}}}\n",
-        k::json_quote(e.to_string()), k::json_quote(e.file), e.where.line, e.where.column,
-        k::json_quote(e.message));
+    auto doc = kvp::server::tools::input_error_document(e.file, e.where.line, e.where.column,
+                                                        e.message, e.to_string());
+    doc.details = {{"pddl_status", "input-error"}};
+    print_document(doc);
   }
   return kPddlBadInput;
 }
@@ -129,9 +132,12 @@ int plan_pddl(const Options& o) {
   opt.on_unresponsive = [&o](const std::string& reason, std::size_t peak_rss_bytes) {
     const std::string why = "no plan found (" + reason + "; stopped by the watchdog)";
     if (o.format == "json") {
-      fmt::print(
-          "{{\"status\": \"limit\", \"reason\": {}, \"stats\": {{\"peak_rss_bytes\": {}}}}}\n",
-          k::json_quote(why), peak_rss_bytes);
+      kvp::schema::PlanDocument doc;
+      doc.producer = "kvp-plan";
+      doc.plan.status = kvp::msg::PlanStatus::kLimit;
+      doc.plan.reason = why;
+      doc.details = {{"pddl_status", "limit"}, {"stats", {{"peak_rss_bytes", peak_rss_bytes}}}};
+      print_document(doc);
     } else {
       fmt::print(stderr, "limit: {}\n", why);
     }
@@ -143,7 +149,7 @@ int plan_pddl(const Options& o) {
   if (!s) return pddl_bad_input(o, s.error());
   const bool solved = s->status == kvp::pddl::PddlStatus::kSolved;
   if (o.format == "json") {
-    fmt::print("{}\n", kvp::pddl::to_json(*s));
+    print_document(kvp::server::tools::pddl_document(*s));
   } else if (o.format == "dot" && solved) {
     fmt::print("{}", kvp::pddl::to_dot(*s));
   } else if (solved) {
@@ -230,30 +236,25 @@ std::string explanation_text(const k::FailureExplanation& e) {
   return out;
 }
 
-std::string explanation_json(const k::FailureExplanation& e) {
-  auto list = [](const std::vector<std::string>& v) {
-    std::string s = "[";
-    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + k::json_quote(v[i]);
-    return s + "]";
-  };
-  return fmt::format(
-      "{{\"search_complete\": {}, \"unreachable_goals\": {}, \"missing\": {}, "
-      "\"blocked_goals\": {}, \"failed_externs\": {}}}",
-      e.search_complete ? "true" : "false", list(e.unreachable_goals), list(e.missing),
-      list(e.blocked_goals), list(e.failed_externs));
+nlohmann::json explanation_json(const k::FailureExplanation& e) {
+  return {{"search_complete", e.search_complete},
+          {"unreachable_goals", e.unreachable_goals},
+          {"missing", e.missing},
+          {"blocked_goals", e.blocked_goals},
+          {"failed_externs", e.failed_externs}};
 }
 
 int plan_kvp(const Options& o) {
   auto domain_text = k::read_text_file(o.domain);
-  if (!domain_text) return bad_input(o, domain_text.error().to_string());
+  if (!domain_text) return bad_input(o, domain_text.error());
   auto problem_text = k::read_text_file(o.problem);
-  if (!problem_text) return bad_input(o, problem_text.error().to_string());
+  if (!problem_text) return bad_input(o, problem_text.error());
   auto domain = k::parse_domain(*domain_text, o.domain);
-  if (!domain) return bad_input(o, domain.error().to_string());
+  if (!domain) return bad_input(o, domain.error());
   auto problem = k::parse_problem(*problem_text, o.problem);
-  if (!problem) return bad_input(o, problem.error().to_string());
+  if (!problem) return bad_input(o, problem.error());
   auto compiled = k::compile(*domain, *problem);
-  if (!compiled) return bad_input(o, compiled.error().to_string());
+  if (!compiled) return bad_input(o, compiled.error());
   const k::Task& task = compiled->task;
 
   // The oracle: the problem's rules, or geometry.
@@ -306,13 +307,11 @@ int plan_kvp(const Options& o) {
   }
 
   if (o.format == "json") {
-    fmt::print("{{\"status\": \"{}\"", k::to_string(r.status));
-    if (!r.reason.empty()) fmt::print(", \"reason\": {}", k::json_quote(r.reason));
-    fmt::print(", \"plan\": {}", solved ? k::to_json(task, r.plan) : "null");
-    if (!validation.empty()) fmt::print(", \"validation\": {}", k::json_quote(validation));
+    auto doc = kvp::server::tools::kvp_document(task, r);
+    if (!validation.empty()) doc.details["validation"] = validation;
     if (o.explain && !solved && r.status != k::PlanStatus::kInvalidInput)
-      fmt::print(", \"explanation\": {}", explanation_json(r.explanation));
-    fmt::print(", \"stats\": {}}}\n", stats_json(r.stats));
+      doc.details["explanation"] = explanation_json(r.explanation);
+    print_document(doc);
     return rc;
   }
   if (solved) {

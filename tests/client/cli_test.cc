@@ -12,10 +12,13 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "client/cli/app.h"
 #include "client/cli/common.h"
 #include "client/render.h"
 #include "fake.h"
+#include "schema_check.h"
 
 using namespace kvp;
 using namespace kvp::client;
@@ -35,6 +38,9 @@ enum Domain : uint32_t {
   kBinaryNoServer = 79,
   kUnknownId = 82,
   kNothingRunning = 83,
+  kSchema = 84,
+  kWorld = 85,
+  kUserTerms = 86,
 };
 
 struct Ran {
@@ -93,8 +99,8 @@ TEST(Cli, PlanPrintsTheTreeAndExitsZero) {
   ASSERT_TRUE(server);
   auto r = kvp_cli(kPlan, {"plan", "-d", "mobile-manipulation", "-g", "(poured cup1 bowl)"});
   EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
-  EXPECT_TRUE(contains(r.out, "[101] sense-spillable robot1 cup1")) << r.out;
-  EXPECT_TRUE(contains(r.out, "[102] branch on spillable(cup1)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "[r1:101] sense-spillable robot1 cup1")) << r.out;
+  EXPECT_TRUE(contains(r.out, "[r1:102] branch on spillable(cup1)")) << r.out;
   EXPECT_TRUE(contains(r.out, "result: succeeded")) << r.out;
 
   // A machine-readable plan on stdout is all that is there.
@@ -164,8 +170,8 @@ TEST(Cli, ExecuteShowsProgressAndExitsByTerminalState) {
   auto r = kvp_cli(kExecute, {"execute", "-d", "mm", "-g", "(poured cup1 bowl)", "-r", "robot1"});
   EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
   EXPECT_TRUE(contains(r.out, "[executing]")) << r.out;
-  EXPECT_TRUE(contains(r.out, "running [101] sense-spillable robot1 cup1")) << r.out;
-  EXPECT_TRUE(contains(r.out, "branches: [102]=true")) << r.out;
+  EXPECT_TRUE(contains(r.out, "running [r1:101] sense-spillable robot1 cup1")) << r.out;
+  EXPECT_TRUE(contains(r.out, "branches: [r1:102]=true")) << r.out;
   EXPECT_TRUE(contains(r.out, "[succeeded] revision 1 100%")) << r.out;
 
   r = kvp_cli(kExecute, {"execute", "-d", "fail-step", "-g", "(x)"});
@@ -176,6 +182,13 @@ TEST(Cli, ExecuteShowsProgressAndExitsByTerminalState) {
   EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
   EXPECT_TRUE(contains(r.out, "replanned: revision 2")) << r.out;
   EXPECT_TRUE(contains(r.out, "[succeeded] revision 2 100%")) << r.out;
+  // After the replanning: the branch revision 1 took keeps its revision, the step running is
+  // revision 2's (issue 17: step ids of two revisions were mixed).
+  // (The label needs revision 2's plan, which travels on another topic: not asserted.)
+  EXPECT_TRUE(contains(r.out, "revision 2")) << r.out;
+  EXPECT_TRUE(contains(r.out, "running [r2:103]")) << r.out;
+  EXPECT_TRUE(contains(r.out, "branches: [r1:102]=true")) << r.out;
+  EXPECT_FALSE(contains(r.out, "[r2:102]=")) << r.out;
 }
 
 TEST(Cli, CancelARequestOfAnotherProcess) {
@@ -211,7 +224,7 @@ TEST(Cli, MonitorShowsARunningRequestOfAnotherProcess) {
   EXPECT_TRUE(contains(out, "--- kvp monitor, frame 2 ---")) << out;
   EXPECT_FALSE(contains(out, "frame 3")) << out;
   EXPECT_TRUE(contains(out, "request m1   executing   revision 1")) << out;
-  EXPECT_TRUE(contains(out, "[102] branch on spillable(cup1)")) << out;
+  EXPECT_TRUE(contains(out, "[r1:102] branch on spillable(cup1)")) << out;
   EXPECT_TRUE(contains(out, "<== current")) << out;
   EXPECT_FALSE(contains(out, "\x1b[")) << "no ANSI codes when stdout is not a terminal";
 
@@ -228,7 +241,7 @@ TEST(Cli, MonitorShowsARunningRequestOfAnotherProcess) {
   const auto last = full.out.substr(full.out.rfind("--- kvp monitor"));
   EXPECT_TRUE(contains(last, "succeeded")) << last;
   EXPECT_TRUE(contains(last, "true: (taken)")) << last;
-  EXPECT_TRUE(contains(last, "[-]     [105] pour robot1 cup1 bowl")) << last;
+  EXPECT_TRUE(contains(last, "[-]     [r1:105] pour robot1 cup1 bowl")) << last;
   auto [exec_rc, exec_out] = finish(*exec, 20s);
   EXPECT_EQ(exec_rc, cli::kExitOk) << exec_out;
 }
@@ -328,4 +341,101 @@ TEST(Cli, ExitCodesOfTheBinary) {
   EXPECT_EQ(finish(*bad, 20s).first, cli::kExitFailed);
   EXPECT_EQ(finish(*none, 20s).first, cli::kExitTimeout);
   EXPECT_EQ(finish(*usage, 20s).first, cli::kExitUsage);
+}
+
+// Issue 17, item 2: every JSON the CLI writes (kvp plan, kvp execute, kvp export, kvp status
+// ID) is a kvp-plan-1 document (idl/schema/kvp-plan-1.schema.json, python3-jsonschema), and an
+// executed request's export and status carry the executed steps with robot, role, times and
+// outcome, each named with its revision.
+TEST(Cli, EveryJsonOutputIsAPlanSchemaDocument) {
+  auto server = start_fake_server(kSchema);
+  ASSERT_TRUE(server);
+  std::vector<std::string> docs;
+  auto r =
+      kvp_cli(kSchema, {"plan", "-d", "mm", "-g", "(x)", "--format", "json", "--request-id", "s1"});
+  ASSERT_EQ(r.rc, cli::kExitOk) << r.err;
+  docs.push_back(r.out);
+  r = kvp_cli(kSchema,
+              {"execute", "-d", "replan", "-g", "(x)", "--format", "json", "--request-id", "s2"});
+  ASSERT_EQ(r.rc, cli::kExitOk) << r.err;
+  // One document per revision seen (revision 1 may be overtaken by 2 on a loaded machine).
+  const auto second = r.out.find("\n}\n{");
+  if (second == std::string::npos) {
+    docs.push_back(r.out);
+  } else {
+    docs.push_back(r.out.substr(0, second + 3));
+    docs.push_back(r.out.substr(second + 3));
+  }
+  for (const auto& id : {"s1", "s2"}) {
+    r = kvp_cli(kSchema, {"export", id, "--format", "json"});
+    ASSERT_EQ(r.rc, cli::kExitOk) << r.err;
+    docs.push_back(r.out);
+    r = kvp_cli(kSchema, {"status", id, "--format", "json"});
+    ASSERT_EQ(r.rc, cli::kExitOk) << r.err;
+    docs.push_back(r.out);
+  }
+  const auto v = kvp::test::validate_plan_documents(docs);
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_TRUE(contains(v.output, fmt::format("{} documents, 0 errors", docs.size()))) << v.output;
+
+  // The executed request's status: revision 2's plan, revision 1's branch and steps by name.
+  const auto status = nlohmann::json::parse(docs.back());
+  EXPECT_EQ(status["producer"], "kvp status");
+  EXPECT_EQ(status["revision"], 2);
+  const auto& ex = status["execution"];
+  EXPECT_EQ(ex["state"], "succeeded");
+  ASSERT_EQ(ex["branches"].size(), 1u);
+  EXPECT_EQ(ex["branches"][0]["ref"], "r1:102");
+  ASSERT_GE(ex["executed"].size(), 2u);
+  const auto& sense = ex["executed"][1];
+  EXPECT_EQ(sense["ref"], "r1:101");
+  EXPECT_EQ(sense["action"], "sense-spillable");
+  EXPECT_EQ(sense["robot_id"], "robot1");
+  EXPECT_EQ(sense["role"], "force_sensor");
+  EXPECT_EQ(sense["outcome"]["flag"], true);
+  EXPECT_LT(sense["start"]["sec"].get<int64_t>(), sense["end"]["sec"].get<int64_t>());
+
+  // ... and as text: every step named with its revision.
+  r = kvp_cli(kSchema, {"status", "s2"});
+  ASSERT_EQ(r.rc, cli::kExitOk) << r.err;
+  EXPECT_TRUE(contains(r.out, "branch:   [r1:102] -> true")) << r.out;
+  EXPECT_TRUE(contains(r.out,
+                       "executed: [r1:101] sense-spillable robot1 cup1  "
+                       "(robot1/force_sensor)  done in 1.00 s -> true"))
+      << r.out;
+}
+
+// Issue 17, item 1: the plan lists the facts the world replaced, the CLI prints them, and
+// --no-world asks for a plan from the problem alone.
+TEST(Cli, PlanPrintsTheFactsTheWorldReplacedAndNoWorldAsksForNone) {
+  auto server = start_fake_server(kWorld);
+  ASSERT_TRUE(server);
+  auto r = kvp_cli(kWorld, {"plan", "-d", "world", "-g", "(x)"});
+  ASSERT_EQ(r.rc, cli::kExitOk) << r.err;
+  EXPECT_TRUE(contains(r.out, "the world state replaced 1 fact of the problem")) << r.out;
+  EXPECT_TRUE(contains(r.out, "  on(c2, ?): problem source, world target")) << r.out;
+  r = kvp_cli(kWorld, {"plan", "-d", "world", "-g", "(x)", "--format", "json"});
+  ASSERT_EQ(r.rc, cli::kExitOk) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["world_overrides"].size(), 1u);
+  EXPECT_EQ(j["world_overrides"][0]["world_value"], "target");
+  EXPECT_TRUE(contains(r.err, "on(c2, ?): problem source, world target")) << r.err;
+  r = kvp_cli(kWorld, {"plan", "-d", "world", "-g", "(x)", "--no-world"});
+  ASSERT_EQ(r.rc, cli::kExitOk) << r.err;
+  EXPECT_FALSE(contains(r.out, "world state replaced")) << r.out;
+}
+
+// Issue 17, item 4: a position the server names in the problem it was sent ("request:ID:L:C")
+// is shown in the file the CLI sent ("my.kvp:L:C").
+TEST(Cli, ProblemErrorsNameTheFileTheCliSent) {
+  auto server = start_fake_server(kUserTerms);
+  ASSERT_TRUE(server);
+  const auto file = temp_path("my.kvp");
+  std::ofstream(file) << "problem p for force_sensing\n";
+  auto r = kvp_cli(kUserTerms, {"plan", "-d", "bad-problem", "-p", file, "--request-id", "u1"});
+  std::remove(file.c_str());
+  EXPECT_EQ(r.rc, cli::kExitFailed);
+  EXPECT_TRUE(contains(r.err, file + ":11:12: error: unknown object 'c9'")) << r.err;
+  EXPECT_TRUE(contains(r.out, file + ":11:12")) << r.out;
+  EXPECT_FALSE(contains(r.out + r.err, "request:u1:")) << r.out << r.err;
 }

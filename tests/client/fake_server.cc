@@ -6,13 +6,18 @@
 //
 // Per PlanRequest_ (by its domain field):
 //   "bad"        ACCEPTED, a Plan_ with PLAN_INVALID and a reason, FAILED with that reason
+//   "bad-problem" the same, the reason naming a position in the sent problem as kvp-server
+//                does: "request:ID:11:12: error: unknown object 'c9'"
+//   "world"      as below, the plan listing a fact the world replaced (on(c2, ?): source ->
+//                target), none when the request says ignore_world
 //   "silent"     never answered (a server that ignores the request)
 //   "fail-step"  as below, but the step after the branch fails: FAILED with the step's reason
 //   "replan"     as below, but the step after the branch fails once: Plan_ revision 2, the
 //                status names revision 2 and why, the step runs again and succeeds
 //   anything     ACCEPTED, PLANNING, Plan_ revision 1 (move, sense, branch, two ends);
 //                plan only: SUCCEEDED; plan and execute: EXECUTING one step per --step-ms with
-//                node states, active step, branch taken and progress, then SUCCEEDED.
+//                node states, active step, branch taken (with its revision), the steps
+//                executed (robot, role, times, outcome) and progress, then SUCCEEDED.
 // The sensing step's outcome is false when the goal or problem contains "spill=false", else
 // true. A Cancel_ of a running request: CANCELING, then CANCELED one step later. Prints
 // "fake-server ready" on stdout once its readers and writers exist. Exits after --lifetime-s
@@ -103,6 +108,26 @@ struct Run {
   std::string cancel_reason;
   bool done = false;
 };
+
+// A step that ran, as kvp-server reports it: started a second ago, just ended.
+msg::ExecutedStep executed(const Run& run, uint32_t step, std::string action, msg::Role role,
+                           msg::Outcome outcome) {
+  msg::ExecutedStep e;
+  e.revision = run.status.revision;
+  e.step_id = step;
+  e.action = std::move(action);
+  for (const auto& n : run.plan.nodes) {
+    if (n.step_id == step) e.arguments = n.arguments;
+  }
+  e.robot_id = "robot1";
+  e.role = role;
+  e.end = msg::now();
+  e.start = e.end;
+  e.start.sec -= 1;
+  e.state = msg::NodeState::kDone;
+  e.outcome = outcome;
+  return e;
+}
 
 void set_node(msg::ExecutionStatus& s, uint32_t step, msg::NodeState state) {
   for (auto& n : s.nodes) {
@@ -199,11 +224,14 @@ class FakeServer {
     switch (run.tick++) {
       case 0:
         publish(run, msg::RequestState::kAccepted);
-        if (run.request.domain == "bad") {
+        if (run.request.domain == "bad" || run.request.domain == "bad-problem") {
           run.plan.request_id = run.request.request_id;
           run.plan.revision = 1;
           run.plan.status = msg::PlanStatus::kInvalid;
-          run.plan.reason = "unknown domain 'bad'";
+          run.plan.reason = run.request.domain == "bad"
+                                ? "unknown domain 'bad'"
+                                : fmt::format("request:{}:11:12: error: unknown object 'c9'",
+                                              run.request.request_id);
           run.plan.stamp = msg::now();
           write_plan(run);
           s.revision = 1;
@@ -214,6 +242,9 @@ class FakeServer {
         return;
       case 1:
         run.plan = scripted_plan(run.request.request_id);
+        if (run.request.domain == "world" && !run.request.options.ignore_world) {
+          run.plan.world_overrides = {{"on(c2, ?)", "source", "target"}};
+        }
         write_plan(run);
         s.revision = 1;
         if (!execute) {
@@ -227,6 +258,7 @@ class FakeServer {
         publish(run, msg::RequestState::kExecuting);
         return;
       case 2:
+        s.executed.push_back(executed(run, 100, "move", msg::Role::kBase, {}));
         set_node(s, 100, msg::NodeState::kDone);
         set_node(s, 101, msg::NodeState::kActive);
         s.active_steps = {101};
@@ -236,7 +268,9 @@ class FakeServer {
       case 3: {
         set_node(s, 101, msg::NodeState::kDone);
         set_node(s, 102, msg::NodeState::kDone);
-        s.branches.push_back({102, flag(run.branch_true)});
+        s.executed.push_back(
+            executed(run, 101, "sense-spillable", msg::Role::kForceSensor, flag(run.branch_true)));
+        s.branches.push_back({102, flag(run.branch_true), s.revision});
         const uint32_t next = run.branch_true ? 103 : 105;
         for (uint32_t skipped :
              run.branch_true ? std::set<uint32_t>{105, 106} : std::set<uint32_t>{103, 104}) {

@@ -34,19 +34,19 @@ TEST(MonitorFrame, ShowsStatesCurrentStepAndBranchTaken) {
   const auto status = running_status();
   const std::string expected =
       "request r1   executing   revision 2   [##########----------]  50%\n"
-      "[x] [10] move robot1 hall kitchen  (robot1/base)\n"
-      "[x] [11] sense-spillable cup1  (robot1/force_sensor)  senses spillable(cup1)\n"
-      "[x] [12] branch on spillable(cup1)\n"
+      "[x] [r2:10] move robot1 hall kitchen  (robot1/base)\n"
+      "[x] [r2:11] sense-spillable cup1  (robot1/force_sensor)  senses spillable(cup1)\n"
+      "[x] [r2:12] branch on spillable(cup1)\n"
       "      true: (taken)\n"
-      "[>]     [13] pick cup1  (robot1/arm)  <== current\n"
-      "[ ]     [14] Goal!\n"
+      "[>]     [r2:13] pick cup1  (robot1/arm)  <== current\n"
+      "[ ]     [r2:14] Goal!\n"
       "      false:\n"
-      "[-]     [15] sense-color cup1  (robot1/arm)  senses color(cup1)\n"
-      "[-]     [16] branch on color(cup1)\n"
+      "[-]     [r2:15] sense-color cup1  (robot1/arm)  senses color(cup1)\n"
+      "[-]     [r2:16] branch on color(cup1)\n"
       "          red:\n"
-      "[-]         [17] Goal!\n"
+      "[-]         [r2:17] Goal!\n"
       "          blue:\n"
-      "[-]         [18] Goal!\n";
+      "[-]         [r2:18] Goal!\n";
   EXPECT_EQ(render_monitor_frame("r1", &plan, &status, {}), expected);
 }
 
@@ -56,7 +56,7 @@ TEST(MonitorFrame, ColorHighlightsTheCurrentStep) {
   MonitorStyle style;
   style.color = true;
   const auto frame = render_monitor_frame("r1", &plan, &status, style);
-  EXPECT_NE(frame.find("\x1b[7m[>]     [13] pick cup1"), std::string::npos) << frame;
+  EXPECT_NE(frame.find("\x1b[7m[>]     [r2:13] pick cup1"), std::string::npos) << frame;
 }
 
 TEST(MonitorFrame, StatusOfAnotherRevisionDoesNotColourTheTree) {
@@ -86,5 +86,21 @@ TEST(MonitorFrame, TerminalStatusShowsReason) {
   const auto frame = render_monitor_frame("r1", &plan, &status, {});
   EXPECT_NE(frame.find("failed"), std::string::npos);
   EXPECT_NE(frame.find("reason: step [13] failed"), std::string::npos);
-  EXPECT_NE(frame.find("[!]     [13] pick cup1"), std::string::npos) << frame;
+  EXPECT_NE(frame.find("[!]     [r2:13] pick cup1"), std::string::npos) << frame;
+}
+
+// After a replanning the status still lists the branches earlier revisions took; a step id of
+// revision 1 is another step than the same id of revision 2, so only this revision's branches
+// mark an outcome as taken (issue 17: "[3] grasp c2 -> true" put revision 1's branch on
+// revision 2's node 3).
+TEST(MonitorFrame, BranchesOfAnEarlierRevisionAreNotShownOnThisOne) {
+  const auto plan = test::branching_plan();  // revision 2
+  auto status = running_status();
+  status.branches = {{12, test::flag(false), 1}};  // taken on revision 1's node 12
+  auto frame = render_monitor_frame("r1", &plan, &status, {});
+  EXPECT_EQ(frame.find("(taken)"), std::string::npos) << frame;
+  status.branches.push_back({12, test::flag(true), 2});
+  frame = render_monitor_frame("r1", &plan, &status, {});
+  EXPECT_NE(frame.find("true: (taken)"), std::string::npos) << frame;
+  EXPECT_EQ(frame.find("false: (taken)"), std::string::npos) << frame;
 }

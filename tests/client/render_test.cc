@@ -106,19 +106,19 @@ TEST(RenderJson, ReadingNamesTheBadField) {
 TEST(RenderText, IndentsBranchesUnderTheirLabels) {
   const std::string expected =
       "plan for r1 (revision 2, solved, 9 nodes, planned in 0.250 s)\n"
-      "[10] move robot1 hall kitchen  (robot1/base)\n"
-      "[11] sense-spillable cup1  (robot1/force_sensor)  senses spillable(cup1)\n"
-      "[12] branch on spillable(cup1)\n"
+      "[r2:10] move robot1 hall kitchen  (robot1/base)\n"
+      "[r2:11] sense-spillable cup1  (robot1/force_sensor)  senses spillable(cup1)\n"
+      "[r2:12] branch on spillable(cup1)\n"
       "  true:\n"
-      "    [13] pick cup1  (robot1/arm)\n"
-      "    [14] Goal!\n"
+      "    [r2:13] pick cup1  (robot1/arm)\n"
+      "    [r2:14] Goal!\n"
       "  false:\n"
-      "    [15] sense-color cup1  (robot1/arm)  senses color(cup1)\n"
-      "    [16] branch on color(cup1)\n"
+      "    [r2:15] sense-color cup1  (robot1/arm)  senses color(cup1)\n"
+      "    [r2:16] branch on color(cup1)\n"
       "      red:\n"
-      "        [17] Goal!\n"
+      "        [r2:17] Goal!\n"
       "      blue:\n"
-      "        [18] Goal!\n";
+      "        [r2:18] Goal!\n";
   EXPECT_EQ(render_text(test::branching_plan()), expected);
 }
 
@@ -128,8 +128,8 @@ TEST(RenderText, SharedNodeIsPrintedOnce) {
   p.nodes.push_back(test::branch(1, "p", {{test::flag(true), 1}, {test::flag(false), 1}}));
   p.nodes.push_back(test::goal(2));
   const auto text = render_text(p);
-  EXPECT_NE(text.find("[2] Goal!"), std::string::npos) << text;
-  EXPECT_NE(text.find("-> [2]"), std::string::npos) << text;
+  EXPECT_NE(text.find("[r0:2] Goal!"), std::string::npos) << text;
+  EXPECT_NE(text.find("-> [r0:2]"), std::string::npos) << text;
 }
 
 TEST(RenderText, InvalidPlanShowsItsReason) {

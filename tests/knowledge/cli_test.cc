@@ -25,12 +25,18 @@ TEST(KvpPlan, JsonOutputOfASolvedProblem) {
   CliRun r = run(kDir + "/force_sensing.kvp " + kDir + "/problems/force-02.kvp --format json");
   ASSERT_EQ(r.status, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
+  // The project's one plan form (idl/schema/kvp-plan-1.schema.json), figures in details.
+  EXPECT_EQ(j["schema"], "kvp-plan-1");
   EXPECT_EQ(j["status"], "solved");
-  EXPECT_EQ(j["stats"]["branch_points"], 2);
+  const auto& stats = j["details"]["stats"];
+  EXPECT_EQ(stats["branch_points"], 2);
   for (const char* k : {"search_time_s", "expanded", "generated", "plan_steps", "branch_points",
                         "peak_memory_bytes"})
-    EXPECT_TRUE(j["stats"].contains(k)) << k;
-  EXPECT_EQ(j["plan"]["nodes"][0]["type"], "step");
+    EXPECT_TRUE(stats.contains(k)) << k;
+  EXPECT_EQ(j["nodes"][0]["kind"], "action");
+  int branches = 0;
+  for (const auto& n : j["nodes"]) branches += n["kind"] == "branch";
+  EXPECT_EQ(branches, 2);
 }
 
 TEST(KvpPlan, DotAndTextAndValidation) {
@@ -63,8 +69,9 @@ TEST(KvpPlan, NoPlanExitsOne) {
                  "/problems/stacking-10.kvp --time-limit 0.000001 --format json");
   EXPECT_EQ(r.status, 1) << r.out;
   auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["status"], "limit_reached");
-  EXPECT_TRUE(j["plan"].is_null());
+  EXPECT_EQ(j["status"], "limit");
+  EXPECT_EQ(j["details"]["planner_status"], "limit_reached");
+  EXPECT_TRUE(j["nodes"].empty());
 }
 
 // A file under the temp directory, unique per process, with `text`.
@@ -93,8 +100,8 @@ TEST(KvpPlan, ExplainJsonNamesAForgottenHandEmpty) {
   EXPECT_EQ(r.status, 1) << r.out;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "unsolvable");
-  EXPECT_TRUE(j["explanation"]["search_complete"].get<bool>());
-  EXPECT_EQ(j["explanation"]["missing"], nlohmann::json::array({"K(handEmpty)"}));
+  EXPECT_TRUE(j["details"]["explanation"]["search_complete"].get<bool>());
+  EXPECT_EQ(j["details"]["explanation"]["missing"], nlohmann::json::array({"K(handEmpty)"}));
 }
 
 TEST(KvpPlan, ExplainNamesTheGeometricCheckOfAnUnreachableStack) {

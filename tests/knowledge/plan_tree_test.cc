@@ -21,14 +21,10 @@ TEST(PlanTree, DotHasThePoPrpForm) {
   EXPECT_NE(dot.find("[label=\"lift(c1, source)\"]"), std::string::npos);
 }
 
-TEST(PlanTree, JsonAndTextListEveryNode) {
+TEST(PlanTree, TextListsEveryNode) {
   auto c = compile_deploy("force_sensing.kvp", "problems/force-01.kvp");
   PlanResult r = plan_and_validate(c);
   ASSERT_EQ(r.status, PlanStatus::kSolved);
-  std::string json = to_json(c.task, r.plan);
-  EXPECT_EQ(json.rfind("{\"root\": 0, \"nodes\": [", 0), 0u);
-  EXPECT_NE(json.find("\"type\": \"branch\", \"atom\": \"isSpillable(c1)\""), std::string::npos);
-  EXPECT_NE(json.find("\"payloads\": [\"canGrasp(c1, source)\"]"), std::string::npos);
   std::string text = to_text(c.task, r.plan);
   EXPECT_NE(text.find("branch on isSpillable(c1)"), std::string::npos);
   EXPECT_NE(text.find("if true:"), std::string::npos);

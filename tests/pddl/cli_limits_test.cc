@@ -72,7 +72,7 @@ TEST(KvpPlanPddlLimits, TimeLimitStopsWithinHalfASecond) {
       const auto j = nlohmann::json::parse(r.out);
       EXPECT_EQ(j["status"], "limit");
       EXPECT_NE(j["reason"].get<std::string>().find("time limit"), std::string::npos) << r.out;
-      EXPECT_TRUE(j["plan"].is_null());
+      EXPECT_TRUE(j["nodes"].empty());
     }
   }
 }
@@ -90,7 +90,7 @@ TEST(KvpPlanPddlLimits, MemoryLimitStopsCleanlyNearTheBound) {
   EXPECT_EQ(j["status"], "limit");
   EXPECT_NE(j["reason"].get<std::string>().find("memory limit of 160 MB"), std::string::npos)
       << r.out;
-  EXPECT_GT(j["stats"]["peak_rss_bytes"].get<double>(), limit_mb * 1048576.0) << r.out;
+  EXPECT_GT(j["details"]["stats"]["peak_rss_bytes"].get<double>(), limit_mb * 1048576.0) << r.out;
 }
 
 TEST(KvpPlanPddlLimits, JsonHasStatsAndDocumentedStatuses) {
@@ -99,16 +99,19 @@ TEST(KvpPlanPddlLimits, JsonHasStatsAndDocumentedStatuses) {
   ASSERT_EQ(solved.exit_code, 0) << solved.out;
   const auto j = nlohmann::json::parse(solved.out);
   EXPECT_EQ(j["status"], "solved");
-  EXPECT_GT(j["stats"]["peak_rss_bytes"].get<double>(), 0);
-  EXPECT_GT(j["stats"]["expanded"].get<double>(), 0);
-  EXPECT_TRUE(j["stats"].contains("planner_state_bytes"));
+  // kvp-plan writes the project's plan schema; the front end's figures are its details.
+  EXPECT_EQ(j["schema"], "kvp-plan-1");
+  EXPECT_GT(j["details"]["stats"]["peak_rss_bytes"].get<double>(), 0);
+  EXPECT_GT(j["details"]["stats"]["expanded"].get<double>(), 0);
+  EXPECT_TRUE(j["details"]["stats"].contains("planner_state_bytes"));
 
-  // An input error: exit 2 and the documented "input-error" status with the location.
+  // An input error: exit 2, an invalid plan with the location (the front end's "input-error").
   const CliRun bad = run_plan({std::string(KVP_PDDL_TEST_DATA) + "/bad_unclosed.pddl",
                                clg("ebtcs-10", "p.pddl"), "--format", "json"});
   EXPECT_EQ(bad.exit_code, 2);
   const auto e = nlohmann::json::parse(bad.out);
-  EXPECT_EQ(e["status"], "input-error");
+  EXPECT_EQ(e["status"], "invalid");
+  EXPECT_EQ(e["details"]["pddl_status"], "input-error");
   EXPECT_EQ(e["error"]["line"], 7);
   EXPECT_EQ(e["error"]["column"], 1);
 }

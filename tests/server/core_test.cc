@@ -359,3 +359,49 @@ TEST(PlanningCore, AFunctionRelationIsCorrectedToo) {
   r.seen = {{"b1", {"g_b2", "s_b1"}}};
   EXPECT_FALSE(made->contradiction(r));
 }
+
+// Issue 17, item 4: an error in a goal-only request names the request's goal, with the line and
+// column in the goal text as sent (request:ID:goal:L:C), never the server's standing problem
+// file; errors in a sent problem name request:ID:L:C. No reply names a server-side path.
+TEST(PlanningCore, ErrorsNameTheRequestNeverTheServersFiles) {
+  auto c = config();
+  const std::string standing_file = kDeploy + "/domains/problems/force-03.kvp";
+  c.domains[1].standing_problem = read(standing_file);
+  c.domains[1].standing_problem_file = standing_file;
+  auto made = PlanningCore::create(c);
+  ASSERT_TRUE(made) << made.error();
+  struct Case {
+    Request request;
+    std::string position;  // what the reason must start with
+  };
+  const std::vector<Case> cases = {
+      // An unknown object: found when compiling, on the goal's line 1, column 6.
+      {{.request_id = "g1", .domain = "force_sensing", .goal = "K(on(c9, target))"},
+       "request:g1:goal:1:6:"},
+      // The same on the goal's second line.
+      {{.request_id = "g2",
+        .domain = "force_sensing",
+        .goal = "K(on(c1, target)) &\n  K(on(c9, target))"},
+       "request:g2:goal:2:8:"},
+      // A syntax error at the end of the goal's first line.
+      {{.request_id = "g3", .domain = "force_sensing", .goal = "K(on(c1,"}, "request:g3:goal:1:"},
+      // A sent problem: its own positions.
+      {{.request_id = "p1",
+        .domain = "force_sensing",
+        .problem = "problem p for force_sensing\nobjects:\n  c1 : nothing\n"},
+       "request:p1:4:1:"},
+  };
+  for (const auto& k : cases) {
+    auto plan = made->plan(k.request);
+    EXPECT_EQ(plan.status, Status::kInvalid) << k.request.request_id;
+    EXPECT_EQ(plan.reason.rfind(k.position, 0), 0u) << plan.reason;
+    EXPECT_EQ(plan.reason.find("force-03"), std::string::npos) << plan.reason;
+    EXPECT_EQ(plan.reason.find(kDeploy), std::string::npos) << plan.reason;
+    EXPECT_EQ(plan.reason.find("/work"), std::string::npos) << plan.reason;
+    // The world check answers nothing for a bad request (plan() says why), and leaks nothing.
+    auto why = made->contradiction(k.request);
+    if (why) {
+      EXPECT_EQ(why->find(kDeploy), std::string::npos) << *why;
+    }
+  }
+}

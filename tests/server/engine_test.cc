@@ -620,3 +620,94 @@ TEST_F(EngineTest, ACancelFromAnotherClientIsNotHonoured) {
   engine->on_cancel({"q", "intruder", "", {}}, now);
   EXPECT_EQ(out.last_state(), msg::RequestState::kExecuting);
 }
+
+// Step ids are per revision: after a replanning the status names every branch taken and every
+// step executed with the revision it belongs to, and each executed step carries its robot, role,
+// start and end and outcome (issue 17).
+TEST_F(EngineTest, TheStatusNamesEachExecutedStepAndBranchWithItsRevision) {
+  beat();
+  engine->on_request(request("q", true), now);
+  engine->on_plan(branching_plan(out.jobs[0]), now);
+  complete();                                      // r1:1 move
+  complete({msg::OutcomeKind::kBool, false, ""});  // r1:2 sense -> false, r1:3 branch
+  ASSERT_EQ(out.commands.back().action, "fast");   // r1:5
+  engine->on_step_result(result_of(out.commands.back(), msg::StepState::kAccepted), now);
+  engine->on_step_result(result_of(out.commands.back(), msg::StepState::kFailed), now);
+  ASSERT_EQ(out.jobs.size(), 2u);
+  engine->on_plan(branching_plan(out.jobs[1]), now);  // revision 2: the same step ids again
+  complete();                                         // r2:1 move
+  complete({msg::OutcomeKind::kBool, true, ""});      // r2:2 sense -> true, r2:3 branch
+  ASSERT_EQ(out.commands.back().action, "upright");   // r2:4
+  complete();
+  ASSERT_EQ(out.last_state(), msg::RequestState::kSucceeded);
+  const auto& s = out.statuses.back();
+  EXPECT_EQ(s.revision, 2u);
+  ASSERT_EQ(s.branches.size(), 2u);
+  EXPECT_EQ(s.branches[0].step_id, 3u);
+  EXPECT_EQ(s.branches[0].revision, 1u);
+  EXPECT_FALSE(s.branches[0].outcome.flag);
+  EXPECT_EQ(s.branches[1].step_id, 3u);
+  EXPECT_EQ(s.branches[1].revision, 2u);
+  EXPECT_TRUE(s.branches[1].outcome.flag);
+
+  struct Want {
+    uint32_t revision, step;
+    const char* action;
+    msg::Role role;
+    msg::NodeState state;
+  };
+  const std::vector<Want> want = {
+      {1, 1, "move", msg::Role::kBase, msg::NodeState::kDone},
+      {1, 2, "sense", msg::Role::kForceSensor, msg::NodeState::kDone},
+      {1, 5, "fast", msg::Role::kArm, msg::NodeState::kFailed},
+      {2, 1, "move", msg::Role::kBase, msg::NodeState::kDone},
+      {2, 2, "sense", msg::Role::kForceSensor, msg::NodeState::kDone},
+      {2, 4, "upright", msg::Role::kArm, msg::NodeState::kDone},
+  };
+  ASSERT_EQ(s.executed.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    const auto& e = s.executed[i];
+    EXPECT_EQ(e.revision, want[i].revision) << i;
+    EXPECT_EQ(e.step_id, want[i].step) << i;
+    EXPECT_EQ(e.action, want[i].action) << i;
+    EXPECT_EQ(e.role, want[i].role) << i;
+    EXPECT_EQ(e.state, want[i].state) << i;
+    EXPECT_EQ(e.robot_id, "r1") << i;
+    EXPECT_NE(e.start, msg::Time{}) << i;
+    EXPECT_NE(e.end, msg::Time{}) << i;
+    const auto ns = [](const msg::Time& t) { return int64_t(t.sec) * 1000000000 + t.nanosec; };
+    EXPECT_LE(ns(e.start), ns(e.end)) << i;
+  }
+  EXPECT_EQ(s.executed[1].outcome.kind, msg::OutcomeKind::kBool);
+  EXPECT_FALSE(s.executed[1].outcome.flag);
+  EXPECT_TRUE(s.executed[4].outcome.flag);
+  EXPECT_EQ(s.executed[0].outcome.kind, msg::OutcomeKind::kNone);
+}
+
+// Issue 17, item 4: a robot without a live agent for a role the plan needs is refused naming
+// that role, not "some role".
+TEST_F(EngineTest, NoAliveAgentNamesTheMissingRole) {
+  auto beat_base_and_arm = [&] {
+    for (auto role : {msg::Role::kBase, msg::Role::kArm}) {
+      msg::AgentStatus s;
+      s.robot_id = "r1";
+      s.role = role;
+      s.state = msg::AgentState::kIdle;
+      engine->on_agent_status(s, now);
+    }
+  };
+  beat_base_and_arm();
+  engine->on_request(request("q", true), now);
+  engine->on_plan(branching_plan(out.jobs[0]), now);  // base, force sensor and arm steps
+  for (int i = 0; i < 60 && !msg::is_terminal(out.last_state()); ++i) {
+    advance(200ms);
+    beat_base_and_arm();
+  }
+  ASSERT_EQ(out.last_state(), msg::RequestState::kFailed);
+  const auto& reason = out.statuses.back().reason;
+  EXPECT_NE(reason.find("robot 'r1' has no alive agent for the role(s) the plan needs: "
+                        "force_sensor"),
+            std::string::npos)
+      << reason;
+  EXPECT_TRUE(out.commands.empty());
+}

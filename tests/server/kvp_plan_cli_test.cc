@@ -39,9 +39,13 @@ TEST(KvpPlanPddl, ASensingDomainGivesABranchingPlan) {
   CliRun json = run(files + " --format json");
   ASSERT_EQ(json.status, 0) << json.out;
   auto j = nlohmann::json::parse(json.out);
+  EXPECT_EQ(j["schema"], "kvp-plan-1");
   EXPECT_EQ(j["status"], "solved");
-  EXPECT_GE(j["plan"]["size"]["branch_points"].get<int>(), 1);
-  EXPECT_TRUE(j["validation"].is_object());
+  EXPECT_GE(j["details"]["size"]["branch_points"].get<int>(), 1);
+  EXPECT_TRUE(j["details"]["validation"].is_object());
+  int branches = 0;
+  for (const auto& n : j["nodes"]) branches += n["kind"] == "branch";
+  EXPECT_GE(branches, 1);
 
   CliRun dot = run(files + " --format dot");
   ASSERT_EQ(dot.status, 0);
