@@ -208,8 +208,10 @@ XML
 }
 
 # The roles (deploy/security/README.md, "Roles"). Topic names without the rt/kvp/ prefix.
-identity server server "plan execution_status step_command" \
-  "plan_request cancel world_state step_result agent_status"
+# A server announces itself (server_presence) and, as a standby, follows the active server's
+# plans and statuses (server/README.md, "Standby servers").
+identity server server "plan execution_status step_command server_presence" \
+  "plan_request cancel world_state step_result agent_status server_presence plan execution_status"
 # The simulator publishes the observable world and its truth, and reads the simulated agents'
 # effects (WorldState "agent/<robot>/<role>").
 identity simulator world-source "world_state" "world_state"

@@ -258,6 +258,14 @@ Valid validate(const Plan& m) {
       }
     }
   }
+  KVP_TRY(check_count(m.world_overrides, kMaxPlanNodes, "plan.world_overrides"));
+  for (size_t i = 0; i < m.world_overrides.size(); ++i) {
+    const auto& o = m.world_overrides[i];
+    const auto where = fmt::format("plan.world_overrides[{}]", i);
+    KVP_TRY(check_text(o.fact, kMaxReasonBytes, where + ".fact"));
+    KVP_TRY(check_text(o.problem_value, kMaxReasonBytes, where + ".problem_value"));
+    KVP_TRY(check_text(o.world_value, kMaxReasonBytes, where + ".world_value"));
+  }
   return {};
 }
 
@@ -320,6 +328,7 @@ Valid validate(const ExecutionStatus& m) {
     KVP_TRY(check_outcome(e.outcome, where + ".outcome"));
     KVP_TRY(check_text(e.robot_id, kMaxIdBytes, where + ".robot_id"));
     KVP_TRY(check_enum(e.role, kRoleMax, where + ".role"));
+    KVP_TRY(check_enum(e.state, kNodeStateMax, where + ".state"));
   }
   KVP_TRY(check_enum(m.in_flight.role, kRoleMax, "execution_status.in_flight.role"));
   KVP_TRY(check_text(m.in_flight.action, kMaxIdBytes, "execution_status.in_flight.action"));

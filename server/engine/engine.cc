@@ -38,8 +38,8 @@ uint64_t content_fingerprint(const msg::PlanRequest& r) {
   mix(r.problem);
   mix(r.goal);
   for (const auto& robot : r.robot_ids) mix(robot);
-  mix(fmt::format("{}|{}|{}", r.options.time_limit, static_cast<int>(r.options.mode),
-                  r.options.max_replans));
+  mix(fmt::format("{}|{}|{}|{}", r.options.time_limit, static_cast<int>(r.options.mode),
+                  r.options.max_replans, r.options.ignore_world));
   return h == 0 ? 1 : h;
 }
 
@@ -86,7 +86,10 @@ struct Engine::Record {
   uint32_t replans_left = 0;
   std::string robot;
   std::vector<ExecutedStep> history;
-  std::vector<msg::ExecutedStep> executed;  // the same steps as the wire carries them
+  // Every step sent, in start order across revisions (ExecutionStatus.executed); the entry of
+  // the step being executed. The kDone ones are `history`.
+  std::vector<msg::ExecutedStep> executed;
+  std::optional<size_t> executed_current;
   // Resumed from an earlier server run: the step in flight was that run's; the answer to the
   // query about it decides (never re-sent under the old id). Without the plan it belonged to
   // (a restart from the journal) the request is replanned once that step is settled.
@@ -172,13 +175,45 @@ void Engine::keep_finished(const msg::ExecutionStatus& status, uint64_t fp) {
   }
 }
 
+void Engine::open_executed(Record& r) {
+  const auto& n = r.plan->nodes[*r.node];
+  msg::ExecutedStep e;
+  e.revision = r.revision;
+  e.step_id = n.step_id;
+  e.action = n.action;
+  e.arguments = r.sent_arguments;
+  e.robot_id = r.robot;
+  e.role = n.role;
+  e.start = r.step_started;
+  e.state = msg::NodeState::kActive;
+  e.sensed = n.sensed;
+  r.executed_current = r.executed.size();
+  r.executed.push_back(std::move(e));
+}
+
+void Engine::close_executed(Record& r, msg::NodeState state, const msg::Outcome& outcome) {
+  if (!r.executed_current || *r.executed_current >= r.executed.size()) return;
+  auto& e = r.executed[*r.executed_current];
+  e.state = state;
+  e.end = msg::now();
+  e.outcome = outcome;
+  r.executed_current.reset();
+}
+
 void Engine::publish(Record& r) {
   auto& s = r.status;
   s.reason = msg::bounded(std::move(s.reason));
   s.revision = r.revision;
   s.active_steps.clear();
   s.nodes.clear();
+  const msg::Time now = msg::now();
   if (r.plan) {
+    // Step ids are per revision: every branch and executed step names the revision of the plan
+    // it was taken on (r.plan's, which r.revision passes while a replanning is under way).
+    const uint32_t rev = r.plan->revision;
+    for (auto& b : s.branches) {
+      if (b.revision == 0) b.revision = rev;
+    }
     for (size_t i = 0; i < r.plan->nodes.size(); ++i) {
       s.nodes.push_back({r.plan->nodes[i].step_id, r.node_states[i]});
     }
@@ -203,7 +238,7 @@ void Engine::publish(Record& r) {
   s.effects.clear();
   for (const auto& [source, sequence] : r.effects) s.effects.push_back({source, sequence});
   s.replans_left = r.replans_left;
-  s.stamp = msg::now();
+  s.stamp = now;
   out_.publish_status(s);
 }
 
@@ -535,6 +570,7 @@ void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
       if (v != r.sensed.end() && v->second.kind == msg::OutcomeKind::kValue) arg = v->second.value;
     }
   }
+  open_executed(r);  // with the arguments as sent
   if (!agents_.alive(r.robot, n.role)) {
     step_failed(r, fmt::format("agent {} is not alive", agent_name(r.robot, n.role)), true, now);
     return;
@@ -647,8 +683,7 @@ void Engine::step_succeeded(Record& r, const msg::StepResult& result, TimePoint 
   r.node_states[node] = msg::NodeState::kDone;
   r.done_steps += 1;
   r.history.push_back({n.action, r.sent_arguments, result.outcome});
-  r.executed.push_back({r.revision, n.step_id, n.action, r.sent_arguments, n.sensed, result.outcome,
-                        r.robot, n.role, r.step_started, msg::now()});
+  close_executed(r, msg::NodeState::kDone, result.outcome);
   if (!result.effect.source_id.empty()) {
     auto& seq = r.effects[result.effect.source_id];
     seq = std::max(seq, result.effect.sequence_number);
@@ -679,6 +714,7 @@ void Engine::step_failed(Record& r, const std::string& why, bool can_replan, Tim
   if (r.node) {
     r.node_states[*r.node] = msg::NodeState::kFailed;
     command_owner_.erase({r.command_incarnation, r.command_id});
+    close_executed(r, msg::NodeState::kFailed, {});
   }
   r.node.reset();
   r.querying = false;
@@ -858,7 +894,10 @@ void Engine::on_tick(TimePoint now) {
 }
 
 void Engine::finish(Record& r, msg::RequestState state, const std::string& reason) {
-  if (r.node) command_owner_.erase({r.command_incarnation, r.command_id});
+  if (r.node) {
+    command_owner_.erase({r.command_incarnation, r.command_id});
+    close_executed(r, msg::NodeState::kFailed, {});  // stopped (canceled) or given up
+  }
   r.node.reset();
   r.cancel->store(true);  // a planning job still running may stop
   r.status.state = state;
@@ -892,6 +931,7 @@ void Engine::adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& 
   r.robot = st.queue_position == 0 ? st.robot_id : std::string();
   r.executed = st.executed;
   for (const auto& e : st.executed) {
+    if (e.state != msg::NodeState::kDone) continue;
     r.history.push_back({e.action, e.arguments, e.outcome});
     if (!e.sensed.empty() && e.outcome.kind != msg::OutcomeKind::kNone)
       r.sensed[e.sensed] = e.outcome;
@@ -981,6 +1021,14 @@ void Engine::adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& 
     r.adopted_step = true;
     r.sent_at = now;
     command_owner_[{f.incarnation, f.command_id}] = key;
+    for (size_t i = r.executed.size(); i-- > 0;) {
+      const auto& e = r.executed[i];
+      if (e.state == msg::NodeState::kActive && e.step_id == f.step_id && e.action == f.action) {
+        r.executed_current = i;
+        break;
+      }
+    }
+    if (!r.executed_current) open_executed(r);
     if (st.state == msg::RequestState::kCanceling) {
       r.canceling = true;
       r.cancel->store(true);
@@ -1008,7 +1056,7 @@ void Engine::adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& 
   // Between two steps of the plan: continue after the last step of this revision that ran.
   uint32_t next = 0;
   for (auto e = r.executed.rbegin(); e != r.executed.rend() && next == 0; ++e) {
-    if (e->revision != r.revision) continue;
+    if (e->revision != r.revision || e->state != msg::NodeState::kDone) continue;
     for (const auto& n : r.plan->nodes) {
       if (n.kind == msg::NodeKind::kAction && n.step_id == e->step_id && !n.edges.empty()) {
         next = n.edges.front().child;
@@ -1030,6 +1078,9 @@ void Engine::resume_unrun_step(Record& r, const std::string& why, TimePoint now)
   command_owner_.erase({r.command_incarnation, r.command_id});
   const uint32_t node = *r.node;
   r.adopted_step = false;
+  // Its entry goes: the step did not run (dispatch opens a new one).
+  if (r.executed_current && *r.executed_current + 1 == r.executed.size()) r.executed.pop_back();
+  r.executed_current.reset();
   r.node.reset();
   if (r.replan_after_step) {
     r.replan_after_step = false;

@@ -126,6 +126,10 @@ class Engine {
   Record* find_active(const RequestKey& key);
   void refuse_reused_id(const msg::PlanRequest& request, const msg::ExecutionStatus& earlier);
   void query_result(Record& r, TimePoint now);
+  /// The current step's entry in ExecutionStatus.executed: opened when its command is first
+  /// sent, closed with its result.
+  void open_executed(Record& r);
+  void close_executed(Record& r, msg::NodeState state, const msg::Outcome& outcome);
   /// An adopted step the agent reports it never ran: send it again under this run's id.
   void resume_unrun_step(Record& r, const std::string& why, TimePoint now);
   void replan_or_fail(Record& r, const std::string& reason, TimePoint now);

@@ -37,6 +37,7 @@ json request_to_json(const msg::PlanRequest& r) {
           {"time_limit", r.options.time_limit},
           {"mode", static_cast<int>(r.options.mode)},
           {"max_replans", r.options.max_replans},
+          {"ignore_world", r.options.ignore_world},
           {"stamp", time_json(r.stamp)}};
 }
 
@@ -54,6 +55,7 @@ msg::PlanRequest request_from_json(const json& j) {
   if (mode < 0 || mode > msg::kModeMax) throw std::out_of_range("mode");
   r.options.mode = static_cast<msg::Mode>(mode);
   r.options.max_replans = j.at("max_replans").get<uint32_t>();
+  r.options.ignore_world = j.value("ignore_world", false);
   r.stamp = time_of(j.at("stamp"));
   return r;
 }
@@ -69,13 +71,16 @@ json resumable_to_json(const msg::ExecutionStatus& s) {
                         {"outcome", outcome_json(e.outcome)},
                         {"robot_id", e.robot_id},
                         {"role", static_cast<int>(e.role)},
-                        {"started", time_json(e.started)},
-                        {"ended", time_json(e.ended)}});
+                        {"start", time_json(e.start)},
+                        {"end", time_json(e.end)},
+                        {"state", static_cast<int>(e.state)}});
   }
   json effects = json::array();
   for (const auto& d : s.effects) effects.push_back({d.source_id, d.sequence_number});
   json branches = json::array();
-  for (const auto& b : s.branches) branches.push_back({b.step_id, outcome_json(b.outcome)});
+  for (const auto& b : s.branches) {
+    branches.push_back({b.step_id, outcome_json(b.outcome), b.revision});
+  }
   const auto& f = s.in_flight;
   return {{"request_id", s.request_id},
           {"client_id", s.client_id},
@@ -116,12 +121,21 @@ msg::ExecutionStatus resumable_from_json(const json& j) {
   s.robot_id = j.at("robot_id").get<std::string>();
   s.queue_position = j.at("queue_position").get<uint32_t>();
   for (const auto& e : j.at("executed")) {
-    s.executed.push_back({e.at("revision").get<uint32_t>(), e.at("step_id").get<uint32_t>(),
-                          e.at("action").get<std::string>(),
-                          e.at("arguments").get<std::vector<std::string>>(),
-                          e.at("sensed").get<std::string>(), outcome_of(e.at("outcome")),
-                          e.at("robot_id").get<std::string>(), role_of(e.at("role")),
-                          time_of(e.at("started")), time_of(e.at("ended"))});
+    msg::ExecutedStep x;
+    x.revision = e.at("revision").get<uint32_t>();
+    x.step_id = e.at("step_id").get<uint32_t>();
+    x.action = e.at("action").get<std::string>();
+    x.arguments = e.at("arguments").get<std::vector<std::string>>();
+    x.sensed = e.at("sensed").get<std::string>();
+    x.outcome = outcome_of(e.at("outcome"));
+    x.robot_id = e.at("robot_id").get<std::string>();
+    x.role = role_of(e.at("role"));
+    x.start = time_of(e.at("start"));
+    x.end = time_of(e.at("end"));
+    const int state = e.at("state").get<int>();
+    if (state < 0 || state > msg::kNodeStateMax) throw std::out_of_range("node state");
+    x.state = static_cast<msg::NodeState>(state);
+    s.executed.push_back(std::move(x));
   }
   const auto& f = j.at("in_flight");
   s.in_flight = {f.at("incarnation").get<uint64_t>(),
@@ -137,7 +151,7 @@ msg::ExecutionStatus resumable_from_json(const json& j) {
     s.effects.push_back({d.at(0).get<std::string>(), d.at(1).get<uint64_t>()});
   }
   for (const auto& b : j.at("branches")) {
-    s.branches.push_back({b.at(0).get<uint32_t>(), outcome_of(b.at(1))});
+    s.branches.push_back({b.at(0).get<uint32_t>(), outcome_of(b.at(1)), b.at(2).get<uint32_t>()});
   }
   s.replans_left = j.at("replans_left").get<uint32_t>();
   return s;

@@ -355,7 +355,10 @@ TEST(Client, LostServerEndsTheRequestWithAnError) {
   ASSERT_TRUE(server);
   auto client = make_client(kServerLost);
   ASSERT_TRUE(client);
-  auto handle = client->request(plan_request("mobile-manipulation", true));
+  // No standby here: the client waits `takeover` for another server, then reports it lost.
+  Timeouts t;
+  t.takeover = 1s;
+  auto handle = client->request(plan_request("mobile-manipulation", true), {}, t);
   ASSERT_TRUE(handle);
   ASSERT_TRUE(handle->wait_for_status(
       [](const msg::ExecutionStatus& s) { return s.state == msg::RequestState::kExecuting; },
@@ -366,11 +369,14 @@ TEST(Client, LostServerEndsTheRequestWithAnError) {
   const auto& outcome = handle->result().get();
   ASSERT_FALSE(outcome);
   EXPECT_EQ(outcome.error().code, ErrorCode::kServerLost);
+  EXPECT_NE(outcome.error().message.find("no standby server took it over"), std::string::npos)
+      << outcome.error().message;
   EXPECT_LT(std::chrono::steady_clock::now() - killed, 5s);
 
   // Following the orphaned request afterwards ends at once too, not after a time-out.
   Timeouts no_answer_limit;
   no_answer_limit.answer = 0ms;
+  no_answer_limit.takeover = 1s;
   auto again = client->follow(handle->request_id(), {}, no_answer_limit);
   ASSERT_TRUE(again);
   ASSERT_TRUE(ready(again->result(), 2s));

@@ -337,7 +337,8 @@ TEST(Security, EachRoleGetsExactlyThePermissionsOfItsRole) {
   // identity -> the intruder's entities its own access control must allow (all others refused
   // with "Not Allowed By Security"), deploy/security/README.md "Identities and roles".
   const std::map<std::string, std::set<std::string>> allowed = {
-      {"server", {"step_command writer"}},
+      // A standby server follows the active one's plans and statuses.
+      {"server", {"step_command writer", "plan reader", "execution_status reader"}},
       {"simulator", {"world_state writer"}},
       {"scene", {}},
       {"monitor", {"plan reader", "execution_status reader"}},

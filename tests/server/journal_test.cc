@@ -155,17 +155,19 @@ msg::ExecutionStatus random_resumable(std::mt19937& rng, const std::string& id) 
   s.queue_position = rng() % 3;
   const size_t steps = rng() % 12;
   for (size_t i = 0; i < steps; ++i) {
-    s.executed.push_back(
-        {static_cast<uint32_t>(1 + rng() % 3),
-         static_cast<uint32_t>(rng() % 40),
-         random_text(rng, 12),
-         {random_text(rng, 6), random_text(rng, 6)},
-         random_text(rng, 20),
-         random_outcome(rng),
-         random_text(rng, 8),
-         static_cast<msg::Role>(rng() % 4),
-         {static_cast<int32_t>(rng() % 100000), static_cast<uint32_t>(rng() % 1000000000u)},
-         {static_cast<int32_t>(rng() % 100000), static_cast<uint32_t>(rng() % 1000000000u)}});
+    msg::ExecutedStep e;
+    e.revision = static_cast<uint32_t>(1 + rng() % 3);
+    e.step_id = static_cast<uint32_t>(rng() % 40);
+    e.action = random_text(rng, 12);
+    e.arguments = {random_text(rng, 6), random_text(rng, 6)};
+    e.sensed = random_text(rng, 20);
+    e.outcome = random_outcome(rng);
+    e.robot_id = random_text(rng, 8);
+    e.role = static_cast<msg::Role>(rng() % 4);
+    e.start = {static_cast<int32_t>(rng() % 100000), static_cast<uint32_t>(rng() % 1000000000u)};
+    e.end = {static_cast<int32_t>(rng() % 100000), static_cast<uint32_t>(rng() % 1000000000u)};
+    e.state = static_cast<msg::NodeState>(1 + rng() % 3);
+    s.executed.push_back(std::move(e));
   }
   if (rng() % 2) {
     s.in_flight = {(static_cast<uint64_t>(rng()) << 32) | rng(),
@@ -179,7 +181,8 @@ msg::ExecutionStatus random_resumable(std::mt19937& rng, const std::string& id) 
                    {static_cast<int32_t>(rng() % 100000), 5}};
   }
   s.effects = {{random_text(rng, 10), (static_cast<uint64_t>(rng()) << 32) | rng()}};
-  s.branches = {{static_cast<uint32_t>(rng() % 40), random_outcome(rng)}};
+  s.branches = {
+      {static_cast<uint32_t>(rng() % 40), random_outcome(rng), static_cast<uint32_t>(rng() % 4)}};
   s.replans_left = rng() % 5;
   return s;
 }
@@ -205,6 +208,7 @@ TEST(Journal, AnInterruptedRequestComesBackWithItsRequestAndItsLastProgress) {
       r.goal = random_text(rng, 20);
       r.options = {0.5 * (rng() % 10), msg::Mode::kPlanAndExecute,
                    static_cast<uint32_t>(rng() % 4)};
+      r.options.ignore_world = rng() % 2 == 0;
       r.stamp = {static_cast<int32_t>(rng() % 100000), 7};
       requests.push_back(r);
       msg::ExecutionStatus s;

@@ -22,6 +22,7 @@ inline void expect_truthful_force_sensing(const client::Result<client::Outcome>&
   std::map<std::string, bool> taken;
   std::map<std::string, int> transfers;  // container -> transfers
   for (const auto& e : outcome->status.executed) {
+    if (e.state != msg::NodeState::kDone) continue;  // a failed step did nothing
     if (!e.sensed.empty()) taken[e.sensed] = e.outcome.flag;
     if (e.action == "transferFast") {
       EXPECT_EQ(e.arguments.at(0), "c2");

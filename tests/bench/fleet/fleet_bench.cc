@@ -9,9 +9,9 @@
 //
 //   nice -n 10 build/tests/bench/fleet/kvp_fleet_bench --robots 50 --requests 500
 //
-// --kill-active-after N starts a second kvp-server (a standby) and SIGKILLs the first after N
-// requests have ended. Off by default: the standby takeover of issue 14 lands separately, and
-// until it does the killed server's running requests end ABORTED.
+// --kill-active-after N starts a second kvp-server (a standby) and SIGKILLs the active one after
+// N requests have ended; the standby takes the running requests over (server/README.md,
+// "Standby servers"). Off by default.
 
 #include <algorithm>
 #include <chrono>
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
                  "Discovery/MaxAutoParticipantIndex for every process (0: the default, 119)");
   app.add_option("--kill-active-after", kill_after,
                  "start a standby kvp-server and SIGKILL the first after this many requests "
-                 "ended (0: off; needs the standby of issue 14)");
+                 "ended (0: off)");
   CLI11_PARSE(app, argc, argv);
   if (containers <= 0) containers = std::min(requests, 2 * robots);
 
