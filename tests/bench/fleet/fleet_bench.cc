@@ -111,6 +111,7 @@ int main(int argc, char** argv) {
   std::map<msg::RequestState, int> states;
   int ended = 0;
   bool killed = false;
+  int killed_index = 0;  // the server SIGKILLed (the active one)
   const auto t0 = Clock::now();
   for (int first = 1; first <= requests; first += containers) {
     const int wave = (first - 1) / containers;
@@ -151,7 +152,13 @@ int main(int argc, char** argv) {
       }
       if (kill_after > 0 && !killed && ended >= kill_after) {
         std::fprintf(stderr, "SIGKILL of the active server after %d requests\n", ended);
-        fleet.kill_server(0);
+        // The active one of the two (the servers choose it themselves).
+        auto* second = fleet.server(1);
+        killed_index = second && second->output().find("active (epoch") != std::string::npos &&
+                               second->output().find("stepping down") == std::string::npos
+                           ? 1
+                           : 0;
+        fleet.kill_server(killed_index);
         killed = true;
       }
       std::this_thread::sleep_for(20ms);
@@ -196,7 +203,17 @@ int main(int argc, char** argv) {
   fmt::print("| robots used / requests per robot (min/median/max) | {} / {}/{}/{} |\n",
              per_robot.size(), spread_load.min, spread_load.median, spread_load.max);
   fmt::print("| statuses with a queue position | {} |\n", queued_statuses);
-  if (kill_after > 0) fmt::print("| active server SIGKILLed after | {} requests |\n", kill_after);
+  if (kill_after > 0) {
+    fmt::print("| active server SIGKILLed after | {} requests |\n", kill_after);
+    // The standby's own measure: from the active server seen gone to the requests resumed.
+    std::string took = "no takeover logged";
+    if (auto* standby = fleet.server(1 - killed_index)) {
+      const auto log = standby->output();
+      const auto at = log.find("took over ");
+      if (at != std::string::npos) took = log.substr(at, log.find('\n', at) - at);
+    }
+    fmt::print("| standby | {} |\n", took);
+  }
   fmt::print("\n| process | VmRSS start (MiB) | VmRSS end (MiB) |\n|---|---|---|\n");
   std::vector<long> agents_start, agents_end;
   for (const auto& [label, kib] : rss_start) {
