@@ -213,6 +213,27 @@ int main(int argc, char** argv) {
       if (at != std::string::npos) took = log.substr(at, log.find('\n', at) - at);
     }
     fmt::print("| standby | {} |\n", took);
+    // Steps that failed, or were sent again, after the takeover: what resuming could not
+    // settle by asking the agents.
+    if (auto* standby = fleet.server(1 - killed_index)) {
+      const auto log = standby->output();
+      size_t at = log.find("took over ");
+      size_t failed = 0, resent = 0;
+      std::string first;
+      while (at != std::string::npos && at < log.size()) {
+        const size_t end = log.find('\n', at);
+        const std::string line = log.substr(at, end == std::string::npos ? end : end - at);
+        const bool f = line.find(" failed: ") != std::string::npos ||
+                       line.find(" rejected: ") != std::string::npos;
+        const bool r = line.find("sending it again") != std::string::npos;
+        failed += f;
+        resent += r;
+        if ((f || r) && first.empty()) first = line;
+        at = end == std::string::npos ? end : end + 1;
+      }
+      fmt::print("| steps failed / sent again after the takeover | {} / {}{} |\n", failed, resent,
+                 first.empty() ? "" : " (first: " + first + ")");
+    }
   }
   fmt::print("\n| process | VmRSS start (MiB) | VmRSS end (MiB) |\n|---|---|---|\n");
   std::vector<long> agents_start, agents_end;
