@@ -95,6 +95,11 @@ struct Engine::Record {
   // (a restart from the journal) the request is replanned once that step is settled.
   bool adopted_step = false;
   bool replan_after_step = false;
+  // Resumed by this run: before a step is sent, a command of an earlier run that the agent's
+  // heartbeat names and no status did is asked about (probe_unknown_command); those asked.
+  bool resumed = false;
+  bool probing = false;
+  std::set<std::pair<uint64_t, uint64_t>> probed;
   std::shared_ptr<std::atomic<bool>> cancel = std::make_shared<std::atomic<bool>>(false);
   bool planning = false;
   bool canceling = false;
@@ -570,6 +575,7 @@ void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
       if (v != r.sensed.end() && v->second.kind == msg::OutcomeKind::kValue) arg = v->second.value;
     }
   }
+  if (r.resumed && agent && probe_unknown_command(r, *agent, now)) return;
   open_executed(r);  // with the arguments as sent
   if (!agents_.alive(r.robot, n.role)) {
     step_failed(r, fmt::format("agent {} is not alive", agent_name(r.robot, n.role)), true, now);
@@ -632,6 +638,16 @@ void Engine::on_step_result(const msg::StepResult& result, TimePoint now) {
   }
   Record& r = *rp;
   if (result.robot_id != r.robot || result.role != r.plan->nodes[*r.node].role) return;
+  if (r.probing) {
+    r.probing = false;
+    const bool this_step = result.request_id == r.request.request_id &&
+                           result.step_id == r.plan->nodes[*r.node].step_id;
+    if (!this_step) {
+      // Another step's command (e.g. the one before): nothing of this step ran yet.
+      resume_unrun_step(r, "the agent's last command was another step's", now);
+      return;
+    }
+  }
   switch (result.state) {
     case msg::StepState::kAccepted:
       r.acked = true;
@@ -937,6 +953,7 @@ void Engine::adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& 
       r.sensed[e.sensed] = e.outcome;
   }
   for (const auto& d : st.effects) r.effects[d.source_id] = d.sequence_number;
+  r.resumed = true;
   r.status.reason = fmt::format("resumed by server run {:016x} from run {:016x}", incarnation_,
                                 st.server_incarnation);
   active_.emplace(key, std::move(record));
@@ -1021,6 +1038,7 @@ void Engine::adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& 
     r.adopted_step = true;
     r.sent_at = now;
     command_owner_[{f.incarnation, f.command_id}] = key;
+    r.probed.insert({f.incarnation, f.command_id});  // known: never asked about as unknown
     for (size_t i = r.executed.size(); i-- > 0;) {
       const auto& e = r.executed[i];
       if (e.state == msg::NodeState::kActive && e.step_id == f.step_id && e.action == f.action) {
@@ -1070,6 +1088,34 @@ void Engine::adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& 
   }
   r.status.state = msg::RequestState::kExecuting;
   dispatch(r, next, now);
+}
+
+bool Engine::probe_unknown_command(Record& r, const AgentInfo& agent, TimePoint now) {
+  // After a takeover the agent may run, or have just run, a command of an earlier server run
+  // that no status told this one of (lost with that run). Its heartbeat names it: ask about it
+  // before sending anything. If it is this very step, its answer settles the step, which is
+  // then never sent again.
+  const auto& hb = agent.last;
+  std::pair<uint64_t, uint64_t> cmd{0, 0};
+  if (hb.current_command_id != 0 && hb.current_incarnation != incarnation_) {
+    cmd = {hb.current_incarnation, hb.current_command_id};
+  } else if (hb.last_command_id != 0 && hb.last_incarnation != incarnation_) {
+    cmd = {hb.last_incarnation, hb.last_command_id};
+  }
+  if (cmd.second == 0 || command_owner_.contains(cmd) || r.probed.contains(cmd)) return false;
+  r.probed.insert(cmd);
+  command_owner_.erase({r.command_incarnation, r.command_id});  // the id dispatch just took
+  r.command_incarnation = cmd.first;
+  r.command_id = cmd.second;
+  r.agent_incarnation = hb.agent_incarnation;
+  r.adopted_step = true;
+  r.probing = true;
+  r.sent_at = now;
+  command_owner_[cmd] = r.key;
+  open_executed(r);  // this step's entry, in case the command is this step's
+  query_result(r, now);
+  publish(r);
+  return true;
 }
 
 void Engine::resume_unrun_step(Record& r, const std::string& why, TimePoint now) {

@@ -130,6 +130,9 @@ class Engine {
   /// sent, closed with its result.
   void open_executed(Record& r);
   void close_executed(Record& r, msg::NodeState state, const msg::Outcome& outcome);
+  /// A resumed request about to send a step to `agent`: if the agent's heartbeat names a
+  /// command of an earlier run nobody here knows, ask about it first (true: asked).
+  bool probe_unknown_command(Record& r, const AgentInfo& agent, TimePoint now);
   /// An adopted step the agent reports it never ran: send it again under this run's id.
   void resume_unrun_step(Record& r, const std::string& why, TimePoint now);
   void replan_or_fail(Record& r, const std::string& reason, TimePoint now);

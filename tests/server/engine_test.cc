@@ -711,3 +711,119 @@ TEST_F(EngineTest, NoAliveAgentNamesTheMissingRole) {
       << reason;
   EXPECT_TRUE(out.commands.empty());
 }
+
+// Standby takeover (issue 14): a second engine (another server run) resumes what the first was
+// executing, from the first's last status and plan, as a standby does.
+namespace {
+
+struct Takeover : EngineTest {
+  Recorder out_b;
+  std::unique_ptr<Engine> b;  // the server run that takes over
+  msg::Plan plan_a;
+
+  // Runs request "q" (a 3-step line plan) on engine A until its second step was sent.
+  msg::ExecutionStatus run_a_to_second_step() {
+    engine->on_agent_status(heartbeat(*engine, msg::Role::kArm, 7, 0, 0), now);
+    engine->on_request(request("q", true), now);
+    engine->on_plan(line_plan(out.jobs[0], 3), now);
+    plan_a = out.plans.back();
+    complete();  // step 1 done, step 2 sent
+    b = std::make_unique<Engine>(out_b, config, std::vector<std::string>{"r1"});
+    return out.statuses.back();
+  }
+  // A heartbeat of the arm agent naming commands of engine A.
+  msg::AgentStatus beat_of_a(uint64_t current, uint64_t last) const {
+    auto s = heartbeat(*engine, msg::Role::kArm, 7, current, last);
+    return s;
+  }
+  size_t b_executes(uint32_t step_id) const { return executes_of_step(out_b, step_id); }
+};
+
+}  // namespace
+
+TEST_F(Takeover, TheStepInFlightIsAskedAboutUnderTheDeadRunsIdAndNeverSentAgain) {
+  const auto st = run_a_to_second_step();
+  const auto c2 = out.commands.back();
+  ASSERT_EQ(st.in_flight.command_id, c2.command_id);  // the status named it before it was sent
+  EXPECT_EQ(st.in_flight.incarnation, engine->incarnation());
+  b->on_agent_status(beat_of_a(c2.command_id, 0), now);
+  b->adopt(request("q", true), st, plan_a, now);
+  ASSERT_FALSE(out_b.commands.empty());
+  EXPECT_EQ(out_b.commands.back().kind, msg::CommandKind::kQuery);
+  EXPECT_EQ(out_b.commands.back().incarnation, engine->incarnation());
+  EXPECT_EQ(out_b.commands.back().command_id, c2.command_id);
+  EXPECT_EQ(b_executes(c2.step_id), 0u);
+  b->on_step_result(result_of(c2, msg::StepState::kSucceeded), now);  // the agent's answer
+  ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kExecute);
+  EXPECT_EQ(out_b.commands.back().incarnation, b->incarnation());
+  EXPECT_EQ(out_b.commands.back().revision, 1u);  // the same plan, followed on
+  EXPECT_NE(out_b.commands.back().step_id, c2.step_id);
+  EXPECT_EQ(b_executes(c2.step_id), 0u);
+  b->on_step_result(result_of(out_b.commands.back(), msg::StepState::kSucceeded), now);
+  EXPECT_EQ(out_b.last_state(), msg::RequestState::kSucceeded);
+  // The executed steps, across both runs: three, each once, all done.
+  const auto& executed = out_b.statuses.back().executed;
+  ASSERT_EQ(executed.size(), 3u);
+  for (const auto& e : executed) EXPECT_EQ(e.state, msg::NodeState::kDone) << e.action;
+  EXPECT_EQ(out_b.statuses.back().slot, 0u);
+}
+
+TEST_F(Takeover, AStepTheAgentNeverReceivedIsSentAgainUnderTheNewRunsId) {
+  const auto st = run_a_to_second_step();
+  const auto c2 = out.commands.back();
+  b->on_agent_status(beat_of_a(0, out.commands.front().command_id), now);
+  b->adopt(request("q", true), st, plan_a, now);
+  auto never = result_of(c2, msg::StepState::kRejected);
+  never.reason = "was never received by this agent run";
+  b->on_step_result(never, now);
+  // Before sending it: the agent's last command (step 1's, of the dead run) is asked about.
+  ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kQuery);
+  EXPECT_EQ(out_b.commands.back().command_id, out.commands.front().command_id);
+  b->on_step_result(result_of(out.commands.front(), msg::StepState::kSucceeded), now);
+  ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kExecute);
+  EXPECT_EQ(out_b.commands.back().step_id, c2.step_id);
+  EXPECT_EQ(out_b.commands.back().incarnation, b->incarnation());
+  EXPECT_EQ(b_executes(c2.step_id), 1u);
+}
+
+TEST_F(Takeover, ACommandOnlyTheAgentKnowsIsAskedAboutBeforeTheStepIsSent) {
+  // The dead run's status naming step 2's command was lost: the standby's last status shows
+  // step 1 done and nothing in flight, but the agent's heartbeat names step 2's command.
+  auto st = run_a_to_second_step();
+  const auto c2 = out.commands.back();
+  st.in_flight = {};
+  for (auto& n : st.nodes) {
+    if (n.step_id == c2.step_id) n.state = msg::NodeState::kPending;
+  }
+  st.executed.pop_back();
+  b->on_agent_status(beat_of_a(c2.command_id, 0), now);
+  b->adopt(request("q", true), st, plan_a, now);
+  ASSERT_FALSE(out_b.commands.empty());
+  EXPECT_EQ(out_b.commands.back().kind, msg::CommandKind::kQuery);
+  EXPECT_EQ(out_b.commands.back().command_id, c2.command_id);
+  EXPECT_EQ(b_executes(c2.step_id), 0u) << "step 2 sent while the agent may be running it";
+  b->on_step_result(result_of(c2, msg::StepState::kRunning), now);
+  b->on_step_result(result_of(c2, msg::StepState::kSucceeded), now);
+  EXPECT_EQ(b_executes(c2.step_id), 0u) << "step 2 ran already: never sent again";
+  ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kExecute);
+  EXPECT_NE(out_b.commands.back().step_id, c2.step_id);
+}
+
+TEST_F(Takeover, ALastCommandOfAnotherStepDoesNotHoldTheNextStep) {
+  auto st = run_a_to_second_step();
+  const auto c1 = out.commands.front();
+  const auto c2 = out.commands.back();
+  st.in_flight = {};
+  for (auto& n : st.nodes) {
+    if (n.step_id == c2.step_id) n.state = msg::NodeState::kPending;
+  }
+  st.executed.pop_back();
+  b->on_agent_status(beat_of_a(0, c1.command_id), now);  // it last ran step 1
+  b->adopt(request("q", true), st, plan_a, now);
+  ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kQuery);
+  EXPECT_EQ(out_b.commands.back().command_id, c1.command_id);
+  b->on_step_result(result_of(c1, msg::StepState::kSucceeded), now);
+  ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kExecute);
+  EXPECT_EQ(out_b.commands.back().step_id, c2.step_id);
+  EXPECT_EQ(b_executes(c2.step_id), 1u);
+}
