@@ -11,6 +11,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "idl/msg/incarnation.h"
 #include "idl/msg/time.h"
 #include "idl/msg/validate.h"
 
@@ -18,13 +19,6 @@ namespace kvp::drivers {
 namespace {
 
 constexpr intptr_t kCommandsToken = 1;
-
-uint64_t random_incarnation() {
-  std::random_device rd;
-  uint64_t v = 0;
-  while (v == 0) v = (static_cast<uint64_t>(rd()) << 32) ^ rd();
-  return v;
-}
 
 const char* state_name(msg::StepState s) {
   switch (s) {
@@ -86,7 +80,7 @@ Agent::Agent(AgentConfig config, Backend& backend, dds::Reader<msg::StepCommand>
       results_(std::move(results)),
       status_(std::move(status)),
       waitset_(std::move(waitset)),
-      incarnation_(random_incarnation()) {
+      incarnation_(msg::random_incarnation()) {
   if (!config_.execution_log.empty()) {
     execution_log_ = std::fopen(config_.execution_log.c_str(), "a");
     if (execution_log_ == nullptr) {

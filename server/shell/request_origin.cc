@@ -6,6 +6,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "server/engine/engine.h"
+
 namespace kvp::server {
 
 std::optional<RequestOrigins> RequestOrigins::from_environment() {
@@ -45,7 +47,7 @@ void RequestOrigins::on_request(const msg::PlanRequest& request, dds_entity_t re
   spdlog::info("request {} (client id {}) from {}", request.request_id, request.client_id,
                describe(writer));
   // Requests are named by (client_id, request_id) (idl/README.md, "Identity").
-  const std::string key = request.client_id + '\x1f' + request.request_id;
+  const std::string key = to_string(RequestKey{request.client_id, request.request_id});
   if (!writer || writers_.contains(key)) return;
   writers_.emplace(key, *writer);
   order_.push_back(key);
@@ -60,7 +62,7 @@ bool RequestOrigins::allow_cancel(const msg::Cancel& cancel, dds_entity_t reader
                                   dds_instance_handle_t publication) {
   if (!secured()) return true;
   const auto writer = dds::writer_participant(reader, publication);
-  const auto it = writers_.find(cancel.client_id + '\x1f' + cancel.request_id);
+  const auto it = writers_.find(to_string(RequestKey{cancel.client_id, cancel.request_id}));
   if (it == writers_.end()) {
     spdlog::warn("cancel of request {} from {} refused: the request's origin is unknown",
                  cancel.request_id, describe(writer));

@@ -1,4 +1,5 @@
 #include "robot_fleet.h"
+#include "file_text.h"
 
 #include <unistd.h>
 
@@ -21,18 +22,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 const std::string kDeploy = KVP_DEPLOY_DIR;
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::trunc);
-  out << text;
-}
 
 // FORCE SENSING with `robots` LWRs on a line and `containers` containers on `source` (within
 // 0.1 m of its pose, inside the server's world_facts `within` of 0.15 m), every other one

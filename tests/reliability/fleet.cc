@@ -1,4 +1,5 @@
 #include "fleet.h"
+#include "file_text.h"
 
 #include <unistd.h>
 
@@ -19,18 +20,6 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 const std::string kDeploy = KVP_DEPLOY_DIR;
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::trunc);
-  out << text;
-}
 
 }  // namespace
 
