@@ -20,14 +20,18 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(FleetDispatch, RequestsOutnumberingRobotsQueueAndNeverShareARobot) {
-  RobotFleet fleet({.domain = 211, .robots = 3, .containers = 12});
+  // Slow simulated time (4 s per second, not 200) keeps the queue standing for about 7 s: each
+  // `kvp status` run needs its own discovery, which under a loaded CI box takes long enough to
+  // miss a queue that lasts a fraction of a second.
+  RobotFleet fleet({.domain = 211, .robots = 3, .containers = 12, .speed = 4});
   ASSERT_TRUE(fleet.start(60s));
   std::vector<msg::PlanRequest> requests;
   for (int i = 1; i <= 12; ++i) requests.push_back(fleet.request(fmt::format("q-{}", i), i));
   std::string table;
   const auto run = run_all(fleet, requests, 240s, [&] {
     // `kvp status` lists each request's robot and queue place while they run.
-    for (int i = 0; i < 100 && table.find("(#") == std::string::npos; ++i) {
+    const auto until = std::chrono::steady_clock::now() + 90s;
+    while (table.find("(#") == std::string::npos && std::chrono::steady_clock::now() < until) {
       table = run_command(fmt::format("{} --domain-id 211 --timeout 10 status", KVP_CLI_BIN)).out;
       std::this_thread::sleep_for(50ms);
     }

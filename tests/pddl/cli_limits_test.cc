@@ -11,6 +11,7 @@
 #include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -63,9 +64,15 @@ std::string clg(const std::string& instance, const std::string& file) {
   return std::string(KVP_SHARED_DATA) + "/contingent-clg/" + folder + "/" + instance + "/" + file;
 }
 
+// The CLG suite lives in ../shared/data beside the checkout; a clone without it skips these.
+#define REQUIRE_CLG_SUITE()                                                             \
+  if (!std::filesystem::is_directory(std::string(KVP_SHARED_DATA) + "/contingent-clg")) \
+  GTEST_SKIP() << "no CLG suite at " << KVP_SHARED_DATA
+
 // The hardest instances of the suite (issue 16: wumpus 10 to 25 time out at 60 s), so the
 // limit, not a plan, ends the run; should a planner ever solve them in 2 s, pick harder ones.
 TEST(KvpPlanPddlLimits, TimeLimitStopsWithinHalfASecond) {
+  REQUIRE_CLG_SUITE();
   for (const char* instance : {"wumpus20", "wumpus25"}) {
     for (const double limit : {0.5, 2.0}) {
       const CliRun r = run_plan({clg(instance, "d.pddl"), clg(instance, "p.pddl"), "--format",
@@ -83,6 +90,7 @@ TEST(KvpPlanPddlLimits, TimeLimitStopsWithinHalfASecond) {
 // cloghuge grows past 1 GB at 60 s. The watchdog samples every 10 ms, so the bound allows
 // what can be allocated in a few samples.
 TEST(KvpPlanPddlLimits, MemoryLimitStopsCleanlyNearTheBound) {
+  REQUIRE_CLG_SUITE();
   const int limit_mb = 160;
   const CliRun r =
       run_plan({clg("cloghuge", "d.pddl"), clg("cloghuge", "p.pddl"), "--format", "json",
@@ -97,6 +105,7 @@ TEST(KvpPlanPddlLimits, MemoryLimitStopsCleanlyNearTheBound) {
 }
 
 TEST(KvpPlanPddlLimits, JsonHasStatsAndDocumentedStatuses) {
+  REQUIRE_CLG_SUITE();
   const CliRun solved = run_plan(
       {clg("ebtcs-10", "d.pddl"), clg("ebtcs-10", "p.pddl"), "--format", "json", "--stats"});
   ASSERT_EQ(solved.exit_code, 0) << solved.out;
@@ -123,6 +132,7 @@ TEST(KvpPlanPddlLimits, JsonHasStatsAndDocumentedStatuses) {
 // translation) exits 0 with a validated plan; RockSample8-14 (no move is ever applicable)
 // exits 1, "unsolvable", proven by the fallback, not "no-plan-found" (exit 3) as before.
 TEST(KvpPlanPddlLimits, ExactFallbackSolvesLocalizeAndProvesRockSample8_14) {
+  REQUIRE_CLG_SUITE();
   const CliRun loc = run_plan({clg("localize7", "d.pddl"), clg("localize7", "p.pddl"), "--format",
                                "json", "--time-limit", "60"});
   ASSERT_EQ(loc.exit_code, 0) << loc.out;

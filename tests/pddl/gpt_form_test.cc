@@ -4,6 +4,7 @@
 // same knowledge task, same plan.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -64,6 +65,8 @@ class GptFormTest : public ::testing::TestWithParam<Pair> {};
 
 TEST_P(GptFormTest, SameGroundActionsAndKnowledgeTask) {
   const Pair& p = GetParam();
+  if (!std::filesystem::exists(clg(p, "d.pddl")))
+    GTEST_SKIP() << "no CLG suite: " << clg(p, "d.pddl");
   auto a = load_pddl(clg(p, "d.pddl"), clg(p, "p.pddl"));
   auto b = load_pddl(gpt(p, "d.pddl"), gpt(p, "p.pddl"));
   ASSERT_TRUE(a.has_value()) << a.error().to_string();
@@ -103,6 +106,8 @@ TEST_P(GptFormTest, SameGroundActionsAndKnowledgeTask) {
 
 TEST_P(GptFormTest, SolvedExactlyAsTheClgForm) {
   const Pair& p = GetParam();
+  if (!std::filesystem::exists(clg(p, "d.pddl")))
+    GTEST_SKIP() << "no CLG suite: " << clg(p, "d.pddl");
   PddlSolveOptions opt;
   opt.time_limit_s = 60;
   auto a = solve_pddl(clg(p, "d.pddl"), clg(p, "p.pddl"), opt);
