@@ -44,23 +44,39 @@ nlohmann::json plan_to_json(const msg::Plan& plan, const msg::ExecutionStatus* s
 /// The plan of a kvp-plan-1 document; kInvalidArgument names the first bad field.
 Result<msg::Plan> plan_from_json(const nlohmann::json& json);
 
-/// Graphviz DOT, PO-PRP / CPOR form:
+/// Graphviz DOT of the plan tree (the PO-PRP / CPOR shape: actions in sequence, branching
+/// nodes deciding on the sensed formula, edges labelled with their outcome, goals doubled):
 ///   digraph plan {
-///     0 [label="move robot1 hall kitchen"];
-///     1 [label="sense-spillable robot1 cup1"];
-///     2 [label="spillable(cup1)", shape=box];
-///     3 [label="Goal!", peripheries=2];
-///     0 -> 1;
-///     1 -> 2;
-///     2 -> 3 [label="true"];
+///     graph [label="request r1, revision 2", ...];
+///     0 [id="r2-s100", class="kvp-node kvp-action", label="r2:100  move robot1 hall kitchen\n
+///        robot1/base"];
+///     1 [id="r2-s101", class="kvp-node kvp-sensing", label="r2:101  sense-spillable cup1\n
+///        robot1/force_sensor\nsenses spillable(cup1)", peripheries=2, ...];
+///     2 [id="r2-s102", class="kvp-node kvp-branch", label="r2:102  spillable(cup1)?",
+///        shape=diamond, ...];
+///     3 [id="r2-s103", class="kvp-node kvp-goal", label="r2:103  Goal!", peripheries=2];
+///     0 -> 1 [id="r2-e100-101", class="kvp-edge"];
+///     2 -> 3 [id="r2-e102-103", class="kvp-edge", label="true"];
 ///   }
-/// Node ids are indices into plan.nodes; branching nodes are boxes labelled with the sensed
-/// formula they decide on (as knowledge/'s to_dot writes them); edges of a branching node are
-/// labelled with their outcome; goal leaves are labelled "Goal!" with peripheries=2.
-std::string render_dot(const msg::Plan& plan);
+/// DOT node names are indices into plan.nodes. Every label starts with the step's reference
+/// "r<revision>:<step_id>" (what errors and logs name); actions show robot/role on the second
+/// line and sensing steps what they sense. The `id` attributes become the SVG element ids
+/// (r<rev>-s<step>, r<rev>-e<from>-<to>, "-2", "-3"... for parallel edges) and `class` their
+/// classes, so a page can restyle a step without laying the graph out again. Straight runs of
+/// more than 6 steps are folded into rows of 4 (read left to right, then down).
+///
+/// With `status`, the steps of this revision it reports are marked: class kvp-executed (green
+/// fill) for steps done, branches decided and goals reached, kvp-current (orange, thick) for
+/// the step running, kvp-failed (red) for a failed one; edges along the executed path get
+/// kvp-taken (thick, green). A plan step the dispatcher gave a robot shows the robot that ran
+/// it. `status` may be of another revision: then nothing is marked.
+std::string render_dot(const msg::Plan& plan, const msg::ExecutionStatus* status = nullptr);
 
 /// SVG of render_dot's graph, made by running `<dot_program> -Tsvg` (found on PATH when it has
 /// no slash). kTool with an install hint when Graphviz is missing or fails.
 Result<std::string> render_svg(const msg::Plan& plan, const std::string& dot_program = "dot");
+/// The same with `status`'s execution marked (see render_dot).
+Result<std::string> render_svg(const msg::Plan& plan, const msg::ExecutionStatus* status,
+                               const std::string& dot_program = "dot");
 
 }  // namespace kvp::client

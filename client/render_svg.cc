@@ -63,6 +63,11 @@ struct TempFile {
 }  // namespace
 
 Result<std::string> render_svg(const msg::Plan& plan, const std::string& dot_program) {
+  return render_svg(plan, nullptr, dot_program);
+}
+
+Result<std::string> render_svg(const msg::Plan& plan, const msg::ExecutionStatus* status,
+                               const std::string& dot_program) {
   const auto program = find_program(dot_program);
   if (!program) {
     return fail(ErrorCode::kTool,
@@ -74,7 +79,7 @@ Result<std::string> render_svg(const msg::Plan& plan, const std::string& dot_pro
   if (input.fd < 0 || output.fd < 0 || errors.fd < 0) {
     return fail(ErrorCode::kIo, "cannot create temporary files for Graphviz");
   }
-  const std::string dot = render_dot(plan);
+  const std::string dot = render_dot(plan, status);
   if (write(input.fd, dot.data(), dot.size()) != static_cast<ssize_t>(dot.size())) {
     return fail(ErrorCode::kIo, "cannot write the DOT text for Graphviz");
   }
@@ -93,10 +98,10 @@ Result<std::string> render_svg(const msg::Plan& plan, const std::string& dot_pro
   if (rc != 0) {
     return fail(ErrorCode::kTool, fmt::format("cannot run {}: {}", *program, std::strerror(rc)));
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  int exit_status = 0;
+  while (waitpid(pid, &exit_status, 0) < 0 && errno == EINTR) {
   }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  if (!WIFEXITED(exit_status) || WEXITSTATUS(exit_status) != 0) {
     return fail(ErrorCode::kTool, fmt::format("{} -Tsvg failed: {}", *program, errors.read()));
   }
   return output.read();

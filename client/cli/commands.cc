@@ -38,15 +38,15 @@ Result<void> write_output(const std::string& path, const std::string& text, std:
   return {};
 }
 
-// `producer` and `status` only matter for JSON: the kvp-plan-1 document names what wrote it and,
-// given a status, where the execution stands.
+// `producer` only matters for JSON (the kvp-plan-1 document names what wrote it); `status`, where
+// the execution stands, is in the JSON and marked in DOT and SVG.
 Result<std::string> render(const msg::Plan& plan, const std::string& format,
                            const std::string& producer,
                            const msg::ExecutionStatus* status = nullptr,
                            const std::string& dot_program = "dot") {
   if (format == "json") return plan_to_json(plan, status, producer).dump(2) + "\n";
-  if (format == "dot") return render_dot(plan);
-  if (format == "svg") return render_svg(plan, dot_program);
+  if (format == "dot") return render_dot(plan, status);
+  if (format == "svg") return render_svg(plan, status, dot_program);
   return render_text(plan);
 }
 
@@ -435,7 +435,14 @@ int run_export(const CommonOptions& common, const ExportArgs& args, std::ostream
             fmt::format("no plan of request {} within {:.1f} s", args.request_id, common.timeout)};
     return report(err, classify_missing(**client, args.request_id, e));
   }
-  const auto status = handle->latest_status();
+  // The status travels on its own topic: give it a moment after the plan so the execution is
+  // marked (a plan-only request may have none: then the plan alone is written).
+  const auto status_deadline = std::min(deadline, std::chrono::steady_clock::now() + 1s);
+  auto status = handle->latest_status();
+  while (!status && std::chrono::steady_clock::now() < status_deadline) {
+    seen = handle->wait_for_update(seen, 50ms);
+    status = handle->latest_status();
+  }
   auto text =
       render(*plan, args.format, "kvp export", status ? &*status : nullptr, args.dot_program);
   if (!text) return report(err, text.error());

@@ -117,7 +117,10 @@ TEST(Cli, PlanPrintsTheTreeAndExitsZero) {
   const auto dot = read_file(file);
   std::remove(file.c_str());
   EXPECT_TRUE(dot.starts_with("digraph plan {")) << dot;
-  EXPECT_TRUE(contains(dot, "2 [label=\"spillable(cup1)\", shape=box];")) << dot;
+  EXPECT_TRUE(contains(dot,
+                       "2 [id=\"r1-s102\", class=\"kvp-node kvp-branch\", label=\"r1:102  "
+                       "spillable(cup1)?\", shape=diamond"))
+      << dot;
 }
 
 TEST(Cli, InvalidRequestExitsFailedWithTheReason) {
@@ -270,7 +273,9 @@ TEST(Cli, StatusAndExportOfAFinishedRequest) {
   EXPECT_EQ(plan->nodes.size(), 7u);
   r = kvp_cli(kStatusExport, {"export", "e1", "--format", "dot"});
   EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
+  // A plan-only request executed nothing: its graph is the plan's, with nothing marked.
   EXPECT_EQ(r.out, render_dot(*plan));
+  EXPECT_FALSE(contains(r.out, "kvp-executed")) << r.out;
 
   const auto svg = temp_path("e1.svg");
   r = kvp_cli(kStatusExport, {"export", "e1", "--format", "svg", "-o", svg});

@@ -5,6 +5,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstring>
+#include <random>
+#include <set>
+
+#include <fmt/format.h>
+
 #include "client/render.h"
 #include "idl/msg/names.h"
 #include "plans.h"
@@ -12,47 +19,200 @@
 using namespace kvp;
 using namespace kvp::client;
 
-TEST(RenderDot, IsThePoPrpForm) {
-  const std::string expected =
-      "digraph plan {\n"
-      "  0 [label=\"move robot1 hall kitchen\"];\n"
-      "  1 [label=\"sense-spillable cup1\"];\n"
-      "  2 [label=\"spillable(cup1)\", shape=box];\n"
-      "  3 [label=\"pick cup1\"];\n"
-      "  4 [label=\"Goal!\", peripheries=2];\n"
-      "  5 [label=\"sense-color cup1\"];\n"
-      "  6 [label=\"color(cup1)\", shape=box];\n"
-      "  7 [label=\"Goal!\", peripheries=2];\n"
-      "  8 [label=\"Goal!\", peripheries=2];\n"
-      "  0 -> 1;\n"
-      "  1 -> 2;\n"
-      "  2 -> 3 [label=\"true\"];\n"
-      "  2 -> 5 [label=\"false\"];\n"
-      "  3 -> 4;\n"
-      "  5 -> 6;\n"
-      "  6 -> 7 [label=\"red\"];\n"
-      "  6 -> 8 [label=\"blue\"];\n"
-      "}\n";
-  EXPECT_EQ(render_dot(test::branching_plan()), expected);
+// The DOT line of node `index` (its "  <index> [" statement), "" when absent.
+std::string dot_node(const std::string& dot, size_t index) {
+  const std::string head = fmt::format("\n  {} [", index);
+  const auto at = dot.find(head);
+  if (at == std::string::npos) return "";
+  return dot.substr(at + 3, dot.find('\n', at + 1) - at - 3);
+}
+
+TEST(RenderDot, EveryNodeNamesItsStepRobotRoleAndKind) {
+  const auto dot = render_dot(test::branching_plan());
+  EXPECT_EQ(dot.rfind("digraph plan {\n", 0), 0u) << dot;
+  EXPECT_NE(dot.find(R"(label="request r1, revision 2")"), std::string::npos) << dot;
+  EXPECT_EQ(dot_node(dot, 0),
+            R"(0 [id="r2-s10", class="kvp-node kvp-action", label="r2:10  move robot1 hall )"
+            R"(kitchen\nrobot1/base"];)");
+  EXPECT_EQ(dot_node(dot, 1),
+            R"(1 [id="r2-s11", class="kvp-node kvp-sensing", label="r2:11  sense-spillable )"
+            R"~(cup1\nrobot1/force_sensor\nsenses spillable(cup1)", peripheries=2, )~"
+            R"(fillcolor="#e3eefc"];)");
+  EXPECT_EQ(dot_node(dot, 2),
+            R"(2 [id="r2-s12", class="kvp-node kvp-branch", label="r2:12  spillable(cup1)?", )"
+            R"(shape=diamond, style=filled];)");
+  EXPECT_EQ(dot_node(dot, 4), R"(4 [id="r2-s14", class="kvp-node kvp-goal", label="r2:14  Goal!", )"
+                              R"(shape=ellipse, peripheries=2];)");
+  EXPECT_NE(dot.find(R"(  0 -> 1 [id="r2-e10-11", class="kvp-edge"];)"), std::string::npos) << dot;
+  EXPECT_NE(dot.find(R"(  2 -> 3 [id="r2-e12-13", class="kvp-edge", label="true"];)"),
+            std::string::npos)
+      << dot;
+  EXPECT_NE(dot.find(R"(  6 -> 8 [id="r2-e16-18", class="kvp-edge", label="blue"];)"),
+            std::string::npos)
+      << dot;
+  EXPECT_EQ(dot.find("kvp-executed"), std::string::npos) << "no status, nothing executed";
 }
 
 TEST(RenderDot, EscapesQuotesAndBackslashes) {
   msg::Plan p;
-  p.request_id = "r";
+  p.request_id = "r\"q";
   p.nodes.push_back(test::action(1, "say", {"\"hi\"", "a\\b"}, {}));
-  EXPECT_NE(render_dot(p).find(R"(0 [label="say \"hi\" a\\b"];)"), std::string::npos)
-      << render_dot(p);
+  const auto dot = render_dot(p);
+  EXPECT_NE(dot.find(R"(label="r0:1  say \"hi\" a\\b\nrobot1/arm")"), std::string::npos) << dot;
+  EXPECT_NE(dot.find(R"(label="request r\"q, revision 0")"), std::string::npos) << dot;
 }
 
-TEST(RenderDot, SingleOutcomeBranchIsStillABox) {
+TEST(RenderDot, SingleOutcomeBranchIsStillABranch) {
   // A branch with only one outcome left (the other pruned) is still a branching node.
   msg::Plan p;
   p.request_id = "r";
   p.nodes.push_back(test::branch(1, "on(a,b)", {{test::flag(false), 1}}));
   p.nodes.push_back(test::goal(2));
   const auto dot = render_dot(p);
-  EXPECT_NE(dot.find("0 [label=\"on(a,b)\", shape=box];"), std::string::npos) << dot;
-  EXPECT_NE(dot.find("0 -> 1 [label=\"false\"];"), std::string::npos) << dot;
+  EXPECT_NE(dot_node(dot, 0).find("kvp-branch"), std::string::npos) << dot;
+  EXPECT_NE(dot.find(R"(0 -> 1 [id="r0-e1-2", class="kvp-edge", label="false"];)"),
+            std::string::npos)
+      << dot;
+}
+
+// The status of revision 2 of branching_plan after move, sensing (false) and sense-color,
+// with the branch on color(cup1) taken "blue" and nothing running.
+msg::ExecutionStatus status_after_blue() {
+  msg::ExecutionStatus s;
+  s.request_id = "r1";
+  s.revision = 2;
+  s.state = msg::RequestState::kSucceeded;
+  auto step = [&](uint32_t id, const char* action) {
+    msg::ExecutedStep e;
+    e.revision = 2;
+    e.step_id = id;
+    e.action = action;
+    e.robot_id = "r07";
+    e.state = msg::NodeState::kDone;
+    s.executed.push_back(e);
+  };
+  step(10, "move");
+  step(11, "sense-spillable");
+  step(15, "sense-color");
+  s.branches.push_back({12, test::flag(false), 2});
+  s.branches.push_back({16, test::value("blue"), 0});  // 0: the status's own revision
+  return s;
+}
+
+TEST(RenderDot, StatusMarksTheExecutedPathAndOnlyIt) {
+  const auto plan = test::branching_plan();
+  const auto status = status_after_blue();
+  const auto dot = render_dot(plan, &status);
+  for (size_t i : {0, 1, 2, 5, 6, 8}) {
+    EXPECT_NE(dot_node(dot, i).find("kvp-executed"), std::string::npos) << i << "\n" << dot;
+  }
+  for (size_t i : {3, 4, 7}) {
+    EXPECT_EQ(dot_node(dot, i).find("kvp-executed"), std::string::npos) << i << "\n" << dot;
+  }
+  for (const char* e : {"r2-e10-11", "r2-e11-12", "r2-e12-15", "r2-e15-16", "r2-e16-18"}) {
+    EXPECT_NE(dot.find(fmt::format(R"(id="{}", class="kvp-edge kvp-taken")", e)), std::string::npos)
+        << e << "\n"
+        << dot;
+  }
+  for (const char* e : {"r2-e12-13", "r2-e13-14", "r2-e16-17"}) {
+    EXPECT_NE(dot.find(fmt::format(R"(id="{}", class="kvp-edge")", e)), std::string::npos)
+        << e << " is not on the executed path\n"
+        << dot;
+  }
+  EXPECT_EQ(dot.find("kvp-current"), std::string::npos) << dot;
+  // move names no robot in a fleet plan: the one that ran it is shown.
+  auto fleet_plan = plan;
+  fleet_plan.nodes[0].robot_id.clear();
+  EXPECT_NE(dot_node(render_dot(fleet_plan, &status), 0).find(R"(\nr07/base")"), std::string::npos)
+      << render_dot(fleet_plan, &status);
+}
+
+TEST(RenderDot, CurrentAndFailedStepsAndOtherRevisions) {
+  const auto plan = test::branching_plan();
+  auto status = status_after_blue();
+  status.state = msg::RequestState::kExecuting;
+  status.executed.resize(2);  // move done, sense-spillable running
+  status.executed[1].state = msg::NodeState::kActive;
+  status.branches.clear();
+  status.in_flight.command_id = 4;
+  status.in_flight.step_id = 11;
+  auto dot = render_dot(plan, &status);
+  EXPECT_NE(dot_node(dot, 1).find("kvp-current"), std::string::npos) << dot;
+  EXPECT_NE(dot_node(dot, 1).find("penwidth=3"), std::string::npos) << dot;
+  EXPECT_NE(dot.find(R"(id="r2-e10-11", class="kvp-edge kvp-taken")"), std::string::npos) << dot;
+  EXPECT_NE(dot.find(R"(id="r2-e11-12", class="kvp-edge")"), std::string::npos) << dot;
+  status.executed[1].state = msg::NodeState::kFailed;
+  status.in_flight = {};
+  status.state = msg::RequestState::kFailed;
+  dot = render_dot(plan, &status);
+  EXPECT_NE(dot_node(dot, 1).find("kvp-failed"), std::string::npos) << dot;
+  EXPECT_EQ(dot.find("kvp-current"), std::string::npos) << dot;
+  // A status of revision 3 marks nothing in revision 2's picture.
+  for (auto& e : status.executed) e.revision = 3;
+  status.revision = 3;
+  EXPECT_EQ(render_dot(plan, &status), render_dot(plan));
+}
+
+// Seeded random plans: every node and edge gets an id, ids are unique, and a long straight run
+// is folded into rows of at most four.
+TEST(RenderDot, RandomPlansHaveUniqueIdsAndFoldedRuns) {
+  std::mt19937 rng(17);
+  for (int round = 0; round < 200; ++round) {
+    msg::Plan p;
+    p.request_id = fmt::format("rand-{}", round);
+    p.revision = 1 + round % 3;
+    const size_t n = 1 + rng() % 60;
+    for (size_t i = 0; i < n; ++i) {
+      std::vector<msg::PlanEdge> edges;
+      if (i + 1 < n) {
+        edges.push_back({{}, static_cast<uint32_t>(i + 1)});
+        if (rng() % 5 == 0) edges.push_back({test::flag(true), static_cast<uint32_t>(i + 1)});
+        if (rng() % 7 == 0 && i + 2 < n) edges.push_back({{}, static_cast<uint32_t>(i + 2)});
+      }
+      p.nodes.push_back(edges.empty() ? test::goal(static_cast<uint32_t>(100 + i))
+                                      : test::action(static_cast<uint32_t>(100 + i), "a",
+                                                     {fmt::format("x{}", i)}, edges));
+    }
+    const auto dot = render_dot(p);
+    std::set<std::string> ids;
+    size_t count = 0;
+    for (size_t at = dot.find("id=\""); at != std::string::npos; at = dot.find("id=\"", at + 1)) {
+      ids.insert(dot.substr(at, dot.find('"', at + 4) - at));
+      ++count;
+    }
+    size_t edges = 0;
+    for (const auto& node : p.nodes) edges += node.edges.size();
+    EXPECT_EQ(count, n + edges) << dot;
+    EXPECT_EQ(ids.size(), count) << "duplicate ids\n" << dot;
+    for (size_t at = dot.find("{rank=same;"); at != std::string::npos;
+         at = dot.find("{rank=same;", at + 1)) {
+      const auto row = dot.substr(at, dot.find('}', at) - at);
+      EXPECT_LE(std::count(row.begin(), row.end(), ';'), 5) << row;
+    }
+  }
+}
+
+TEST(RenderSvg, ALongStraightPlanIsNotAStrip) {
+  if (access("/usr/bin/dot", X_OK) != 0) GTEST_SKIP() << "Graphviz is not installed";
+  msg::Plan p;
+  p.request_id = "long";
+  for (uint32_t i = 0; i < 31; ++i)
+    p.nodes.push_back(test::action(i, "step", {"a", "b"}, {{{}, i + 1}}));
+  p.nodes.push_back(test::goal(31));
+  auto svg = render_svg(p);
+  ASSERT_TRUE(svg) << svg.error().message;
+  // <svg width="NNNpt" height="MMMpt" ...>
+  const auto number = [&](const char* key) {
+    const auto at = svg->find(key);
+    return at == std::string::npos ? 0.0 : std::stod(svg->substr(at + std::strlen(key)));
+  };
+  const double w = number("width=\""), h = number("height=\"");
+  ASSERT_GT(w, 0);
+  EXPECT_LT(h / w, 2.5) << w << " x " << h;
+  // Graphviz writes '-' in attributes as "&#45;": the DOM sees id "r0-s5", class kvp-node.
+  EXPECT_NE(svg->find(R"(id="r0&#45;s5" class="node kvp&#45;node kvp&#45;action")"),
+            std::string::npos)
+      << *svg;
 }
 
 TEST(RenderJson, RoundTripsTheWholePlan) {
