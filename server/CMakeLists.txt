@@ -23,6 +23,7 @@ add_library(kvp_server STATIC
   shell/follower.cc
   shell/leadership.cc
   shell/resume_json.cc
+  shell/robot_distances.cc
   shell/journal.cc
   shell/request_origin.cc
   shell/server.cc

@@ -16,6 +16,14 @@
 namespace kvp::server {
 namespace {
 
+// The names a plan's steps act on (their arguments, each once): the task's objects among them
+// are what dispatch measures a robot's distance to.
+std::vector<std::string> task_names(const msg::Plan& plan) {
+  std::set<std::string> names;
+  for (const auto& n : plan.nodes) names.insert(n.arguments.begin(), n.arguments.end());
+  return {names.begin(), names.end()};
+}
+
 std::string describe(const msg::PlanNode& n) {
   std::string s = n.action + "(";
   for (size_t i = 0; i < n.arguments.size(); ++i) s += (i ? ", " : "") + n.arguments[i];
@@ -412,6 +420,10 @@ std::optional<dispatch::Candidate> Engine::choose_robot(const Record& r, TimePoi
   std::vector<dispatch::Candidate> candidates;
   std::optional<size_t> current;
   const auto waiting_for = robot_queues_.robot_of(r.key);
+  // Distances only matter between robots that tie on idle/queue: asked for when two or more
+  // robots are named (the world lookup is the shell's).
+  std::map<std::string, double> distances;
+  if (names.size() > 1 && r.plan) distances = out_.robot_distances(names, task_names(*r.plan));
   for (const auto& robot : names) {
     if (std::any_of(candidates.begin(), candidates.end(),
                     [&](const dispatch::Candidate& c) { return c.robot_id == robot; })) {
@@ -423,8 +435,7 @@ std::optional<dispatch::Candidate> Engine::choose_robot(const Record& r, TimePoi
     c.able = agents_.able(robot, r.roles);
     c.busy = holder != robot_holder_.end() && holder->second != r.key;
     c.ahead = robot_queues_.ahead_of(robot, r.key);
-    // The engine has no world state (the shell keeps it): no distance, so the cost is decided
-    // by idle/busy and the queues, then the robot id.
+    if (auto d = distances.find(robot); d != distances.end()) c.distance = d->second;
     if (waiting_for == robot) current = candidates.size();
     candidates.push_back(std::move(c));
   }

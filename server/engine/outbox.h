@@ -3,6 +3,7 @@
 // samples and queueing planning jobs; tests implement it by recording.
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -58,6 +59,15 @@ class Outbox {
                                                          const std::vector<std::string>& exclude) {
     (void)request, (void)history, (void)exclude;
     return std::nullopt;
+  }
+  /// For fleet dispatch: per robot of `robots`, the planar distance (m) from its base to the
+  /// nearest of the objects named in `task_names` (a plan's step arguments), where the latest
+  /// world state gives both poses; robots without one are left out. Synchronous and cheap (no
+  /// search). Default: no world, no distances.
+  virtual std::map<std::string, double> robot_distances(
+      const std::vector<std::string>& robots, const std::vector<std::string>& task_names) {
+    (void)robots, (void)task_names;
+    return {};
   }
 };
 

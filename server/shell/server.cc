@@ -15,6 +15,7 @@
 #include "server/shell/follower.h"
 #include "server/shell/journal.h"
 #include "server/shell/request_origin.h"
+#include "server/shell/robot_distances.h"
 #include "server/shell/slot_ring.h"
 #include "server/shell/worker_pool.h"
 
@@ -276,6 +277,10 @@ struct Server::Impl final : Outbox {
       spdlog::error("world check of {}: {}", request.request_id, e.what());
       return std::nullopt;
     }
+  }
+  std::map<std::string, double> robot_distances(
+      const std::vector<std::string>& robots, const std::vector<std::string>& task_names) override {
+    return server::robot_distances(world, robots, task_names);
   }
   void start_planning(PlanJob job) override {
     auto snapshot = std::make_shared<WorldView>(world);

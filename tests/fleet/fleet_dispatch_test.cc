@@ -1,6 +1,7 @@
 // Fleet dispatch in real processes: requests outnumbering the robots queue (their status and
 // `kvp status` show the robot and the place in its queue), every robot serves, and two requests
-// never hold one robot at once (the agents' execution logs). DDS domain 211.
+// never hold one robot at once (the agents' execution logs); the nearest idle robot is chosen.
+// DDS domains 211 and 213.
 
 #include <gtest/gtest.h>
 
@@ -48,6 +49,26 @@ TEST(FleetDispatch, RequestsOutnumberingRobotsQueueAndNeverShareARobot) {
   EXPECT_GE(fleet.started_steps().size(), 4u * 12);
   EXPECT_EQ(fleet.repeated_executions(), std::vector<std::string>{});
   EXPECT_EQ(overlapping_requests(fleet), std::vector<std::string>{});
+}
+
+// The world state places the robots (r03 nearest the tables, r01 farthest): one request at a
+// time goes to the nearest idle robot every time; two at once to the two nearest, since an idle
+// robot comes before a queue however far it is. DDS domain 213.
+TEST(FleetDispatch, TheNearestIdleRobotTakesTheRequest) {
+  RobotFleet fleet({.domain = 213, .robots = 3, .containers = 4, .nearest_last = true});
+  ASSERT_TRUE(fleet.start(60s));
+  for (int i = 1; i <= 2; ++i) {
+    const auto run = run_all(fleet, {fleet.request(fmt::format("n-{}", i), i)}, 120s);
+    ASSERT_EQ(run.outcome.size(), 1u);
+    EXPECT_EQ(run.outcome.begin()->second, msg::RequestState::kSucceeded);
+    EXPECT_EQ(run.robot.at(fmt::format("n-{}", i)), "r03") << "the nearest robot is idle";
+  }
+  const auto run = run_all(fleet, {fleet.request("n-3", 3), fleet.request("n-4", 4)}, 120s);
+  std::set<std::string> robots;
+  for (const auto& [id, robot] : run.robot) robots.insert(robot);
+  EXPECT_EQ(robots, (std::set<std::string>{"r02", "r03"}));
+  for (const auto& [id, state] : run.outcome) EXPECT_EQ(state, msg::RequestState::kSucceeded) << id;
+  EXPECT_EQ(fleet.repeated_executions(), std::vector<std::string>{});
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ const std::string kDeploy = KVP_DEPLOY_DIR;
 // FORCE SENSING with `robots` LWRs on a line and `containers` containers on `source` (within
 // 0.1 m of its pose, inside the server's world_facts `within` of 0.15 m), every other one
 // spillable, so plans of both branches run. Actions as deploy/scenarios/force_sensing.yaml.
-std::string scenario_yaml(int robots, int containers) {
+std::string scenario_yaml(int robots, int containers, bool nearest_last) {
   std::string y = "name: force_sensing_fleet\nlocations:\n";
   y += "  - {name: source, pose: [0.6, -0.4, 0.80]}\n  - {name: target, pose: [0.6, 0.4, 0.80]}\n";
   y += "objects:\n";
@@ -41,8 +41,9 @@ std::string scenario_yaml(int robots, int containers) {
   }
   y += "robots:\n";
   for (int r = 1; r <= robots; ++r) {
+    const int place = nearest_last ? robots - r : r - 1;
     y += fmt::format("  - {{id: {}, base_pose: [{:.1f}, {:.1f}, 0.0]}}\n",
-                     RobotFleet::robot_name(r), -2.0 * ((r - 1) / 10), 0.5 * ((r - 1) % 10));
+                     RobotFleet::robot_name(r), -2.0 * (place / 10), 0.5 * (place % 10));
   }
   y += R"(actions:
   grasp:           {role: arm, effect: pick, object_arg: 0, duration: 2.0}
@@ -91,7 +92,7 @@ RobotFleet::RobotFleet(RobotFleetOptions options) : options_(std::move(options))
     dds_config_ = "file://" + (dir_ / "dds.xml").string();
   }
   scenario_ = (dir_ / "scenario.yaml").string();
-  write_file(scenario_, scenario_yaml(options_.robots, options_.containers));
+  write_file(scenario_, scenario_yaml(options_.robots, options_.containers, options_.nearest_last));
   // deploy/server.yaml (relative paths resolved through links, as in tests/reliability) with
   // supervision for a loaded machine: 50 processes share two cores.
   for (const char* sub : {"domains", "models", "scenarios", "cyclonedds"}) {

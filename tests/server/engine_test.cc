@@ -33,6 +33,15 @@ struct Recorder : Outbox {
     return contradiction;
   }
 
+  // What robot_distances answers (per robot, m), and the task names it was asked about.
+  std::map<std::string, double> distances;
+  std::vector<std::vector<std::string>> distance_names;
+  std::map<std::string, double> robot_distances(const std::vector<std::string>&,
+                                                const std::vector<std::string>& names) override {
+    distance_names.push_back(names);
+    return distances;
+  }
+
   int terminal_count(const std::string& id) const {
     int n = 0;
     for (const auto& s : statuses) n += s.request_id == id && msg::is_terminal(s.state);
@@ -353,6 +362,49 @@ TEST_F(EngineTest, DispatchWaitsForABusyRobotThenRuns) {
   complete();
   EXPECT_EQ(out.terminal_count("a"), 1);
   EXPECT_EQ(out.terminal_count("b"), 1);
+}
+
+// Three idle robots: the nearest to the task's objects executes; a robot whose distance the
+// world does not give comes after those it gives; a busy near robot loses to an idle far one.
+TEST_F(EngineTest, DispatchPrefersTheNearestIdleRobot) {
+  const std::vector<std::string> fleet = {"r1", "r2", "r3"};
+  struct Case {
+    std::map<std::string, double> distances;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {{{{"r1", 5.0}, {"r2", 0.5}, {"r3", 2.0}}, "r2"},
+                                   {{{"r1", 5.0}, {"r2", 3.5}, {"r3", 0.25}}, "r3"},
+                                   {{{"r3", 4.0}}, "r3"},
+                                   {{}, "r1"}};  // no world: the robot id decides
+  for (size_t k = 0; k < cases.size(); ++k) {
+    out = Recorder{};
+    engine = std::make_unique<Engine>(out, config, fleet);
+    for (const auto& r : fleet) beat(r);
+    out.distances = cases[k].distances;
+    engine->on_request(request("d", true, {}), now);
+    auto plan = line_plan(out.jobs[0], 1);
+    plan.plan.nodes[0].arguments = {"c7", "table"};
+    engine->on_plan(plan, now);
+    ASSERT_EQ(out.commands.size(), 1u) << k;
+    EXPECT_EQ(out.commands[0].robot_id, cases[k].expected) << k;
+    ASSERT_FALSE(out.distance_names.empty());
+    EXPECT_EQ(out.distance_names.back(), (std::vector<std::string>{"c7", "table"}));
+  }
+  // r2 is nearest but held by "a": "b" goes to the idle r1, far as it is.
+  out = Recorder{};
+  engine = std::make_unique<Engine>(out, config, std::vector<std::string>{"r1", "r2"});
+  beat("r1");
+  beat("r2");
+  out.distances = {{"r2", 0.1}};
+  engine->on_request(request("a", true, {}), now);
+  engine->on_plan(line_plan(out.jobs[0], 1), now);
+  ASSERT_EQ(out.commands.size(), 1u);
+  EXPECT_EQ(out.commands[0].robot_id, "r2");
+  out.distances = {{"r1", 9.0}, {"r2", 0.1}};
+  engine->on_request(request("b", true, {}), now);
+  engine->on_plan(line_plan(out.jobs[1], 1), now);
+  ASSERT_EQ(out.commands.size(), 2u);
+  EXPECT_EQ(out.commands[1].robot_id, "r1");
 }
 
 TEST_F(EngineTest, AbortAllEndsEveryActiveRequest) {
