@@ -1,7 +1,8 @@
 // Standby servers on real processes (issue 14): several kvp-server runs on one domain, exactly
 // one active; the active one SIGKILLed mid-step; a single server restarted from its journal.
 // Evidence is the agents' execution logs (every step each agent started, by server run) and
-// the request's outcome against the simulator's truth. DDS domains 190-199.
+// the request's outcome against the simulator's truth; two standbys in turn; 10 % loss. DDS
+// domains 190-199.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -275,4 +276,92 @@ TEST(Standby, AMutedActiveServerIsReplacedAndStepsDownWhenHeardAgain) {
     }
     EXPECT_LE(order.size(), 2u) << role << " went back to the old server run";
   }
+}
+
+// Two standbys: the active server killed mid-step is replaced by exactly one of them (the other
+// stays a standby and writes nothing); that one killed mid-step in turn is replaced by the last.
+// Three server runs issued commands, one after the other, and no step ran twice.
+TEST(Standby, TwoStandbysReplaceTwoKilledServersOneAtATime) {
+  const auto s = mobile_manipulation();
+  auto o = options(197, s);
+  o.speed = 5;  // steps of about 0.5 s: both kills land mid-plan, well before its 31st step
+  test::Fleet f(o);
+  ASSERT_TRUE(f.start_server(0) && f.server(0)->wait_for_line("active (epoch", 20s));
+  for (size_t i : {1, 2}) {
+    ASSERT_TRUE(f.start_server(i) && f.server(i)->wait_for_line("standby for", 20s));
+  }
+  for (const auto& role : s.roles) ASSERT_TRUE(f.start_agent(role));
+  ASSERT_TRUE(f.start_sim() && f.client().wait_for_server(30s));
+  client::Timeouts t;
+  t.answer = 60s;
+  t.total = 300s;
+  auto handle = f.client().request(f.request("two-standbys", s.domain, s.problem), {}, t);
+  ASSERT_TRUE(handle);
+  auto mid_step = [&](size_t executed) {
+    return handle->wait_for_status(
+        [&](const msg::ExecutionStatus& st) {
+          return !msg::is_terminal(st.state) && st.in_flight.command_id != 0 &&
+                 st.executed.size() >= executed;
+        },
+        120s);
+  };
+  ASSERT_TRUE(mid_step(3)) << describe(handle->result().get()) << "\nserver 0:\n"
+                           << f.server(0)->output();
+  std::this_thread::sleep_for(100ms);
+  f.kill_server(SIGKILL, 0);
+  // Exactly one standby takes over.
+  size_t second = 0;
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (std::chrono::steady_clock::now() < until && second == 0) {
+    for (size_t i : {1, 2}) {
+      if (f.server(i)->output().find("took over") != std::string::npos) second = i;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_NE(second, 0u) << f.server(1)->output() << "\n" << f.server(2)->output();
+  const size_t third = second == 1 ? 2 : 1;
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(f.server(third)->output().find("took over"), std::string::npos)
+      << "both standbys took over:\n"
+      << f.server(third)->output();
+  // The new active server runs steps; kill it mid-step too.
+  ASSERT_TRUE(mid_step(10)) << describe(handle->result().get()) << "\nserver " << second << ":\n"
+                            << f.server(second)->output();
+  std::this_thread::sleep_for(100ms);
+  f.kill_server(SIGKILL, second);
+  EXPECT_TRUE(f.server(third)->wait_for_line("took over", 20s)) << f.server(third)->output();
+  auto outcome = handle->result().get();
+  ASSERT_TRUE(outcome && outcome->succeeded()) << describe(outcome);
+  expect_no_step_twice(f);
+  EXPECT_EQ(f.issuing_runs().size(), 3u)
+      << fmt::format("{}", fmt::join(f.issuing_runs(), ", ")) << "\nthe last server:\n"
+      << f.server(third)->output();
+  for (const auto& role : s.roles) {  // each agent went from run to run, never back
+    std::vector<std::string> order;
+    for (const auto& e : f.executions()) {
+      if (e.agent == role && (order.empty() || order.back() != e.incarnation)) {
+        order.push_back(e.incarnation);
+      }
+    }
+    EXPECT_LE(order.size(), 3u) << role << " went back to an earlier server run";
+  }
+}
+
+// 10 % of every process's DDS packets dropped (XmitLossiness): a standby still takes over from
+// the active server killed mid-step, the request succeeds with the simulator's truth, and no
+// step runs twice.
+TEST(Standby, UnderTenPercentLossTheStandbyTakesOverWithoutRunningAStepTwice) {
+  const auto s = force_sensing();
+  auto o = options(198, s);
+  o.loss_permille = 100;
+  test::Fleet f(o);
+  ASSERT_TRUE(start_with_standby(f));
+  std::chrono::steady_clock::time_point killed;
+  auto outcome = run_and_kill_mid_step(f, s, 3, &killed);
+  test::expect_truthful_force_sensing(outcome);
+  expect_no_step_twice(f);
+  EXPECT_EQ(f.issuing_runs().size(), 2u);
+  const auto took = takeover_seconds(f.server(1)->output());
+  ASSERT_TRUE(took) << f.server(1)->output();
+  RecordProperty("takeover_after_loss_s_lossy", fmt::format("{:.3f}", *took));
 }
