@@ -1,8 +1,7 @@
 #pragma once
 // Renderings of a plan tree (msg::Plan, the flat tree of idl/README.md "Plans on the wire"):
-// an indented text tree with branch labels, JSON, Graphviz DOT in the PO-PRP / CPOR form, and
-// SVG through Graphviz's `dot`. Pure functions of their input (render_svg runs a process);
-// thread-safe.
+// an indented text tree with branch labels, JSON and Graphviz DOT (images of it:
+// render_image.h). Pure functions of their input; thread-safe.
 
 #include <string>
 
@@ -72,11 +71,6 @@ Result<msg::Plan> plan_from_json(const nlohmann::json& json);
 /// it. `status` may be of another revision: then nothing is marked.
 std::string render_dot(const msg::Plan& plan, const msg::ExecutionStatus* status = nullptr);
 
-/// SVG of render_dot's graph, made by running `<dot_program> -Tsvg` (found on PATH when it has
-/// no slash). kTool with an install hint when Graphviz is missing or fails.
-Result<std::string> render_svg(const msg::Plan& plan, const std::string& dot_program = "dot");
-/// The same with `status`'s execution marked (see render_dot).
-Result<std::string> render_svg(const msg::Plan& plan, const msg::ExecutionStatus* status,
-                               const std::string& dot_program = "dot");
+// Images of this graph (SVG, PNG) through Graphviz's library: client/render_image.h.
 
 }  // namespace kvp::client

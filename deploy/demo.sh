@@ -5,7 +5,7 @@
 #   FORCE SENSING: an arm lifts 3 containers, senses which are spillable, carries those upright.
 # One kvp-server plans and executes; kvp-sim holds the ground truth; one kvp-agent process per
 # robot role executes steps; `kvp monitor` shows each plan live. Each plan is written as JSON,
-# DOT and SVG and each scene as glTF into the output folder.
+# DOT, SVG and PNG (the executed path marked) and each scene as glTF into the output folder.
 # Environment: KVP_BUILD_DIR (build/), KVP_DEMO_OUT (build/demo), KVP_DEMO_DOMAIN (DDS domain
 # id, 0), KVP_DEMO_SPEED (simulated seconds per second, 10).
 # --secure: the same with DDS Security (deploy/security/README.md): a fresh deployment made by
@@ -88,8 +88,9 @@ run_scenario() {
   local rc=0
   wait "$exec_pid" || rc=$?
   tail -n 3 "$out/$name-execute.log"
-  for fmt in json dot svg; do
-    "${kvp[@]}" export "$id" --format "$fmt" --output "$out/$name-plan.$fmt" ||
+  # The pictures mark the executed path (green), the branches taken and any failed step.
+  for fmt in json dot svg png; do
+    "${kvp[@]}" export "$id" --format "$fmt" --executed --output "$out/$name-plan.$fmt" ||
       echo "   (no $fmt export: see above)"
   done
   # Where the execution ended: every step with its revision, robot, role, times and outcome.
@@ -99,7 +100,7 @@ run_scenario() {
   for p in "${scenario_pids[@]}"; do wait "$p" 2>/dev/null || true; done
   pids=("${started[@]}")
   [ "$rc" -eq 0 ] || { echo "$name: the request did not succeed (exit $rc)"; return 1; }
-  echo "   $name: succeeded; plan and scene in $out/$name-{plan.json,plan.dot,plan.svg,scene.glb}"
+  echo "   $name: succeeded; plan and scene in $out/$name-{plan.json,plan.dot,plan.svg,plan.png,scene.glb}"
 }
 
 run_scenario mobile_manipulation "$root/deploy/scenarios/mobile_manipulation.yaml" robotino1 \

@@ -21,8 +21,9 @@ packages=(
   liburdfdom-dev
   # configuration, logging, command lines
   libyaml-cpp-dev libfmt-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
-  # plan rendering (dot -> SVG) and process tools used by the tests
-  graphviz procps iproute2
+  # plan pictures in-process through Graphviz's library (libgvc, its layout and render
+  # plugins), the dot program for by-hand use, and process tools used by the tests
+  libgraphviz-dev graphviz procps iproute2
   # the tests and the demo check every plan JSON against idl/schema/kvp-plan-1.schema.json
   python3-jsonschema
 )

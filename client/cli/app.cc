@@ -83,9 +83,10 @@ int run_app(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   auto* exp = app.add_subcommand("export", "write a request's latest plan to a file");
   exp->add_option("id", export_args.request_id, "request id")->required();
   exp->add_option("-f,--format", export_args.format, "file format")
-      ->check(CLI::IsMember({"json", "dot", "svg", "text"}));
+      ->check(CLI::IsMember({"json", "dot", "svg", "png", "text"}));
   exp->add_option("-o,--output", export_args.output, "output file; default or '-': stdout");
-  exp->add_option("--dot-program", export_args.dot_program, "Graphviz dot to run for SVG");
+  exp->add_flag("--executed", export_args.executed,
+                "dot/svg/png: mark the executed path, the running and the failed step");
 
   try {
     app.parse(argc, argv);

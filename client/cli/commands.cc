@@ -11,6 +11,7 @@
 #include "client/cli/interrupt.h"
 #include "client/monitor_view.h"
 #include "client/render.h"
+#include "client/render_image.h"
 #include "idl/msg/names.h"
 #include "idl/schema/plan_json.h"
 
@@ -38,15 +39,15 @@ Result<void> write_output(const std::string& path, const std::string& text, std:
   return {};
 }
 
-// `producer` only matters for JSON (the kvp-plan-1 document names what wrote it); `status`, where
-// the execution stands, is in the JSON and marked in DOT and SVG.
+// `producer` only matters for JSON (the kvp-plan-1 document names what wrote it); `status`,
+// where the execution stands, is in the JSON and, given to them, marked in the pictures.
 Result<std::string> render(const msg::Plan& plan, const std::string& format,
                            const std::string& producer,
                            const msg::ExecutionStatus* status = nullptr,
-                           const std::string& dot_program = "dot") {
+                           const msg::ExecutionStatus* marked = nullptr) {
   if (format == "json") return plan_to_json(plan, status, producer).dump(2) + "\n";
-  if (format == "dot") return render_dot(plan, status);
-  if (format == "svg") return render_svg(plan, status, dot_program);
+  if (format == "dot") return render_dot(plan, marked);
+  if (auto image = image_format(format)) return render_image(plan, marked, *image);
   return render_text(plan);
 }
 
@@ -443,8 +444,8 @@ int run_export(const CommonOptions& common, const ExportArgs& args, std::ostream
     seen = handle->wait_for_update(seen, 50ms);
     status = handle->latest_status();
   }
-  auto text =
-      render(*plan, args.format, "kvp export", status ? &*status : nullptr, args.dot_program);
+  auto text = render(*plan, args.format, "kvp export", status ? &*status : nullptr,
+                     args.executed && status ? &*status : nullptr);
   if (!text) return report(err, text.error());
   if (auto ok = write_output(args.output, *text, out); !ok) return report(err, ok.error());
   if (!args.output.empty() && args.output != "-") {

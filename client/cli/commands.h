@@ -36,9 +36,9 @@ struct MonitorArgs {
 
 struct ExportArgs {
   std::string request_id;
-  std::string format = "json";  // json, dot, svg, text
+  std::string format = "json";  // json, dot, svg, png, text
   std::string output;           // empty or "-": stdout
-  std::string dot_program = "dot";
+  bool executed = false;        // pictures mark where the execution stands (JSON always has it)
 };
 
 /// `kvp plan` (execute false) and `kvp execute` (execute true).

@@ -6,7 +6,7 @@ target_link_libraries(kvp_client_fake_server PRIVATE kvp_idl)
 kvp_warnings(kvp_client_fake_server)
 
 add_executable(kvp_client_unit_tests render_test.cc monitor_view_test.cc)
-target_link_libraries(kvp_client_unit_tests PRIVATE kvp_client GTest::gtest_main)
+target_link_libraries(kvp_client_unit_tests PRIVATE kvp_client_graphviz GTest::gtest_main)
 kvp_warnings(kvp_client_unit_tests)
 kvp_discover_tests(kvp_client_unit_tests LABELS unit client)
 

@@ -160,7 +160,7 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_TRUE(contains(r.err, "--problem")) << r.err;
   EXPECT_EQ(kvp_cli(kNoServer, {"plan", "-d", "mm", "-p", "/no/such/file"}).rc, cli::kExitUsage);
   EXPECT_EQ(kvp_cli(kNoServer, {"monitor", "--once", "--frames", "2"}).rc, cli::kExitUsage);
-  EXPECT_EQ(kvp_cli(kNoServer, {"export", "x", "--format", "png"}).rc, cli::kExitUsage);
+  EXPECT_EQ(kvp_cli(kNoServer, {"export", "x", "--format", "gif"}).rc, cli::kExitUsage);
   EXPECT_EQ(kvp_cli(500, {"status"}).rc, cli::kExitUsage);  // domain id out of range
   r = kvp_cli(kNoServer, {"--help"});
   EXPECT_EQ(r.rc, cli::kExitOk);
@@ -278,16 +278,16 @@ TEST(Cli, StatusAndExportOfAFinishedRequest) {
   EXPECT_FALSE(contains(r.out, "kvp-executed")) << r.out;
 
   const auto svg = temp_path("e1.svg");
-  r = kvp_cli(kStatusExport, {"export", "e1", "--format", "svg", "-o", svg});
-  if (access("/usr/bin/dot", X_OK) == 0) {
-    EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
-    EXPECT_TRUE(contains(read_file(svg), "<svg"));
-  }
+  r = kvp_cli(kStatusExport, {"export", "e1", "--format", "svg", "--executed", "-o", svg});
+  EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
+  EXPECT_TRUE(contains(read_file(svg), "<svg"));
+  EXPECT_TRUE(contains(read_file(svg), "r1&#45;s102")) << "step ids reach the SVG";
   std::remove(svg.c_str());
-  r = kvp_cli(kStatusExport,
-              {"export", "e1", "--format", "svg", "--dot-program", "kvp-no-such-dot"});
-  EXPECT_EQ(r.rc, cli::kExitError);
-  EXPECT_TRUE(contains(r.err, "Graphviz")) << r.err;
+  r = kvp_cli(kStatusExport, {"export", "e1", "--format", "png"});
+  EXPECT_EQ(r.rc, cli::kExitOk) << r.err;
+  EXPECT_TRUE(r.out.starts_with("\x89PNG")) << r.out.substr(0, 16);
+  r = kvp_cli(kStatusExport, {"export", "e1", "--format", "gif"});
+  EXPECT_NE(r.rc, cli::kExitOk);
   r = kvp_cli(kStatusExport, {"--timeout", "0.5", "export", "nobody/1"});
   EXPECT_EQ(r.rc, cli::kExitNotFound) << r.err;
 }

@@ -1,5 +1,5 @@
 // Unit tests of the plan renderings: DOT in the PO-PRP / CPOR form, JSON round trip, text tree,
-// SVG through Graphviz.
+// SVG and PNG through Graphviz's library.
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,12 @@
 #include <cstring>
 #include <random>
 #include <set>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "client/render.h"
+#include "client/render_image.h"
 #include "idl/msg/names.h"
 #include "plans.h"
 
@@ -192,8 +194,7 @@ TEST(RenderDot, RandomPlansHaveUniqueIdsAndFoldedRuns) {
   }
 }
 
-TEST(RenderSvg, ALongStraightPlanIsNotAStrip) {
-  if (access("/usr/bin/dot", X_OK) != 0) GTEST_SKIP() << "Graphviz is not installed";
+TEST(RenderImage, ALongStraightPlanIsNotAStrip) {
   msg::Plan p;
   p.request_id = "long";
   for (uint32_t i = 0; i < 31; ++i)
@@ -303,27 +304,39 @@ TEST(RenderText, InvalidPlanShowsItsReason) {
   EXPECT_NE(text.find("reason: unknown domain 'x'"), std::string::npos);
 }
 
-TEST(RenderSvg, RunsGraphvizWhenInstalled) {
-  if (access("/usr/bin/dot", X_OK) != 0) GTEST_SKIP() << "Graphviz is not installed";
+TEST(RenderImage, SvgAndPngInProcess) {
   auto svg = render_svg(test::branching_plan());
   ASSERT_TRUE(svg) << svg.error().message;
   EXPECT_NE(svg->find("<svg"), std::string::npos);
   EXPECT_NE(svg->find("Goal!"), std::string::npos);
   EXPECT_NE(svg->find("spillable(cup1)"), std::string::npos);
+  auto png = render_image(test::branching_plan(), nullptr, ImageFormat::kPng);
+  ASSERT_TRUE(png) << png.error().message;
+  ASSERT_GT(png->size(), 24u);
+  EXPECT_EQ(png->substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(image_format("png"), ImageFormat::kPng);
+  EXPECT_EQ(image_format("jpeg"), std::nullopt);
 }
 
-TEST(RenderSvg, MissingGraphvizIsAClearError) {
-  auto svg = render_svg(test::branching_plan(), "kvp-no-such-dot-program");
-  ASSERT_FALSE(svg);
-  EXPECT_EQ(svg.error().code, ErrorCode::kTool);
-  EXPECT_NE(svg.error().message.find("Graphviz"), std::string::npos);
-  EXPECT_NE(svg.error().message.find("--format dot"), std::string::npos);
-}
-
-TEST(RenderSvg, FailingGraphvizIsAnError) {
-  auto svg = render_svg(test::branching_plan(), "/bin/false");
-  ASSERT_FALSE(svg);
-  EXPECT_EQ(svg.error().code, ErrorCode::kTool);
+// Graphviz keeps global state: concurrent callers are serialized and each gets its own,
+// complete picture (the same one for the same plan).
+TEST(RenderImage, ConcurrentCallersGetTheSamePicture) {
+  const auto plan = test::branching_plan();
+  const auto expected = render_svg(plan);
+  ASSERT_TRUE(expected);
+  std::vector<std::string> got(8);
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < got.size(); ++i) {
+    threads.emplace_back([&, i] {
+      for (int k = 0; k < 5; ++k) {
+        auto svg = render_svg(plan);
+        got[i] = svg ? *svg : svg.error().message;
+        if (got[i] != *expected) return;
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (const auto& g : got) EXPECT_EQ(g, *expected);
 }
 
 TEST(Names, RoundTrip) {
