@@ -89,9 +89,11 @@ std::string label_of(const msg::PlanNode& n, uint32_t revision, const Execution&
   if (n.kind == msg::NodeKind::kGoal) return fmt::format("{}  Goal!", ref);
   if (is_branching(n)) return fmt::format("{}  {}?", ref, node_label(n));
   std::string label = fmt::format("{}  {}", ref, node_label(n));
-  // The robot that ran the step when the plan left it to dispatch (fleets).
+  // The robot that ran the step, where it ran: the plan may have left it to dispatch (fleets),
+  // or the request moved to another robot when its first one was lost.
   std::string robot = n.robot_id;
-  if (auto it = e.executed.find(n.step_id); it != e.executed.end() && robot.empty()) {
+  if (auto it = e.executed.find(n.step_id);
+      it != e.executed.end() && !it->second->robot_id.empty()) {
     robot = it->second->robot_id;
   }
   const std::string role = n.role == msg::Role::kNone ? "" : std::string(to_string(n.role));

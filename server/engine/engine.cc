@@ -133,6 +133,9 @@ struct Engine::Record {
   // World effects of the executed steps, latest per source: what later commands depend on.
   std::map<std::string, uint64_t> effects;
   std::vector<msg::NodeState> node_states;
+  // The plan's action nodes that named no robot (left to dispatch): they are given the robot
+  // that executes them, and the plan is published again with it (name_dispatched_robot).
+  std::vector<size_t> robot_left_open;
   int done_steps = 0;
   std::vector<std::string> sent_arguments;     // of the current step, run-time values filled
   std::map<std::string, msg::Outcome> sensed;  // sensed formula -> outcome, on this path
@@ -396,6 +399,11 @@ void Engine::on_plan(PlanJobResult result, TimePoint now) {
     return;
   }
   r.plan = std::move(plan);
+  r.robot_left_open.clear();
+  for (size_t i = 0; i < r.plan->nodes.size(); ++i) {
+    const auto& n = r.plan->nodes[i];
+    if (n.kind == msg::NodeKind::kAction && n.robot_id.empty()) r.robot_left_open.push_back(i);
+  }
   r.node_states.assign(r.plan->nodes.size(), msg::NodeState::kPending);
   r.roles.clear();
   for (const auto& n : r.plan->nodes) {
@@ -515,7 +523,20 @@ void Engine::start_execution(Record& r, TimePoint now) {
   r.status.state = msg::RequestState::kExecuting;
   // A replan's reason stays (why it replanned); the wait is over.
   if (r.revision <= 1 || r.status.reason.starts_with("waiting for ")) r.status.reason.clear();
+  name_dispatched_robot(r);
   dispatch(r, 0, now);
+}
+
+void Engine::name_dispatched_robot(Record& r) {
+  bool changed = false;
+  for (size_t i : r.robot_left_open) {
+    auto& n = r.plan->nodes[i];
+    if (n.robot_id != r.robot) {
+      n.robot_id = r.robot;
+      changed = true;
+    }
+  }
+  if (changed) out_.publish_plan(*r.plan);
 }
 
 void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {

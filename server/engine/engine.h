@@ -154,6 +154,8 @@ class Engine {
   // every robot seen), with whether it is busy and how many wait ahead; nullopt when none is
   // able (`*wait`: keep waiting for one, within supervision.robot_wait).
   std::optional<dispatch::Candidate> choose_robot(const Record& r, TimePoint now, bool* wait) const;
+  // The plan's nodes left to dispatch name the robot now executing them; republished if changed.
+  void name_dispatched_robot(Record& r);
 
   Outbox& out_;
   EngineConfig config_;

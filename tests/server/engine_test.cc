@@ -407,6 +407,30 @@ TEST_F(EngineTest, DispatchPrefersTheNearestIdleRobot) {
   EXPECT_EQ(out.commands[1].robot_id, "r1");
 }
 
+// A plan that names no robot (left to dispatch) is published again, same revision, with the
+// robot that executes it on every action node; a plan naming its robots is not.
+TEST_F(EngineTest, TheDispatchedRobotIsNamedInThePlan) {
+  engine = std::make_unique<Engine>(out, config, std::vector<std::string>{"r1", "r2"});
+  beat("r2");
+  engine->on_request(request("open", true, {}), now);
+  engine->on_plan(branching_plan(out.jobs[0]), now);
+  ASSERT_EQ(out.plans.size(), 2u);
+  EXPECT_EQ(out.plans[0].revision, out.plans[1].revision);
+  for (const auto& n : out.plans[0].nodes) EXPECT_EQ(n.robot_id, "");
+  for (const auto& n : out.plans[1].nodes) {
+    EXPECT_EQ(n.robot_id, n.kind == msg::NodeKind::kAction ? "r2" : "") << n.step_id;
+  }
+  ASSERT_FALSE(out.commands.empty());
+  EXPECT_EQ(out.commands[0].robot_id, "r2");
+  // Named by the planner: published once.
+  engine->on_request(request("named", true, {"r2"}), now);
+  auto named = line_plan(out.jobs[1], 1);
+  for (auto& n : named.plan.nodes) n.robot_id = n.kind == msg::NodeKind::kAction ? "r2" : "";
+  const size_t before = out.plans.size();
+  engine->on_plan(named, now);
+  EXPECT_EQ(out.plans.size(), before + 1);
+}
+
 TEST_F(EngineTest, AbortAllEndsEveryActiveRequest) {
   beat();
   engine->on_request(request("a", true), now);
