@@ -29,6 +29,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "file_text.h"
 #include "idl/msg/names.h"
 #include "robot_fleet.h"
 
@@ -74,6 +75,8 @@ int main(int argc, char** argv) {
   uint32_t domain = 215;
   double speed = 200;
   int timeout_s = 1800;
+  int stall_s = 120;
+  std::string stall_dump = "fleet-bench-stall.log";
   app.add_option("--robots", robots, "robots (one agent process each)")->capture_default_str();
   app.add_option("--requests", requests, "execute requests")->capture_default_str();
   app.add_option("--containers", containers,
@@ -81,6 +84,12 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str();
   app.add_option("--speed", speed, "simulated seconds per second")->capture_default_str();
   app.add_option("--timeout", timeout_s, "seconds for the whole run")->capture_default_str();
+  app.add_option("--stall", stall_s,
+                 "seconds without a request ending after which the run stops as stalled, the "
+                 "servers' logs written to --stall-dump")
+      ->capture_default_str();
+  app.add_option("--stall-dump", stall_dump, "file for the servers' logs of a stalled run")
+      ->capture_default_str();
   app.add_option("--max-participant-index", max_index,
                  "Discovery/MaxAutoParticipantIndex for every process (0: the default, 119)");
   app.add_option("--kill-active-after", kill_after,
@@ -137,12 +146,26 @@ int main(int argc, char** argv) {
     }
     // Results in completion order (the kill counts ended requests): poll the wave's handles.
     std::vector<bool> done(live.size(), false);
+    auto last_end = Clock::now();
     for (size_t left = live.size(); left > 0;) {
+      if (Clock::now() - last_end > std::chrono::seconds(stall_s)) {
+        std::string dump;
+        for (size_t i = 0; i < 2; ++i) {
+          if (auto* server = fleet.server(i)) {
+            dump += fmt::format("==== server {}\n{}\n", i, server->output());
+          }
+        }
+        test::write_file(stall_dump, dump);
+        std::fprintf(stderr, "stalled: %zu requests of wave %d did not end in %d s; logs in %s\n",
+                     left, wave + 1, stall_s, stall_dump.c_str());
+        return 1;
+      }
       for (size_t i = 0; i < live.size(); ++i) {
         if (done[i] || live[i].result().wait_for(0s) != std::future_status::ready) continue;
         done[i] = true;
         left -= 1;
         ended += 1;
+        last_end = Clock::now();
         const auto o = live[i].result().get();
         states[o ? o->state : msg::RequestState::kAborted] += 1;
         if (!o || !o->succeeded()) {
