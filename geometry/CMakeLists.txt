@@ -20,7 +20,8 @@ set(kvp_geometry_sources
   src/queries.cc
   src/scene.cc
 )
-foreach(optional_source src/mesh.cc src/decompose.cc src/swept.cc src/view.cc src/export.cc)
+foreach(optional_source src/mesh.cc src/decompose.cc src/swept.cc src/view.cc src/export.cc
+                src/gltf_writer.cc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${optional_source})
     list(APPEND kvp_geometry_sources ${optional_source})
   endif()

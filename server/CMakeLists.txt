@@ -7,7 +7,8 @@ add_library(kvp_server_core STATIC
   core/world_facts.cc
   core/geometric_world.cc
   core/geometric_oracle.cc
-  core/motion_payload.cc core/swept_export.cc)
+  core/motion_payload.cc core/swept_export.cc core/scene_export.cc core/support_tables.cc
+  core/scene_picture.cc)
 target_link_libraries(kvp_server_core PUBLIC kvp_knowledge kvp_geometry fmt::fmt)
 target_link_libraries(kvp_server_core PUBLIC kvp_motion)
 kvp_expose_headers(kvp_server_core server)
@@ -43,10 +44,12 @@ kvp_warnings(kvp-server)
 
 add_executable(kvp-scene tools/kvp_scene_main.cc)
 target_link_libraries(kvp-scene PRIVATE kvp_server kvp_version CLI11::CLI11)
+target_compile_definitions(kvp-scene PRIVATE KVP_MODELS_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
 kvp_warnings(kvp-scene)
 
 # kvp-plan: plan from files (KVP language or PDDL), optionally with geometry and motions.
-add_executable(kvp-plan tools/kvp_plan_main.cc tools/plan_documents.cc)
-target_link_libraries(kvp-plan PRIVATE kvp_server kvp_pddl kvp_plan_schema kvp_version CLI11::CLI11)
+add_executable(kvp-plan tools/kvp_plan_main.cc tools/plan_documents.cc tools/world_robot.cc)
+target_link_libraries(kvp-plan PRIVATE kvp_server kvp_pddl kvp_plan_schema kvp_version CLI11::CLI11
+                      yaml-cpp)
 target_compile_definitions(kvp-plan PRIVATE KVP_MODELS_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
 kvp_warnings(kvp-plan)

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <memory>
 
+#include "gltf_writer.h"
+
 namespace kvp::geometry {
 
 std::array<float, 4> role_colour(Role role) {
@@ -98,9 +100,48 @@ aiMaterial* make_material(Role role) {
   return m;
 }
 
-Result<void> write(const std::vector<std::pair<std::string, Triangles>>& objects,
-                   const std::vector<Role>& roles, const std::string& path, ExportFormat format) {
+struct Object {
+  std::string name;
+  int parent = -1;
+  Pose X_PN = Pose::Identity();
+  Triangles triangles;  // in the node's frame; may be empty (a frame-only node)
+  Role role = Role::kStatic;
+};
+
+aiMatrix4x4 to_ai(const Pose& X) {
+  const Eigen::Matrix4d m = X.matrix();
+  return aiMatrix4x4(static_cast<ai_real>(m(0, 0)), static_cast<ai_real>(m(0, 1)),
+                     static_cast<ai_real>(m(0, 2)), static_cast<ai_real>(m(0, 3)),
+                     static_cast<ai_real>(m(1, 0)), static_cast<ai_real>(m(1, 1)),
+                     static_cast<ai_real>(m(1, 2)), static_cast<ai_real>(m(1, 3)),
+                     static_cast<ai_real>(m(2, 0)), static_cast<ai_real>(m(2, 1)),
+                     static_cast<ai_real>(m(2, 2)), static_cast<ai_real>(m(2, 3)), 0, 0, 0, 1);
+}
+
+Result<void> write(const std::vector<Object>& objects, const std::string& path,
+                   ExportFormat format) {
   if (objects.empty()) return make_error(ErrorCode::kInvalidArgument, "nothing to export");
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const Object& o = objects[i];
+    if (o.parent < -1 || o.parent >= static_cast<int>(i)) {
+      return make_error(
+          ErrorCode::kInvalidArgument,
+          fmt::format("node {} '{}': parent {} is not an earlier node", i, o.name, o.parent));
+    }
+    if (!o.X_PN.matrix().allFinite()) {
+      return make_error(ErrorCode::kInvalidArgument,
+                        fmt::format("node {} '{}': non-finite pose", i, o.name));
+    }
+  }
+  if (format != ExportFormat::kObj) {
+    std::vector<detail::GltfObject> gltf;
+    gltf.reserve(objects.size());
+    for (const auto& o : objects) {
+      gltf.push_back({o.name, o.parent, o.X_PN, o.triangles.corners, o.role});
+    }
+    return detail::write_gltf(gltf, path, format == ExportFormat::kGlb);
+  }
+  // OBJ through assimp (which applies the node transforms to the vertices).
   auto scene = std::make_unique<aiScene>();
   constexpr Role kAll[] = {Role::kStatic, Role::kMovable, Role::kRobot, Role::kSwept,
                            Role::kViewCone};
@@ -108,25 +149,40 @@ Result<void> write(const std::vector<std::pair<std::string, Triangles>>& objects
   scene->mMaterials = new aiMaterial*[5];
   for (unsigned i = 0; i < 5; ++i) scene->mMaterials[i] = make_material(kAll[i]);
   const unsigned n = static_cast<unsigned>(objects.size());
-  scene->mNumMeshes = n;
-  scene->mMeshes = new aiMesh*[n];
+  unsigned meshes = 0;
+  for (const auto& o : objects) meshes += o.triangles.corners.empty() ? 0 : 1;
+  scene->mNumMeshes = meshes;
+  scene->mMeshes = new aiMesh*[std::max(meshes, 1u)];
   scene->mRootNode = new aiNode("kvp");
-  scene->mRootNode->mNumChildren = n;
-  scene->mRootNode->mChildren = new aiNode*[n];
+  std::vector<aiNode*> nodes(n);
+  std::vector<std::vector<aiNode*>> children(n + 1);  // [n]: the root's
+  unsigned mesh = 0;
   for (unsigned i = 0; i < n; ++i) {
-    scene->mMeshes[i] =
-        make_mesh(objects[i].first, objects[i].second, static_cast<unsigned>(roles[i]));
-    auto* node = new aiNode(objects[i].first);
-    node->mParent = scene->mRootNode;
-    node->mNumMeshes = 1;
-    node->mMeshes = new unsigned[1]{i};
-    scene->mRootNode->mChildren[i] = node;
+    const Object& o = objects[i];
+    auto* node = new aiNode(o.name);
+    node->mTransformation = to_ai(o.X_PN);
+    if (!o.triangles.corners.empty()) {
+      scene->mMeshes[mesh] = make_mesh(o.name, o.triangles, static_cast<unsigned>(o.role));
+      node->mNumMeshes = 1;
+      node->mMeshes = new unsigned[1]{mesh++};
+    }
+    nodes[i] = node;
+    children[o.parent < 0 ? n : static_cast<unsigned>(o.parent)].push_back(node);
   }
-  const char* id = format == ExportFormat::kGlb    ? "glb2"
-                   : format == ExportFormat::kGltf ? "gltf2"
-                                                   : "obj";
+  // Children are attached parent-first so the whole tree belongs to the scene before any return.
+  auto attach = [](aiNode* parent, const std::vector<aiNode*>& kids) {
+    if (kids.empty()) return;
+    parent->mNumChildren = static_cast<unsigned>(kids.size());
+    parent->mChildren = new aiNode*[kids.size()];
+    for (size_t k = 0; k < kids.size(); ++k) {
+      kids[k]->mParent = parent;
+      parent->mChildren[k] = kids[k];
+    }
+  };
+  attach(scene->mRootNode, children[n]);
+  for (unsigned i = 0; i < n; ++i) attach(nodes[i], children[i]);
   Assimp::Exporter exporter;
-  if (exporter.Export(scene.get(), id, path) != AI_SUCCESS) {
+  if (exporter.Export(scene.get(), "obj", path) != AI_SUCCESS) {
     return make_error(ErrorCode::kIoError,
                       fmt::format("cannot write '{}': {}", path, exporter.GetErrorString()));
   }
@@ -137,17 +193,28 @@ Result<void> write(const std::vector<std::pair<std::string, Triangles>>& objects
 
 Result<void> export_sets(const std::vector<ExportItem>& items, const std::string& path,
                          ExportFormat format) {
-  std::vector<std::pair<std::string, Triangles>> objects;
-  std::vector<Role> roles;
+  std::vector<Object> objects;
   for (const auto& item : items) {
-    Triangles t;
-    add_set(item.set, t);
-    if (t.corners.empty()) continue;
-    objects.emplace_back(item.name.empty() ? fmt::format("object{}", objects.size()) : item.name,
-                         std::move(t));
-    roles.push_back(item.role);
+    Object o;
+    add_set(item.set, o.triangles);
+    if (o.triangles.corners.empty()) continue;
+    o.name = item.name.empty() ? fmt::format("object{}", objects.size()) : item.name;
+    o.role = item.role;
+    objects.push_back(std::move(o));
   }
-  return write(objects, roles, path, format);
+  return write(objects, path, format);
+}
+
+Result<void> export_nodes(const std::vector<ExportNode>& nodes, const std::string& path,
+                          ExportFormat format) {
+  std::vector<Object> objects;
+  objects.reserve(nodes.size());
+  for (const auto& node : nodes) {
+    Object o{node.name, node.parent, node.X_PN, {}, node.role};
+    add_set(node.set, o.triangles);
+    objects.push_back(std::move(o));
+  }
+  return write(objects, path, format);
 }
 
 Result<void> export_scene(const Scene& scene, const std::string& path, ExportFormat format,
@@ -167,7 +234,7 @@ Result<void> export_mesh(const TriangleMesh& mesh, const std::string& path, Expo
     for (auto i : tri) t.corners.push_back(mesh.vertices[i]);
   }
   if (t.corners.empty()) return make_error(ErrorCode::kEmptyMesh, "mesh has no triangles");
-  return write({{"mesh", std::move(t)}}, {role}, path, format);
+  return write({Object{"mesh", -1, Pose::Identity(), std::move(t), role}}, path, format);
 }
 
 }  // namespace kvp::geometry

@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include "knowledge/compile.h"
 #include "knowledge/parser.h"
@@ -33,9 +34,11 @@
 #include "kvp/version.h"
 #include "server/core/geometric_oracle.h"
 #include "server/core/motion_payload.h"
+#include "server/core/plan_export.h"
 #include "server/core/swept_export.h"
 #include "server/shell/world_file.h"
 #include "server/tools/plan_documents.h"
+#include "server/tools/world_robot.h"
 
 namespace k = kvp::knowledge;
 namespace core = kvp::server::core;
@@ -297,9 +300,20 @@ int plan_kvp(const Options& o) {
   int rc = solved ? (validation.rfind("INVALID", 0) == 0 ? 1 : 0)
                   : (r.status == k::PlanStatus::kInvalidInput ? 2 : 1);
   if (solved && !o.gltf.empty()) {
-    std::vector<core::MotionPayload> m;
-    for (const auto& [step, motion] : motions) m.push_back(motion);
-    auto written = core::write_plan_volumes(*robot, *world, task.initial_state(), m, o.gltf);
+    // Swept volumes named after the steps of the exported plan (revision 1: no replanning here),
+    // the robot where the world file's first robot stands (else parked at the origin).
+    auto m = core::plan_motions(core::export_plan(task, r.plan, {}), 1);
+    std::expected<std::optional<core::RobotPlacement>, std::string> placed = std::nullopt;
+    if (!o.world.empty()) placed = kvp::server::tools::load_world_robot(o.world);
+    std::expected<void, std::string> written;
+    if (!m) {
+      written = std::unexpected(m.error());
+    } else if (!placed) {
+      written = std::unexpected(placed.error());
+    } else {
+      written = core::write_plan_volumes(*robot, *world, task.initial_state(), *m,
+                                         placed->value_or(core::RobotPlacement{}), o.gltf);
+    }
     if (!written) {
       std::fprintf(stderr, "%s: %s\n", o.gltf.c_str(), written.error().c_str());
       rc = 2;

@@ -1,34 +1,105 @@
-// kvp-scene: writes the scene a world-state source publishes as glTF/OBJ, for looking at.
-//   kvp-scene --domain-id N [--source simulator] --output scene.glb [--timeout 10]
+// kvp-scene: writes the picture of the world a world-state source publishes, for looking at:
+// tables under the supports it names, its objects, each robot with its real links at its
+// reported base pose and joints (server/core/scene_picture.h). glTF 2.0 (.gltf + .bin, or .glb)
+// or OBJ; world frame, metres, z up.
+//   kvp-scene --domain-id N [--source simulator] --output scene.gltf [--timeout 10]
+//             [--model URDF ...]   (default: the shipped models, katana_robotino and lwr_table)
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <thread>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
 #include "geometry/export.h"
 #include "idl/dds/typed.h"
 #include "kvp/version.h"
+#include "server/core/scene_picture.h"
 #include "server/shell/world_scene.h"
 
+namespace {
+
+namespace core = kvp::server::core;
+namespace g = kvp::geometry;
+
+// The shipped models: beside an installed binary (PREFIX/bin -> PREFIX/share/kvp/models), else
+// in the source tree it was built from (as kvp-plan's default robot).
+std::vector<std::string> default_models() {
+  std::error_code ec;
+  std::filesystem::path dir = KVP_MODELS_DIR;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share" / "kvp" / "models";
+    if (std::filesystem::exists(installed / "katana_robotino.urdf", ec)) dir = installed;
+  }
+  return {(dir / "katana_robotino.urdf").string(), (dir / "lwr_table.urdf").string()};
+}
+
+core::WorldPicture picture_of(const kvp::msg::WorldState& w, std::vector<std::string>& skipped) {
+  core::WorldPicture out;
+  for (const auto& o : w.objects) {
+    auto set = kvp::server::shape_from_text(o.shape);
+    if (!set) {
+      skipped.push_back(fmt::format("{}: {}", o.id, set.error()));
+      continue;
+    }
+    const auto& p = o.pose;
+    auto pose = g::make_pose(
+        {p.position.x, p.position.y, p.position.z},
+        Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z));
+    if (!pose || !set->set_pose(*pose)) {
+      skipped.push_back(fmt::format("{}: invalid pose", o.id));
+      continue;
+    }
+    bool held = false;
+    for (const auto& kv : o.attributes) {
+      held = held || (kv.key == kvp::msg::kHeldByAttribute && !kv.value.empty());
+    }
+    out.objects.push_back({o.id, std::move(*set), held});
+  }
+  for (const auto& l : w.locations) {
+    out.locations.push_back(
+        {l.name, Eigen::Vector3d(l.pose.position.x, l.pose.position.y, l.pose.position.z)});
+  }
+  for (const auto& r : w.robots) {
+    out.robots.push_back({r.id,
+                          {r.base_pose.x, r.base_pose.y, r.base_pose.theta},
+                          r.joint_names,
+                          r.joint_positions});
+  }
+  return out;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"kvp-scene: export the scene of a world-state source"};
+  CLI::App app{"kvp-scene: export the picture of a world-state source"};
   app.set_version_flag("--version", "kvp-scene " KVP_VERSION);
   uint32_t domain_id = 0;
   std::string source = "simulator", output, dds_config;
+  std::vector<std::string> model_paths;
   double timeout = 10;
   app.add_option("--domain-id", domain_id, "DDS domain id")->check(CLI::Range(0, 230));
   app.add_option("--dds-config", dds_config, "Cyclone DDS XML file (default: loopback)");
   app.add_option("--source", source, "world-state source id");
-  app.add_option("-o,--output", output, "output file (.glb, .gltf, .obj)")->required();
+  app.add_option("-o,--output", output, "output file (.gltf, .glb, .obj)")->required();
   app.add_option("--timeout", timeout, "seconds to wait for a world state");
+  app.add_option("--model", model_paths,
+                 "robot model URDF (repeatable; default: the shipped models)");
   CLI11_PARSE(app, argc, argv);
 
-  auto format = kvp::geometry::export_format_for(output);
+  auto format = g::export_format_for(output);
   if (!format) {
     spdlog::error("{}: {}", output, format.error().message);
+    return 2;
+  }
+  if (model_paths.empty()) model_paths = default_models();
+  auto models = core::ModelSet::load(model_paths);
+  if (!models) {
+    spdlog::error("{}", models.error());
     return 2;
   }
   auto participant =
@@ -48,13 +119,22 @@ int main(int argc, char** argv) {
     if (samples) {
       for (const auto& s : *samples) {
         if (!s.info.valid_data || s.data.source_id != source) continue;
-        auto world = kvp::server::scene_from_world(s.data);
-        for (const auto& why : world.skipped) spdlog::warn("skipped {}", why);
-        if (auto ok = kvp::geometry::export_scene(world.scene, output, *format); !ok) {
+        std::vector<std::string> skipped;
+        const core::WorldPicture world = picture_of(s.data, skipped);
+        core::PictureNodes picture = core::picture_nodes(world, *models);
+        skipped.insert(skipped.end(), picture.skipped.begin(), picture.skipped.end());
+        for (const auto& why : skipped) spdlog::warn("skipped {}", why);
+        if (auto ok = g::export_nodes(picture.nodes, output, *format); !ok) {
           spdlog::error("{}: {}", output, ok.error().message);
           return 1;
         }
-        std::printf("kvp-scene: %zu objects written to %s\n", world.scene.size(), output.c_str());
+        std::printf("kvp-scene: %zu objects, %zu tables, %zu robots written to %s\n",
+                    world.objects.size(), picture.tables.size(),
+                    world.robots.size() - std::count_if(skipped.begin(), skipped.end(),
+                                                        [](const std::string& w) {
+                                                          return w.rfind("robot '", 0) == 0;
+                                                        }),
+                    output.c_str());
         return 0;
       }
     }
