@@ -43,7 +43,7 @@ target_link_libraries(kvp-server PRIVATE kvp_server kvp_version CLI11::CLI11)
 kvp_warnings(kvp-server)
 
 add_executable(kvp-scene tools/kvp_scene_main.cc)
-target_link_libraries(kvp-scene PRIVATE kvp_server kvp_version CLI11::CLI11)
+target_link_libraries(kvp-scene PRIVATE kvp_server kvp_plan_schema kvp_version CLI11::CLI11)
 target_compile_definitions(kvp-scene PRIVATE KVP_MODELS_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
 kvp_warnings(kvp-scene)
 

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 
+#include "geometry/motion/base_planner.h"
 #include "geometry/motion/kinematics.h"
+#include "geometry/motion/robot_collision.h"
+#include "geometry/motion/swept_check.h"
 
 namespace kvp::server::core {
 
@@ -51,6 +54,42 @@ std::expected<void, std::string> append_robot(const SceneRobot& robot,
     nodes.push_back(std::move(n));
   }
   return {};
+}
+
+std::expected<g::ConvexSet, std::string> sweep_motion(const g::RobotModel& model,
+                                                      const g::RobotGeometry& geometry,
+                                                      const Eigen::VectorXd& q_rest,
+                                                      const MotionPayload& m,
+                                                      const std::string& label) {
+  std::vector<int> entries;
+  for (const std::string& name : m.joint_names) {
+    const auto j = model.find_joint(name);
+    if (!j || model.joint(*j).q_index < 0) {
+      return std::unexpected(fmt::format("{}: no movable joint '{}' in the model", label, name));
+    }
+    entries.push_back(model.joint(*j).q_index);
+  }
+  std::vector<Eigen::VectorXd> configurations;
+  for (size_t p = 0; p < m.arm.size(); ++p) {
+    if (m.arm[p].q.size() != entries.size()) {
+      return std::unexpected(fmt::format("{}: point {} has {} values for {} joints", label, p,
+                                         m.arm[p].q.size(), entries.size()));
+    }
+    Eigen::VectorXd q = q_rest;
+    for (size_t k = 0; k < entries.size(); ++k) q[entries[k]] = m.arm[p].q[k];
+    if (auto ok = model.check_configuration(q, 1e-6); !ok) {
+      return std::unexpected(fmt::format("{}: point {}: {}", label, p, ok.error().message));
+    }
+    configurations.push_back(std::move(q));
+  }
+  if (configurations.size() < 2) return g::ConvexSet{};
+  const g::Pose X_WB = g::to_pose(g::Se2Pose{m.base_goal.x, m.base_goal.y, m.base_goal.yaw});
+  g::RobotCollisionChecker checker(geometry, nullptr, X_WB);  // the volume only, no scene
+  g::SweptCheckOptions options;
+  options.certify = false;  // the hulls are the point
+  auto swept = g::check_swept_path(checker, configurations, options);
+  if (!swept) return std::unexpected(fmt::format("{}: {}", label, swept.error().message));
+  return swept->volume.set;
 }
 
 std::string swept_name(unsigned revision, unsigned step) {

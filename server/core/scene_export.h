@@ -26,6 +26,7 @@
 #include "geometry/motion/robot_geometry.h"
 #include "geometry/motion/robot_model.h"
 #include "geometry/scene.h"
+#include "server/core/motion_payload.h"
 
 namespace kvp::server::core {
 
@@ -45,6 +46,14 @@ void append_scene(const geometry::Scene& scene, std::vector<geometry::ExportNode
 /// or outside the joint limits (naming the joint), a non-finite base pose.
 std::expected<void, std::string> append_robot(const SceneRobot& robot,
                                               std::vector<geometry::ExportNode>& nodes);
+
+/// The conservative swept volume (world frame) of a motion's arm trajectory at its base pose
+/// `base_goal`, joints it does not name at `q_rest` (e.g. the robot's current configuration).
+/// An empty set for a motion of fewer than two arm points (nothing sweeps). Errors, prefixed by
+/// `label`: a joint the model does not have, a point of the wrong size or outside the limits.
+std::expected<geometry::ConvexSet, std::string> sweep_motion(
+    const geometry::RobotModel& model, const geometry::RobotGeometry& geometry,
+    const Eigen::VectorXd& q_rest, const MotionPayload& motion, const std::string& label);
 
 /// The name of a plan step's swept volume: "swept r<revision>-s<step>".
 std::string swept_name(unsigned revision, unsigned step);

@@ -79,6 +79,7 @@ PictureNodes picture_nodes(const WorldPicture& world, const ModelSet& models,
       out.skipped.push_back(ok.error());
       continue;
     }
+    out.robots.push_back({r.id, m, *q, r.base});
     const int offset = static_cast<int>(out.nodes.size());
     for (auto& n : robot_nodes) {
       if (n.parent >= 0) n.parent += offset;
@@ -86,6 +87,30 @@ PictureNodes picture_nodes(const WorldPicture& world, const ModelSet& models,
     }
   }
   return out;
+}
+
+void append_plan_sweeps(PictureNodes& picture, const std::vector<StepMotion>& motions) {
+  for (const StepMotion& sm : motions) {
+    const std::string name = swept_name(sm.revision, sm.step);
+    const DrawnRobot* robot = nullptr;
+    for (const auto& r : picture.robots) {
+      if (r.id == sm.robot_id || (sm.robot_id.empty() && picture.robots.size() == 1)) robot = &r;
+    }
+    if (robot == nullptr) {
+      picture.skipped.push_back(
+          fmt::format("{}: robot '{}' is not in the picture", name, sm.robot_id));
+      continue;
+    }
+    MotionPayload m = sm.motion;
+    if (!sm.has_base) m.base_goal = robot->base;
+    auto swept = sweep_motion(*robot->model->model, *robot->model->geometry, robot->q, m, name);
+    if (!swept) {
+      picture.skipped.push_back(swept.error());
+      continue;
+    }
+    if (swept->empty()) continue;
+    picture.nodes.push_back({name, -1, g::Pose::Identity(), std::move(*swept), g::Role::kSwept});
+  }
 }
 
 }  // namespace kvp::server::core

@@ -57,8 +57,17 @@ struct WorldPicture {
   std::vector<PictureRobot> robots;
 };
 
+/// A robot as drawn: its model (owned by the ModelSet) and configuration.
+struct DrawnRobot {
+  std::string id;
+  const ModelSet::Model* model = nullptr;
+  Eigen::VectorXd q;
+  Se2 base;
+};
+
 struct PictureNodes {
   std::vector<geometry::ExportNode> nodes;
+  std::vector<DrawnRobot> robots;
   std::vector<SupportTable> tables;
   std::vector<std::string> skipped;  ///< what was not drawn, and why
 };
@@ -68,5 +77,20 @@ struct PictureNodes {
 /// the joint named.
 PictureNodes picture_nodes(const WorldPicture& world, const ModelSet& models,
                            const SupportOptions& options = {});
+
+/// A plan step's motion to sweep in a picture.
+struct StepMotion {
+  unsigned revision = 0;
+  unsigned step = 0;
+  std::string robot_id;  ///< "" when the plan names none: the picture's only robot
+  MotionPayload motion;
+  bool has_base =
+      false;  ///< false: the arm moves where the robot stands now (motion.base_goal unused)
+};
+
+/// Adds "swept r<revision>-s<step>" (role swept) for each motion that moves the arm, with the
+/// drawn robot's model, its joints not in the motion at their current values. Motions of a robot
+/// not drawn, or that fail to sweep (naming the step), are reported in `picture.skipped`.
+void append_plan_sweeps(PictureNodes& picture, const std::vector<StepMotion>& motions);
 
 }  // namespace kvp::server::core

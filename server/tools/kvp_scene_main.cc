@@ -4,10 +4,13 @@
 // or OBJ; world frame, metres, z up.
 //   kvp-scene --domain-id N [--source simulator] --output scene.gltf [--timeout 10]
 //             [--model URDF ...]   (default: the shipped models, katana_robotino and lwr_table)
+//             [--plan PLAN.json]   (a kvp-plan-1 document: its steps' arm motions as swept volumes)
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include <fmt/format.h>
@@ -16,6 +19,7 @@
 
 #include "geometry/export.h"
 #include "idl/dds/typed.h"
+#include "idl/schema/plan_json.h"
 #include "kvp/version.h"
 #include "server/core/scene_picture.h"
 #include "server/shell/world_scene.h"
@@ -73,6 +77,36 @@ core::WorldPicture picture_of(const kvp::msg::WorldState& w, std::vector<std::st
   return out;
 }
 
+// The arm motions of a kvp-plan-1 document (kvp export/plan --format json, kvp-plan).
+std::expected<std::vector<core::StepMotion>, std::string> plan_motions_from(
+    const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return std::unexpected(fmt::format("{}: cannot read", path));
+  const auto json = nlohmann::json::parse(in, nullptr, false);
+  if (json.is_discarded()) return std::unexpected(fmt::format("{}: not JSON", path));
+  auto doc = kvp::schema::from_json(json);
+  if (!doc) return std::unexpected(fmt::format("{}: {}", path, doc.error()));
+  std::vector<core::StepMotion> out;
+  for (const auto& n : doc->plan.nodes) {
+    const auto& joints = n.motion.joints;
+    if (n.kind != kvp::msg::NodeKind::kAction || joints.points.size() < 2) continue;
+    core::StepMotion sm;
+    // A plan from files has revision 0 on the wire; its steps are shown as r1 (kvp-plan).
+    sm.revision = std::max<uint32_t>(doc->plan.revision, 1);
+    sm.step = n.step_id;
+    sm.robot_id = n.robot_id;
+    sm.motion.joint_names = joints.joint_names;
+    for (const auto& p : joints.points) sm.motion.arm.push_back({p.time_from_start, p.positions});
+    if (!n.motion.base.empty()) {
+      const auto& b = n.motion.base.back().pose;
+      sm.motion.base_goal = {b.x, b.y, b.theta};
+      sm.has_base = true;
+    }
+    out.push_back(std::move(sm));
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -89,6 +123,10 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout, "seconds to wait for a world state");
   app.add_option("--model", model_paths,
                  "robot model URDF (repeatable; default: the shipped models)");
+  std::string plan_path;
+  app.add_option("--plan", plan_path,
+                 "kvp-plan-1 JSON (kvp export --format json, kvp-plan --format json): draw its "
+                 "steps' arm motions as swept volumes");
   CLI11_PARSE(app, argc, argv);
 
   auto format = g::export_format_for(output);
@@ -101,6 +139,15 @@ int main(int argc, char** argv) {
   if (!models) {
     spdlog::error("{}", models.error());
     return 2;
+  }
+  std::vector<core::StepMotion> plan_motions;
+  if (!plan_path.empty()) {
+    auto m = plan_motions_from(plan_path);
+    if (!m) {
+      spdlog::error("{}", m.error());
+      return 2;
+    }
+    plan_motions = std::move(*m);
   }
   auto participant =
       kvp::dds::Participant::create({domain_id, dds_config.empty() ? "" : "file://" + dds_config});
@@ -122,19 +169,20 @@ int main(int argc, char** argv) {
         std::vector<std::string> skipped;
         const core::WorldPicture world = picture_of(s.data, skipped);
         core::PictureNodes picture = core::picture_nodes(world, *models);
+        core::append_plan_sweeps(picture, plan_motions);
         skipped.insert(skipped.end(), picture.skipped.begin(), picture.skipped.end());
         for (const auto& why : skipped) spdlog::warn("skipped {}", why);
         if (auto ok = g::export_nodes(picture.nodes, output, *format); !ok) {
           spdlog::error("{}: {}", output, ok.error().message);
           return 1;
         }
-        std::printf("kvp-scene: %zu objects, %zu tables, %zu robots written to %s\n",
-                    world.objects.size(), picture.tables.size(),
-                    world.robots.size() - std::count_if(skipped.begin(), skipped.end(),
-                                                        [](const std::string& w) {
-                                                          return w.rfind("robot '", 0) == 0;
-                                                        }),
-                    output.c_str());
+        const size_t swept = static_cast<size_t>(
+            std::count_if(picture.nodes.begin(), picture.nodes.end(),
+                          [](const auto& n) { return n.role == g::Role::kSwept; }));
+        std::printf(
+            "kvp-scene: %zu objects, %zu tables, %zu robots, %zu swept volumes written to %s\n",
+            world.objects.size(), picture.tables.size(), picture.robots.size(), swept,
+            output.c_str());
         return 0;
       }
     }

@@ -44,7 +44,7 @@ add_dependencies(kvp_plan_cli_tests kvp-plan)
 kvp_warnings(kvp_plan_cli_tests)
 kvp_discover_tests(kvp_plan_cli_tests LABELS unit server cli)
 
-# The pictures kvp-scene (over loopback DDS, domains 186-187, with kvp-sim) and kvp-plan --gltf
+# The pictures kvp-scene (over loopback DDS, domains 186-188, with kvp-sim) and kvp-plan --gltf
 # write, read back.
 add_executable(kvp_scene_cli_tests scene_cli_test.cc)
 target_link_libraries(kvp_scene_cli_tests PRIVATE kvp_server_core kvp_test_support GTest::gtest_main

@@ -1,6 +1,6 @@
 // The pictures the tools write, read back: kvp-scene on the world the simulator publishes for
-// both deployed scenarios (real kvp-sim and kvp-scene processes, loopback DDS, domains 186 and
-// 187), and kvp-plan --gltf on the 31-step MOBILE MANIPULATION plan. Each must be plain glTF 2.0
+// both deployed scenarios (real kvp-sim and kvp-scene processes, loopback DDS, domains 186 to
+// 188), and kvp-plan --gltf on the 31-step MOBILE MANIPULATION plan. Each must be plain glTF 2.0
 // (tests/support/gltf_doc.h), name its nodes, stand the objects on the tables, put the robot's
 // links where forward kinematics puts them at the scenario's joints (1 mm), and keep every mesh
 // inside the world's bounds.
@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -147,16 +148,17 @@ void expect_inside(const GltfDoc& doc, g::Aabb world) {
   }
 }
 
-void scene_of(const Scenario& s, int domain, const std::string& out) {
+void scene_of(const Scenario& s, int domain, const std::string& out,
+              const std::string& extra = "") {
   fs::remove(out);
   auto sim = kvp::test::ChildProcess::spawn({KVP_SIM_BIN, "--domain-id", std::to_string(domain),
                                              "--scenario", kDeploy + "/scenarios/" + s.file});
   ASSERT_TRUE(sim);
   ASSERT_TRUE(sim->wait_for_line("kvp-sim ready", std::chrono::seconds(20))) << sim->output();
   auto scene = kvp::test::run_command(
-      fmt::format("{} --domain-id {} --timeout 30 -o {}", KVP_SCENE_BIN, domain, out));
+      fmt::format("{} --domain-id {} --timeout 30 -o {} {}", KVP_SCENE_BIN, domain, out, extra));
   ASSERT_EQ(scene.status, 0) << scene.out;
-  EXPECT_NE(scene.out.find("1 robots written"), std::string::npos) << scene.out;
+  EXPECT_NE(scene.out.find("1 robots"), std::string::npos) << scene.out;
   EXPECT_EQ(scene.out.find("skipped"), std::string::npos) << scene.out;
 }
 
@@ -240,6 +242,45 @@ TEST(KvpPlanGltf, TheThirtyOneStepMobilePlanNamesEverySweptVolumeByItsStep) {
     world.extend(doc.nodes[n].bounds);
   }
   expect_inside(doc, world);
+}
+
+// kvp-scene --plan: the same plan's arm motions swept on the live world, named by their steps.
+TEST(KvpScene, APlanDrawsItsStepsSweptVolumesOnTheLiveWorld) {
+  const Scenario s = mobile_manipulation();
+  const fs::path dir = fs::temp_directory_path();
+  const std::string plan = (dir / "kvp_scene_cli_plan.json").string();
+  auto json = kvp::test::run_command(fmt::format(
+      "{} {}/domains/mobile_manipulation.kvp {}/domains/problems/stacking-03.kvp --world "
+      "{}/scenarios/{} --format json 2>/dev/null > {}",
+      KVP_PLAN_BIN, kDeploy, kDeploy, kDeploy, s.file, plan));
+  ASSERT_EQ(json.status, 0) << json.out;
+  std::ifstream in(plan);
+  const auto doc_plan = nlohmann::json::parse(in);
+  const std::string out = (dir / "kvp_scene_cli_live_plan.gltf").string();
+  scene_of(s, 188, out, "--plan " + plan);
+  const auto doc = GltfDoc::read(out);
+  size_t moving = 0;
+  for (const auto& n : doc_plan["nodes"]) {
+    if (n["kind"] != "action" || !n.contains("motion") || !n["motion"].contains("joints") ||
+        n["motion"]["joints"]["points"].size() < 2) {
+      continue;
+    }
+    ++moving;
+    const std::string name = fmt::format("swept r1-s{}", n["step_id"].get<int>());
+    const int k = doc.find(name);
+    ASSERT_GE(k, 0) << name;
+    EXPECT_EQ(doc.material_names.at(doc.nodes[k].material), "swept");
+    const auto& base = n["motion"]["base"].back()["pose"];
+    const Eigen::Vector3d b(base["x"].get<double>(), base["y"].get<double>(), 0.0);
+    g::Aabb reach(b - Eigen::Vector3d(1.0, 1.0, 0.0), b + Eigen::Vector3d(1.0, 1.0, 1.2));
+    EXPECT_TRUE(reach.contains(doc.nodes[k].bounds)) << name;
+  }
+  EXPECT_EQ(moving, 11u);
+  int swept = 0;
+  for (const auto& n : doc.nodes) swept += n.name.rfind("swept ", 0) == 0;
+  EXPECT_EQ(swept, static_cast<int>(moving));
+  g::Aabb world = expect_objects_on_tables(doc, s);
+  world.extend(expect_robot_at(doc, s));
 }
 
 }  // namespace

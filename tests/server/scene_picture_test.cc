@@ -208,5 +208,52 @@ TEST(ScenePicture, RobotsWithTheirModelsLinksAtForwardKinematics) {
   fs::remove_all(dir);
 }
 
+// A plan's motions are swept with the robot they name (or the only one), at their base pose, or
+// where the robot stands when they have none; the others are reported, naming the step.
+TEST(ScenePicture, PlanSweepsUseTheNamedRobotAndReportTheRest) {
+  const ModelSet& models = shipped();
+  WorldPicture world;
+  world.robots.push_back({"robotino1", {-1.0, 2.0, 0.5}, {"katana_motor2_lift_joint"}, {1.0}});
+  PictureNodes picture = picture_nodes(world, models);
+  ASSERT_EQ(picture.robots.size(), 1u);
+  StepMotion pan;
+  pan.revision = 2;
+  pan.step = 4;
+  pan.motion.joint_names = {"katana_motor1_pan_joint"};
+  pan.motion.arm = {{0.0, {0.0}}, {1.0, {1.5}}};
+  StepMotion placed = pan;  // at its own base pose, far away
+  placed.step = 5;
+  placed.has_base = true;
+  placed.motion.base_goal = {5.0, 5.0, 0.0};
+  StepMotion other = pan;
+  other.step = 6;
+  other.robot_id = "lwr9";
+  StepMotion bad = pan;
+  bad.step = 7;
+  bad.motion.joint_names = {"lwr_joint_1"};
+  StepMotion still = pan;  // one point: nothing sweeps, nothing drawn, nothing reported
+  still.step = 8;
+  still.motion.arm.pop_back();
+  append_plan_sweeps(picture, {pan, placed, other, bad, still});
+  ASSERT_EQ(picture.skipped.size(), 2u);
+  EXPECT_NE(picture.skipped[0].find("swept r2-s6"), std::string::npos) << picture.skipped[0];
+  EXPECT_NE(picture.skipped[0].find("lwr9"), std::string::npos);
+  EXPECT_NE(picture.skipped[1].find("swept r2-s7"), std::string::npos) << picture.skipped[1];
+  EXPECT_NE(picture.skipped[1].find("lwr_joint_1"), std::string::npos);
+  const g::ExportNode* here = nullptr;
+  const g::ExportNode* there = nullptr;
+  for (const auto& n : picture.nodes) {
+    if (n.name == "swept r2-s4") here = &n;
+    if (n.name == "swept r2-s5") there = &n;
+    EXPECT_NE(n.name, "swept r2-s8");
+  }
+  ASSERT_NE(here, nullptr);
+  ASSERT_NE(there, nullptr);
+  EXPECT_EQ(here->role, g::Role::kSwept);
+  // Within the arm's reach (< 1 m) of where each motion happens.
+  EXPECT_LT((here->set.world_aabb().center().head<2>() - Eigen::Vector2d(-1.0, 2.0)).norm(), 1.0);
+  EXPECT_LT((there->set.world_aabb().center().head<2>() - Eigen::Vector2d(5.0, 5.0)).norm(), 1.0);
+}
+
 }  // namespace
 }  // namespace kvp::server::core
