@@ -101,6 +101,20 @@ void expect_no_step_twice(const test::Fleet& f) {
   EXPECT_TRUE(f.repeated_executions().empty());
 }
 
+// Each agent ran the commands of at most `runs` server runs, one run after the other, never going
+// back to an earlier one (its log is in the order it ran the steps).
+void expect_runs_in_turn(const test::Fleet& f, const Scenario& s, size_t runs) {
+  for (const auto& role : s.roles) {
+    std::vector<std::string> order;
+    for (const auto& e : f.executions()) {
+      if (e.agent == role && (order.empty() || order.back() != e.incarnation)) {
+        order.push_back(e.incarnation);
+      }
+    }
+    EXPECT_LE(order.size(), runs) << role << " went back to an earlier server run";
+  }
+}
+
 }  // namespace
 
 TEST(Standby, TheActiveServerKilledMidStepOfForceSensingIsReplacedAndTheRequestSucceeds) {
@@ -267,15 +281,7 @@ TEST(Standby, AMutedActiveServerIsReplacedAndStepsDownWhenHeardAgain) {
   // The agents ran commands of one server run, then of the other: never back.
   const auto runs = f.issuing_runs();
   EXPECT_LE(runs.size(), 2u);
-  for (const auto& role : s.roles) {  // each agent's log is in the order it ran the steps
-    std::vector<std::string> order;
-    for (const auto& e : f.executions()) {
-      if (e.agent == role && (order.empty() || order.back() != e.incarnation)) {
-        order.push_back(e.incarnation);
-      }
-    }
-    EXPECT_LE(order.size(), 2u) << role << " went back to the old server run";
-  }
+  expect_runs_in_turn(f, s, 2);
 }
 
 // Two standbys: the active server killed mid-step is replaced by exactly one of them (the other
@@ -336,15 +342,7 @@ TEST(Standby, TwoStandbysReplaceTwoKilledServersOneAtATime) {
   EXPECT_EQ(f.issuing_runs().size(), 3u)
       << fmt::format("{}", fmt::join(f.issuing_runs(), ", ")) << "\nthe last server:\n"
       << f.server(third)->output();
-  for (const auto& role : s.roles) {  // each agent went from run to run, never back
-    std::vector<std::string> order;
-    for (const auto& e : f.executions()) {
-      if (e.agent == role && (order.empty() || order.back() != e.incarnation)) {
-        order.push_back(e.incarnation);
-      }
-    }
-    EXPECT_LE(order.size(), 3u) << role << " went back to an earlier server run";
-  }
+  expect_runs_in_turn(f, s, 3);
 }
 
 // 10 % of every process's DDS packets dropped (XmitLossiness): a standby still takes over from
