@@ -31,20 +31,23 @@ std::expected<g::ConvexSet, std::string> shape_from_text(const std::string& shap
   return std::unexpected(fmt::format("'{}': unknown shape (box X Y Z, cylinder R H)", shape));
 }
 
+std::expected<g::ConvexSet, std::string> object_set(const msg::ObjectState& o) {
+  auto set = shape_from_text(o.shape);
+  if (!set) return std::unexpected(fmt::format("{}: {}", o.id, set.error()));
+  const auto& p = o.pose;
+  auto pose = g::make_pose(
+      {p.position.x, p.position.y, p.position.z},
+      Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z));
+  if (!pose || !set->set_pose(*pose)) return std::unexpected(fmt::format("{}: invalid pose", o.id));
+  return set;
+}
+
 WorldScene scene_from_world(const msg::WorldState& world) {
   WorldScene out;
   for (const auto& o : world.objects) {
-    auto set = shape_from_text(o.shape);
+    auto set = object_set(o);
     if (!set) {
-      out.skipped.push_back(fmt::format("{}: {}", o.id, set.error()));
-      continue;
-    }
-    const auto& p = o.pose;
-    auto pose = g::make_pose(
-        {p.position.x, p.position.y, p.position.z},
-        Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z));
-    if (!pose || !set->set_pose(*pose)) {
-      out.skipped.push_back(fmt::format("{}: invalid pose", o.id));
+      out.skipped.push_back(set.error());
       continue;
     }
     if (auto ok = out.scene.add(o.id, std::move(*set), g::Role::kMovable); !ok) {

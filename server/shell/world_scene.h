@@ -17,6 +17,9 @@ namespace kvp::server {
 /// Parses a shape reference; an error names the shape.
 std::expected<geometry::ConvexSet, std::string> shape_from_text(const std::string& shape);
 
+/// The object's shape at its pose; an error names the object and what is wrong.
+std::expected<geometry::ConvexSet, std::string> object_set(const msg::ObjectState& object);
+
 struct WorldScene {
   geometry::Scene scene;
   std::vector<std::string> skipped;  ///< objects whose shape could not be made, with reasons

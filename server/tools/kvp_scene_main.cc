@@ -45,17 +45,9 @@ std::vector<std::string> default_models() {
 core::WorldPicture picture_of(const kvp::msg::WorldState& w, std::vector<std::string>& skipped) {
   core::WorldPicture out;
   for (const auto& o : w.objects) {
-    auto set = kvp::server::shape_from_text(o.shape);
+    auto set = kvp::server::object_set(o);
     if (!set) {
-      skipped.push_back(fmt::format("{}: {}", o.id, set.error()));
-      continue;
-    }
-    const auto& p = o.pose;
-    auto pose = g::make_pose(
-        {p.position.x, p.position.y, p.position.z},
-        Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z));
-    if (!pose || !set->set_pose(*pose)) {
-      skipped.push_back(fmt::format("{}: invalid pose", o.id));
+      skipped.push_back(set.error());
       continue;
     }
     bool held = false;
