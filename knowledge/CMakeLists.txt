@@ -19,6 +19,7 @@ add_library(kvp_knowledge
   planner.cc
   planner_reuse.cc
   planner_search.cc
+  planner_macros.cc
   planner_and_or.cc
   plan_tree.cc
   validator.cc

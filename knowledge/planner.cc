@@ -149,6 +149,7 @@ void Planner::setup(const KnowledgeState& init) {
     if (any)
       for (auto [a, pos] : set.literals) relevant_[a] = 1;
   }
+  if (opt_.macros) index_schemas();
   reuse_ok_ = opt_.reuse_subplans && (opt_.reuse_with_kx || task_.kx_sets().empty());
   kx_components();
   // The reuse argument takes every state to be closed under Kx inference (true of every

@@ -45,6 +45,11 @@ struct PlannerOptions {
   bool hill_climbing = true;        ///< enforced hill-climbing with helpful actions first
   bool eliminate_redundant = true;  ///< greedy action elimination on linear segments
   bool reuse_subplans = true;       ///< reuse solved sub-plans across branches
+  /// Plateau-escaping macros (Coles & Smith's Marvin): an action sequence that got hill-climbing
+  /// off a plateau is generalised over its objects and tried again, instantiated from the
+  /// helpful actions, before the breadth-first search of later plateaus
+  /// (knowledge/planner_macros.cc).
+  bool macros = true;
   /// Also when the task has Kx sets: a reused sub-plan then also needs the state of every Kx
   /// component its conditions touch to be the same (planner_internal.h, ReuseCond). Off: no reuse
   /// in tasks with Kx sets (the behaviour before).

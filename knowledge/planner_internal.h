@@ -36,6 +36,25 @@ struct Path {
 
 using Conds = std::vector<Condition>;
 
+// A plateau-escaping macro: action schemas whose arguments are variables (distinct variables
+// stand for distinct objects), learnt from a hill-climbing segment (planner_macros.cc).
+struct Macro {
+  struct Step {
+    int schema = -1;
+    std::vector<int> vars;  // per argument
+  };
+  std::vector<Step> steps;
+  int num_vars = 0;
+  long uses = 0;
+  friend bool operator==(const Macro& a, const Macro& b) {
+    if (a.steps.size() != b.steps.size()) return false;
+    for (size_t i = 0; i < a.steps.size(); ++i)
+      if (a.steps[i].schema != b.steps[i].schema || a.steps[i].vars != b.steps[i].vars)
+        return false;
+    return true;
+  }
+};
+
 // When a solved sub-plan may be reused from another state: `w` holds there, and the state
 // agrees with the one the node was built in on every Kx component in `comps` (the active bit
 // of each set, the Kf of each atom; `sig` holds those bytes, `hash` one hash per component).
@@ -111,6 +130,18 @@ class Planner {
                                  bool& exhausted);
   std::optional<Path> find_path(const KnowledgeState& start, int tier, bool reuse, bool& exhausted);
 
+  // ---- plateau-escaping macros (planner_macros.cc) ------------------------------------
+  void index_schemas();
+  void learn_macro(const KnowledgeState& from, const std::vector<Move>& moves, int h, int tier);
+  // Tries the macros from `s` (value h, helpful actions `help`); on an improvement returns the
+  // moves and sets `end`, `end_h`, `end_help` (end_h 0 and an empty help at a tier goal).
+  std::optional<std::vector<Move>> try_macros(const KnowledgeState& s, int h,
+                                              const FFHeuristic::Helpful& help, int tier,
+                                              KnowledgeState& end, int& end_h,
+                                              FFHeuristic::Helpful& end_help);
+  void instantiate(const Macro& m, std::vector<ObjectId>& binding, std::vector<ActionId>& work,
+                   size_t assigned, std::vector<std::vector<ActionId>>& out, long& budget);
+
   // ---- AND-OR over branch outcomes (planner_and_or.cc) ------------------------------
   std::optional<int> solve(const KnowledgeState& s, int tier, int depth);
   bool path_end_ok(const KnowledgeState& e, int reuse);
@@ -140,6 +171,10 @@ class Planner {
   std::vector<std::vector<int>> comp_sets_;      // per component
   std::vector<int> candidates_;
   int goal_node_ = -1;
+  std::vector<Macro> macros_;
+  std::vector<int> schema_of_;                                           // per action
+  std::vector<std::vector<std::vector<std::vector<ActionId>>>> by_arg_;  // [schema][pos][object]
+  std::vector<std::vector<ActionId>> of_schema_;                         // per schema
   std::unordered_set<KnowledgeState, StateHash> dead_;
   bool limit_hit_ = false;
   std::string limit_reason_;

@@ -67,7 +67,23 @@ std::optional<Path> Planner::hill_climb(const KnowledgeState& start, int tier, b
   Path total;
   total.end = start;
   size_t state_bytes = start.memory_bytes();
+  const bool macros = opt_.macros && !reuse;
   while (true) {
+    if (macros) {
+      KnowledgeState mend;
+      int mh = h;
+      FFHeuristic::Helpful mhelp;
+      if (auto ms = try_macros(total.end, h, helpful, tier, mend, mh, mhelp)) {
+        ++stats_.expanded;
+        for (auto& m : *ms) total.moves.push_back(m);
+        total.end = std::move(mend);
+        if (tier_goal(total.end, tier)) return total;
+        h = mh;
+        helpful = std::move(mhelp);
+        if (h == 0) return std::nullopt;
+        continue;
+      }
+    }
     std::vector<Node> nodes{{total.end, -1, {}}};
     std::vector<FFHeuristic::Helpful> help{helpful};
     std::unordered_set<KnowledgeState, StateHash> seen{total.end};
@@ -114,6 +130,7 @@ std::optional<Path> Planner::hill_climb(const KnowledgeState& start, int tier, b
     }
     if (!improved) return std::nullopt;
     Path seg = reconstruct(nodes, *improved, improved_reuse);
+    if (macros && improved_reuse < 0) learn_macro(total.end, seg.moves, h, tier);
     for (auto& m : seg.moves) total.moves.push_back(m);
     total.end = std::move(seg.end);
     if (improved_reuse >= 0) {

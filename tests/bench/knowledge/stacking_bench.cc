@@ -5,6 +5,9 @@
 //
 // Usage: kvp_stacking_bench [--families seed,reverse,transfer,transfer-reversed,random]
 //          [--sizes 4,6,8,10,20,30] [--seeds K] [--time-limit S] [--permute] [--exact-up-to N]
+//          [--no-macros]
+// --no-macros plans without the plateau-escaping macros (PlannerOptions::macros), the planner
+// before issue 15's third pass, for before/after rows from one binary.
 // Exit status 1 when a plan fails validation or an optimum formula disagrees with exhaustive
 // search.
 #include <fmt/format.h>
@@ -54,6 +57,8 @@ struct Run {
   std::string error;
 };
 
+bool g_macros = true;
+
 Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   Run out;
   auto p = parse_problem(text, "generated.kvp");
@@ -69,6 +74,7 @@ Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   SymbolicOracle oracle(c->oracle);
   PlannerOptions opt;
   opt.time_limit_s = time_limit;
+  opt.macros = g_macros;
   PlanResult r = plan(c->task, oracle, opt);
   out.status = r.status;
   out.search_s = r.stats.search_time_s;
@@ -110,6 +116,8 @@ int main(int argc, char** argv) {
       exact_up_to = std::atoi(next().c_str());
     else if (!std::strcmp(argv[i], "--permute"))
       permute = true;
+    else if (!std::strcmp(argv[i], "--no-macros"))
+      g_macros = false;
   }
   auto dt = read_text_file(std::string(KVP_DOMAINS_DIR) + "/mobile_manipulation.kvp");
   if (!dt) return 2;
