@@ -57,6 +57,10 @@ void Planner::note_memory(size_t states, size_t bytes_each) {
   stats_.peak_memory_bytes = std::max(stats_.peak_memory_bytes, bytes);
 }
 
+namespace {
+constexpr size_t kFullPassNodes = 500;
+}  // namespace
+
 // Enforced hill-climbing with helpful actions (FF): breadth-first from the current state
 // through helpful successors until a strictly better heuristic value.
 std::optional<Path> Planner::hill_climb(const KnowledgeState& start, int tier, bool reuse) {
@@ -84,49 +88,62 @@ std::optional<Path> Planner::hill_climb(const KnowledgeState& start, int tier, b
         continue;
       }
     }
-    std::vector<Node> nodes{{total.end, -1, {}}};
-    std::vector<FFHeuristic::Helpful> help{helpful};
-    std::unordered_set<KnowledgeState, StateHash> seen{total.end};
+    std::vector<Node> nodes;
+    std::vector<FFHeuristic::Helpful> help;
+    std::unordered_set<KnowledgeState, StateHash> seen;
     std::optional<int> improved;
     int improved_reuse = -1;
     int improved_h = h;
-    for (size_t qi = 0; qi < nodes.size() && !improved; ++qi) {
-      if (out_of_limits()) return std::nullopt;
-      ++stats_.expanded;
-      KnowledgeState cur = nodes[qi].state;
-      FFHeuristic::Helpful cur_help = help[qi];
-      successors(cur, &cur_help, [&](const Move& m, KnowledgeState&& n) {
-        // One hash per successor: insert() both tests and records it.
-        if (improved || (!dead_.empty() && dead_.count(n)) || !seen.insert(n).second) return;
-        ++stats_.generated;
-        nodes.push_back({std::move(n), static_cast<int>(qi), m});
-        const KnowledgeState& ns = nodes.back().state;
-        int idx = static_cast<int>(nodes.size()) - 1;
-        if (tier_goal(ns, tier)) {
-          improved = idx;
-          improved_h = 0;
-          help.emplace_back();
-          return;
-        }
-        if (reuse) {
-          int r = find_reuse(ns);
-          if (r >= 0) {
+    // Pass 0: helpful successors only (FF). Pass 1, with macros on: when pass 0 ends without
+    // an improvement, every successor, for at most kFullPassNodes states, before giving up to
+    // best-first search from the start of the tier (with macros the climb gets further before
+    // it is stuck, and some escapes need a non-helpful move; permuted reverse n=30: 7197 ->
+    // 1104 expansions; a bound of 2000 found escapes that cost random n=10 seed 3 two more
+    // pick-ups).
+    for (int pass = 0; pass < (macros ? 2 : 1) && !improved; ++pass) {
+      nodes.assign(1, Node{total.end, -1, {}});
+      help.assign(1, helpful);
+      seen.clear();
+      seen.insert(total.end);
+      for (size_t qi = 0; qi < nodes.size() && !improved; ++qi) {
+        if (out_of_limits()) return std::nullopt;
+        if (pass == 1 && nodes.size() > kFullPassNodes) break;
+        ++stats_.expanded;
+        KnowledgeState cur = nodes[qi].state;
+        FFHeuristic::Helpful cur_help = help[qi];
+        successors(cur, pass == 0 ? &cur_help : nullptr, [&](const Move& m, KnowledgeState&& n) {
+          // One hash per successor: insert() both tests and records it.
+          if (improved || (!dead_.empty() && dead_.count(n)) || !seen.insert(n).second) return;
+          ++stats_.generated;
+          nodes.push_back({std::move(n), static_cast<int>(qi), m});
+          const KnowledgeState& ns = nodes.back().state;
+          int idx = static_cast<int>(nodes.size()) - 1;
+          if (tier_goal(ns, tier)) {
             improved = idx;
-            improved_reuse = r;
+            improved_h = 0;
             help.emplace_back();
             return;
           }
-        }
-        FFHeuristic::Helpful nh;
-        int hv = ff_.evaluate(ns, goal, &nh);
-        help.push_back(std::move(nh));
-        if (hv < h) {
-          improved = idx;
-          improved_h = hv;
-        }
-      });
-      note_memory(nodes.size() + seen.size(), state_bytes);
-      // A state whose helpful successors are all dead is skipped silently: BFS continues.
+          if (reuse) {
+            int r = find_reuse(ns);
+            if (r >= 0) {
+              improved = idx;
+              improved_reuse = r;
+              help.emplace_back();
+              return;
+            }
+          }
+          FFHeuristic::Helpful nh;
+          int hv = ff_.evaluate(ns, goal, &nh);
+          help.push_back(std::move(nh));
+          if (hv < h) {
+            improved = idx;
+            improved_h = hv;
+          }
+        });
+        note_memory(nodes.size() + seen.size(), state_bytes);
+        // A state whose helpful successors are all dead is skipped silently: BFS continues.
+      }
     }
     if (!improved) return std::nullopt;
     Path seg = reconstruct(nodes, *improved, improved_reuse);
