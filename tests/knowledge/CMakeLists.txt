@@ -9,6 +9,7 @@ add_executable(kvp_knowledge_tests
   validator_dag_test.cc
   explain_test.cc
   stacking_random_test.cc
+  stacking_scale_test.cc
   ${PROJECT_SOURCE_DIR}/tests/bench/knowledge/stacking_families.cc
 )
 # stacking_random_test.cc uses the benchmark's stack generator and exhaustive optimum.
@@ -24,9 +25,14 @@ kvp_warnings(kvp_knowledge_tests)
 # gtest_discover_tests(... PROPERTIES LABELS "unit;knowledge") splits the list (CMake 3.25),
 # leaving only "unit": the labels are set after discovery by an include file instead.
 gtest_discover_tests(kvp_knowledge_tests TEST_LIST kvp_knowledge_test_names)
+# Suites named *Slow (100-block stacks: seconds on a loaded box) are `slow`, not `unit`.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kvp_knowledge_labels.cmake
   "foreach(t IN LISTS kvp_knowledge_test_names)\n"
-  "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"unit;knowledge\")\n"
+  "  if(t MATCHES \"^[A-Za-z]*Slow\\\\.\")\n"
+  "    set_tests_properties(\"\${t}\" PROPERTIES LABELS \"slow;knowledge\")\n"
+  "  else()\n"
+  "    set_tests_properties(\"\${t}\" PROPERTIES LABELS \"unit;knowledge\")\n"
+  "  endif()\n"
   "endforeach()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
   ${CMAKE_CURRENT_BINARY_DIR}/kvp_knowledge_labels.cmake)

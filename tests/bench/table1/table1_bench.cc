@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
   int min_n = 1, max_n = 12;
   double time_limit = 300;
   bool validate = false;
-  std::string only;  // diagnosis: geometry for this extern only
+  bool macros = true;  // --no-macros: the planner without plateau-escaping macros (before)
+  std::string only;    // diagnosis: geometry for this extern only
   c::WorldLayoutOptions layout;
   c::GeometricOracleOptions oracle_options;
   for (int i = 1; i < argc; ++i) {
@@ -97,9 +98,12 @@ int main(int argc, char** argv) {
       oracle_options.plan_motions = false;
     } else if (a == "--validate") {
       validate = true;
+    } else if (a == "--no-macros") {
+      macros = false;
     } else {
       std::fprintf(stderr,
-                   "usage: kvp_table1_bench [--min N] [--max N] [--time-limit S] [--validate]\n");
+                   "usage: kvp_table1_bench [--min N] [--max N] [--time-limit S] [--validate] "
+                   "[--no-macros]\n");
       return 2;
     }
   }
@@ -143,6 +147,7 @@ int main(int argc, char** argv) {
     c::GeometricOracle oracle(*robot, *world, oracle_options);
     k::PlannerOptions options;
     options.time_limit_s = time_limit;
+    options.macros = macros;
     OnlyOracle only_oracle(oracle, only);
     auto result = only.empty() ? k::plan(compiled->task, oracle, options)
                                : k::plan(compiled->task, only_oracle, options);
