@@ -15,6 +15,7 @@ add_library(kvp_knowledge
   semantics.cc
   extern_oracle.cc
   relaxation.cc
+  tie_ranks.cc
   goal_agenda.cc
   planner.cc
   planner_reuse.cc

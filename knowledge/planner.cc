@@ -1,7 +1,9 @@
 // plan() and to_string(PlanStatus); the Planner's driver, setup, Kx components and limits.
 #include "knowledge/planner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <optional>
 
 #include "knowledge/explain.h"
@@ -148,6 +150,18 @@ void Planner::setup(const KnowledgeState& init) {
     for (auto [a, pos] : set.literals) any = any || relevant_[a];
     if (any)
       for (auto [a, pos] : set.literals) relevant_[a] = 1;
+  }
+  action_order_.resize(task_.actions().size());
+  std::iota(action_order_.begin(), action_order_.end(), 0);
+  atom_order_.resize(task_.num_atoms());
+  std::iota(atom_order_.begin(), atom_order_.end(), 0);
+  if (opt_.structural_ties) {
+    ranks_ = structural_ranks(relaxed_, init);
+    ff_.use_ranks(ranks_);
+    std::sort(action_order_.begin(), action_order_.end(),
+              [&](ActionId a, ActionId b) { return ranks_.action[a] < ranks_.action[b]; });
+    std::sort(atom_order_.begin(), atom_order_.end(),
+              [&](AtomId a, AtomId b) { return ranks_.atom[a] < ranks_.atom[b]; });
   }
   if (opt_.macros) index_schemas();
   reuse_ok_ = opt_.reuse_subplans && (opt_.reuse_with_kx || task_.kx_sets().empty());

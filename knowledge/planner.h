@@ -50,6 +50,13 @@ struct PlannerOptions {
   /// helpful actions, before the breadth-first search of later plateaus
   /// (knowledge/planner_macros.cc).
   bool macros = true;
+  /// Break the search's ties (h_add supporters, the order of helpful actions and successors)
+  /// by ranks from the task's structure instead of by ids (knowledge/tie_ranks.h): the search
+  /// is then the same for any renaming of the objects and any order of the problem's lines.
+  /// Off by default: with the colour classes in hash order hill-climbing gets stuck far more
+  /// often than in the generator's order (generate.py stacking 100: 45 s instead of 0.4 s;
+  /// tests/bench/README.md, knowledge section, "Issue 15, third pass").
+  bool structural_ties = false;
   /// Also when the task has Kx sets: a reused sub-plan then also needs the state of every Kx
   /// component its conditions touch to be the same (planner_internal.h, ReuseCond). Off: no reuse
   /// in tasks with Kx sets (the behaviour before).

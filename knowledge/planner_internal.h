@@ -15,6 +15,7 @@
 #include "knowledge/planner.h"
 #include "knowledge/relaxation.h"
 #include "knowledge/semantics.h"
+#include "knowledge/tie_ranks.h"
 
 namespace kvp::knowledge::planner_internal {
 
@@ -172,7 +173,10 @@ class Planner {
   std::vector<int> candidates_;
   int goal_node_ = -1;
   std::vector<Macro> macros_;
-  std::vector<int> schema_of_;                                           // per action
+  TieRanks ranks_;                      // empty unless PlannerOptions::structural_ties
+  std::vector<ActionId> action_order_;  // actions by rank (or id)
+  std::vector<AtomId> atom_order_;      // atoms by rank (or id)
+  std::vector<int> schema_of_;          // per action
   std::vector<std::vector<std::vector<std::vector<ActionId>>>> by_arg_;  // [schema][pos][object]
   std::vector<std::vector<ActionId>> of_schema_;                         // per schema
   std::unordered_set<KnowledgeState, StateHash> dead_;

@@ -29,7 +29,8 @@ void Planner::index_schemas() {
   const auto& acts = task_.actions();
   const size_t no = task_.objects().size();
   schema_of_.assign(acts.size(), -1);
-  for (ActionId a = 0; a < static_cast<ActionId>(acts.size()); ++a) {
+  // In action_order_, so the candidates of every list come in rank order.
+  for (ActionId a : action_order_) {
     auto [it, fresh] = id.emplace(acts[a].name, static_cast<int>(of_schema_.size()));
     if (fresh) {
       of_schema_.emplace_back();

@@ -36,8 +36,8 @@ void Planner::successors(const KnowledgeState& s, const FFHeuristic::Helpful* on
     for (AtomId p : only->branches) try_branch(p);
     return;
   }
-  for (ActionId a = 0; a < static_cast<ActionId>(task_.actions().size()); ++a) try_action(a);
-  for (AtomId p = 0; p < task_.num_atoms(); ++p)
+  for (ActionId a : action_order_) try_action(a);
+  for (AtomId p : atom_order_)
     if (relevant_[p] && can_branch(s, p)) try_branch(p);
 }
 
@@ -209,8 +209,8 @@ std::optional<Path> Planner::best_first(const KnowledgeState& start, int tier, b
         }
       }
       int hv = ff_.evaluate(ns, goal, &help[idx]);
-      bool preferred = (m.action >= 0 && std::binary_search(cur_help.actions.begin(),
-                                                            cur_help.actions.end(), m.action)) ||
+      bool preferred = (m.action >= 0 && std::find(cur_help.actions.begin(), cur_help.actions.end(),
+                                                   m.action) != cur_help.actions.end()) ||
                        (m.atom >= 0 && std::find(cur_help.branches.begin(), cur_help.branches.end(),
                                                  m.atom) != cur_help.branches.end());
       // Relaxed dead ends are explored last, not pruned: the relaxation of forallK is not

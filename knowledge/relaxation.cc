@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <functional>
+#include <numeric>
 
 #include "knowledge/semantics.h"
+#include "knowledge/tie_ranks.h"
 
 namespace kvp::knowledge {
 
@@ -213,6 +215,20 @@ FFHeuristic::FFHeuristic(const RelaxedTask& r)
     pre_of_flat_.insert(pre_of_flat_.end(), of.begin(), of.end());
   }
   pre_of_begin_.push_back(static_cast<int>(pre_of_flat_.size()));
+  key_.resize(r.num_facts());
+  std::iota(key_.begin(), key_.end(), 0);
+  fact_of_key_ = key_;
+}
+
+void FFHeuristic::use_ranks(const TieRanks& ranks) {
+  key_ = ranks.fact;
+  for (int f = 0; f < r_.num_facts(); ++f) fact_of_key_[key_[f]] = f;
+  auto by_op_rank = [&](int a, int b) { return ranks.op[a] < ranks.op[b]; };
+  for (int f = 0; f < r_.num_facts(); ++f)
+    std::sort(pre_of_flat_.begin() + pre_of_begin_[f], pre_of_flat_.begin() + pre_of_begin_[f + 1],
+              by_op_rank);
+  std::sort(no_pre_ops_.begin(), no_pre_ops_.end(), by_op_rank);
+  action_rank_ = ranks.action;
 }
 
 int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal, Helpful* helpful) {
@@ -222,10 +238,11 @@ int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal,
   std::copy(pre_count_.begin(), pre_count_.end(), unsat_.begin());
   std::fill(op_cost_.begin(), op_cost_.end(), 0);
   // Dijkstra over facts (h_add costs); the heap is a reused buffer. Ties on equal cost are
-  // broken by fact id, as the std::priority_queue of pairs did before.
+  // broken by the fact's key: its id, as the std::priority_queue of pairs did before, or its
+  // structural rank (use_ranks).
   heap_.clear();
   auto push = [&](int c, int f) {
-    heap_.emplace_back(c, f);
+    heap_.emplace_back(c, key_[f]);
     std::push_heap(heap_.begin(), heap_.end(), std::greater<>{});
   };
   r_.initial_facts(s, init_);
@@ -257,7 +274,8 @@ int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal,
   std::vector<int>& seen = fact_mark_;
   while (!heap_.empty() && goals_left > 0) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>{});
-    auto [c, f] = heap_.back();
+    auto [c, k] = heap_.back();
+    const int f = fact_of_key_[k];
     heap_.pop_back();
     if (c > cost_[f] || seen[f] == stamp_) continue;
     seen[f] = stamp_;
@@ -314,7 +332,11 @@ int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal,
       else
         helpful->branches.push_back(op.branch);
     }
-    std::sort(helpful->actions.begin(), helpful->actions.end());
+    if (action_rank_.empty())
+      std::sort(helpful->actions.begin(), helpful->actions.end());
+    else
+      std::sort(helpful->actions.begin(), helpful->actions.end(),
+                [&](ActionId a, ActionId b) { return action_rank_[a] < action_rank_[b]; });
     helpful->actions.erase(std::unique(helpful->actions.begin(), helpful->actions.end()),
                            helpful->actions.end());
   }

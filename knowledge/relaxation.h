@@ -19,6 +19,8 @@
 
 namespace kvp::knowledge {
 
+struct TieRanks;
+
 class RelaxedTask {
  public:
   static constexpr int kIgnored = -1;     ///< query not represented (always satisfiable)
@@ -87,6 +89,9 @@ class FFHeuristic {
   /// relaxation); fills `helpful` (relaxed-plan operators applicable in s) if not null.
   int evaluate(const KnowledgeState& s, const std::vector<int>& goal, Helpful* helpful);
   long evaluations() const { return evaluations_; }
+  /// Break h_add ties by these fact and operator ranks, and order helpful actions by action
+  /// rank, instead of by id (knowledge/tie_ranks.h). Without it: ids.
+  void use_ranks(const TieRanks& ranks);
 
  private:
   const RelaxedTask& r_;
@@ -99,7 +104,9 @@ class FFHeuristic {
   std::vector<int> no_pre_ops_;                  // operators without preconditions
   std::vector<int> cost_, supporter_, unsat_, op_cost_, init_;
   std::vector<int> action_mark_, op_mark_, fact_mark_, goal_mark_;
-  std::vector<std::pair<int, int>> heap_;  // (cost, fact), a min-heap
+  std::vector<std::pair<int, int>> heap_;  // (cost, key of the fact), a min-heap
+  std::vector<int> key_, fact_of_key_;     // tie-break key per fact (identity or rank)
+  std::vector<int> action_rank_;           // empty: helpful actions in id order
   int stamp_ = 0;
   long evaluations_ = 0;
 };

@@ -17,19 +17,22 @@ struct Outcome {
   PlanStatus status = PlanStatus::kUnsolvable;
   long steps = -1;
   int pickups = -1;
+  long expanded = 0;
   long evaluated = 0;
 };
 
-Outcome solve(const std::string& problem, bool macros = true) {
+Outcome solve(const std::string& problem, bool macros = true, bool structural_ties = false) {
   auto dom = testing::read_text_file(testing::domains_dir() + "/mobile_manipulation.kvp");
   EXPECT_TRUE(dom);
   auto c = testing::compile_text(*dom, problem);
   PlannerOptions opt;
   opt.time_limit_s = 120;  // a limit hit is a failure of the guidance, not of the machine
   opt.macros = macros;
+  opt.structural_ties = structural_ties;
   PlanResult r = testing::plan_and_validate(c, opt);
   Outcome o;
   o.status = r.status;
+  o.expanded = r.stats.expanded;
   o.evaluated = r.stats.evaluated;
   if (r.status == PlanStatus::kSolved) {
     o.steps = r.stats.plan_steps;
@@ -70,6 +73,30 @@ TEST(StackingScale, PermutedNamesGivePlansOfTheSameLength) {
             << p.steps << " steps against " << base.steps;
       }
     }
+}
+
+// With structural tie-breaking the search itself is the same for a problem and any renaming
+// of its objects and reordering of its lines: same expansions, evaluations, plan length and
+// pick-ups, random stacks included.
+TEST(StackingScale, StructuralTiesMakeTheSearchIndependentOfNamesAndLines) {
+  std::mt19937_64 rng(4711);
+  for (const char* family : {"seed", "reverse", "transfer", "random"})
+    for (int n : {6, 9, 13})
+      for (uint64_t seed : {1, 2}) {
+        if (std::string(family) != "random" && seed > 1) continue;
+        auto inst = bench::make_family(family, n, seed);
+        Outcome base = solve(bench::problem_text(inst), true, true);
+        ASSERT_EQ(base.status, PlanStatus::kSolved) << family << " n=" << n;
+        for (int k = 0; k < 2; ++k) {
+          Outcome p = solve(permuted_text(inst, rng), true, true);
+          SCOPED_TRACE(fmt::format("{} n={} seed={} permutation {}", family, n, seed, k));
+          ASSERT_EQ(p.status, PlanStatus::kSolved);
+          EXPECT_EQ(p.expanded, base.expanded);
+          EXPECT_EQ(p.evaluated, base.evaluated);
+          EXPECT_EQ(p.steps, base.steps);
+          EXPECT_EQ(p.pickups, base.pickups);
+        }
+      }
 }
 
 // The macros replace the plateau searches of the stack-clearing tier: the same plan with a

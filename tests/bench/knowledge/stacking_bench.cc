@@ -5,9 +5,10 @@
 //
 // Usage: kvp_stacking_bench [--families seed,reverse,transfer,transfer-reversed,random]
 //          [--sizes 4,6,8,10,20,30] [--seeds K] [--time-limit S] [--permute] [--exact-up-to N]
-//          [--no-macros]
+//          [--no-macros] [--structural-ties]
 // --no-macros plans without the plateau-escaping macros (PlannerOptions::macros), the planner
-// before issue 15's third pass, for before/after rows from one binary.
+// before issue 15's third pass, for before/after rows from one binary. --structural-ties
+// breaks the search's ties by structural ranks (PlannerOptions::structural_ties).
 // Exit status 1 when a plan fails validation or an optimum formula disagrees with exhaustive
 // search.
 #include <fmt/format.h>
@@ -58,6 +59,7 @@ struct Run {
 };
 
 bool g_macros = true;
+bool g_structural_ties = false;
 
 Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   Run out;
@@ -75,6 +77,7 @@ Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   PlannerOptions opt;
   opt.time_limit_s = time_limit;
   opt.macros = g_macros;
+  opt.structural_ties = g_structural_ties;
   PlanResult r = plan(c->task, oracle, opt);
   out.status = r.status;
   out.search_s = r.stats.search_time_s;
@@ -118,6 +121,8 @@ int main(int argc, char** argv) {
       permute = true;
     else if (!std::strcmp(argv[i], "--no-macros"))
       g_macros = false;
+    else if (!std::strcmp(argv[i], "--structural-ties"))
+      g_structural_ties = true;
   }
   auto dt = read_text_file(std::string(KVP_DOMAINS_DIR) + "/mobile_manipulation.kvp");
   if (!dt) return 2;
