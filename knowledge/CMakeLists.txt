@@ -15,10 +15,12 @@ add_library(kvp_knowledge
   semantics.cc
   extern_oracle.cc
   relaxation.cc
+  tie_ranks.cc
   goal_agenda.cc
   planner.cc
   planner_reuse.cc
   planner_search.cc
+  planner_macros.cc
   planner_and_or.cc
   plan_tree.cc
   validator.cc

@@ -36,8 +36,8 @@ void Planner::successors(const KnowledgeState& s, const FFHeuristic::Helpful* on
     for (AtomId p : only->branches) try_branch(p);
     return;
   }
-  for (ActionId a = 0; a < static_cast<ActionId>(task_.actions().size()); ++a) try_action(a);
-  for (AtomId p = 0; p < task_.num_atoms(); ++p)
+  for (ActionId a : action_order_) try_action(a);
+  for (AtomId p : atom_order_)
     if (relevant_[p] && can_branch(s, p)) try_branch(p);
 }
 
@@ -57,6 +57,10 @@ void Planner::note_memory(size_t states, size_t bytes_each) {
   stats_.peak_memory_bytes = std::max(stats_.peak_memory_bytes, bytes);
 }
 
+namespace {
+constexpr size_t kFullPassNodes = 500;
+}  // namespace
+
 // Enforced hill-climbing with helpful actions (FF): breadth-first from the current state
 // through helpful successors until a strictly better heuristic value.
 std::optional<Path> Planner::hill_climb(const KnowledgeState& start, int tier, bool reuse) {
@@ -67,53 +71,83 @@ std::optional<Path> Planner::hill_climb(const KnowledgeState& start, int tier, b
   Path total;
   total.end = start;
   size_t state_bytes = start.memory_bytes();
+  const bool macros = opt_.macros && !reuse;
   while (true) {
-    std::vector<Node> nodes{{total.end, -1, {}}};
-    std::vector<FFHeuristic::Helpful> help{helpful};
-    std::unordered_set<KnowledgeState, StateHash> seen{total.end};
+    if (macros) {
+      KnowledgeState mend;
+      int mh = h;
+      FFHeuristic::Helpful mhelp;
+      if (auto ms = try_macros(total.end, h, helpful, tier, mend, mh, mhelp)) {
+        ++stats_.expanded;
+        for (auto& m : *ms) total.moves.push_back(m);
+        total.end = std::move(mend);
+        if (tier_goal(total.end, tier)) return total;
+        h = mh;
+        helpful = std::move(mhelp);
+        if (h == 0) return std::nullopt;
+        continue;
+      }
+    }
+    std::vector<Node> nodes;
+    std::vector<FFHeuristic::Helpful> help;
+    std::unordered_set<KnowledgeState, StateHash> seen;
     std::optional<int> improved;
     int improved_reuse = -1;
     int improved_h = h;
-    for (size_t qi = 0; qi < nodes.size() && !improved; ++qi) {
-      if (out_of_limits()) return std::nullopt;
-      ++stats_.expanded;
-      KnowledgeState cur = nodes[qi].state;
-      FFHeuristic::Helpful cur_help = help[qi];
-      successors(cur, &cur_help, [&](const Move& m, KnowledgeState&& n) {
-        // One hash per successor: insert() both tests and records it.
-        if (improved || (!dead_.empty() && dead_.count(n)) || !seen.insert(n).second) return;
-        ++stats_.generated;
-        nodes.push_back({std::move(n), static_cast<int>(qi), m});
-        const KnowledgeState& ns = nodes.back().state;
-        int idx = static_cast<int>(nodes.size()) - 1;
-        if (tier_goal(ns, tier)) {
-          improved = idx;
-          improved_h = 0;
-          help.emplace_back();
-          return;
-        }
-        if (reuse) {
-          int r = find_reuse(ns);
-          if (r >= 0) {
+    // Pass 0: helpful successors only (FF). Pass 1, with macros on: when pass 0 ends without
+    // an improvement, every successor, for at most kFullPassNodes states, before giving up to
+    // best-first search from the start of the tier (with macros the climb gets further before
+    // it is stuck, and some escapes need a non-helpful move; permuted reverse n=30: 7197 ->
+    // 1104 expansions; a bound of 2000 found escapes that cost random n=10 seed 3 two more
+    // pick-ups).
+    for (int pass = 0; pass < (macros ? 2 : 1) && !improved; ++pass) {
+      nodes.assign(1, Node{total.end, -1, {}});
+      help.assign(1, helpful);
+      seen.clear();
+      seen.insert(total.end);
+      for (size_t qi = 0; qi < nodes.size() && !improved; ++qi) {
+        if (out_of_limits()) return std::nullopt;
+        if (pass == 1 && nodes.size() > kFullPassNodes) break;
+        ++stats_.expanded;
+        KnowledgeState cur = nodes[qi].state;
+        FFHeuristic::Helpful cur_help = help[qi];
+        successors(cur, pass == 0 ? &cur_help : nullptr, [&](const Move& m, KnowledgeState&& n) {
+          // One hash per successor: insert() both tests and records it.
+          if (improved || (!dead_.empty() && dead_.count(n)) || !seen.insert(n).second) return;
+          ++stats_.generated;
+          nodes.push_back({std::move(n), static_cast<int>(qi), m});
+          const KnowledgeState& ns = nodes.back().state;
+          int idx = static_cast<int>(nodes.size()) - 1;
+          if (tier_goal(ns, tier)) {
             improved = idx;
-            improved_reuse = r;
+            improved_h = 0;
             help.emplace_back();
             return;
           }
-        }
-        FFHeuristic::Helpful nh;
-        int hv = ff_.evaluate(ns, goal, &nh);
-        help.push_back(std::move(nh));
-        if (hv < h) {
-          improved = idx;
-          improved_h = hv;
-        }
-      });
-      note_memory(nodes.size() + seen.size(), state_bytes);
-      // A state whose helpful successors are all dead is skipped silently: BFS continues.
+          if (reuse) {
+            int r = find_reuse(ns);
+            if (r >= 0) {
+              improved = idx;
+              improved_reuse = r;
+              help.emplace_back();
+              return;
+            }
+          }
+          FFHeuristic::Helpful nh;
+          int hv = ff_.evaluate(ns, goal, &nh);
+          help.push_back(std::move(nh));
+          if (hv < h) {
+            improved = idx;
+            improved_h = hv;
+          }
+        });
+        note_memory(nodes.size() + seen.size(), state_bytes);
+        // A state whose helpful successors are all dead is skipped silently: BFS continues.
+      }
     }
     if (!improved) return std::nullopt;
     Path seg = reconstruct(nodes, *improved, improved_reuse);
+    if (macros && improved_reuse < 0) learn_macro(total.end, seg.moves, h, tier);
     for (auto& m : seg.moves) total.moves.push_back(m);
     total.end = std::move(seg.end);
     if (improved_reuse >= 0) {
@@ -175,8 +209,8 @@ std::optional<Path> Planner::best_first(const KnowledgeState& start, int tier, b
         }
       }
       int hv = ff_.evaluate(ns, goal, &help[idx]);
-      bool preferred = (m.action >= 0 && std::binary_search(cur_help.actions.begin(),
-                                                            cur_help.actions.end(), m.action)) ||
+      bool preferred = (m.action >= 0 && std::find(cur_help.actions.begin(), cur_help.actions.end(),
+                                                   m.action) != cur_help.actions.end()) ||
                        (m.atom >= 0 && std::find(cur_help.branches.begin(), cur_help.branches.end(),
                                                  m.atom) != cur_help.branches.end());
       // Relaxed dead ends are explored last, not pruned: the relaxation of forallK is not
