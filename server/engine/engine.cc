@@ -961,6 +961,14 @@ void Engine::finish(Record& r, msg::RequestState state, const std::string& reaso
   active_.erase(key);  // r is gone after this line
 }
 
+bool has_step_in_flight(const msg::ExecutionStatus& st) {
+  const auto& f = st.in_flight;
+  if (f.command_id == 0 || f.incarnation == 0) return false;
+  return std::any_of(st.executed.begin(), st.executed.end(), [&](const msg::ExecutedStep& e) {
+    return e.state == msg::NodeState::kActive && e.step_id == f.step_id && e.action == f.action;
+  });
+}
+
 void Engine::adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& st,
                    std::optional<msg::Plan> plan, TimePoint now) {
   const RequestKey key{request.client_id, request.request_id};
@@ -989,7 +997,12 @@ void Engine::adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& 
   r.status.reason = fmt::format("resumed by server run {:016x} from run {:016x}", incarnation_,
                                 st.server_incarnation);
   active_.emplace(key, std::move(record));
-  if (!r.robot.empty() && r.executes()) robot_holder_[r.robot] = key;
+  if (!r.robot.empty() && r.executes()) {
+    // A robot another resumed request already holds (its status is the later word on it) is
+    // not taken: this one queues for a robot again.
+    auto [holder, free] = robot_holder_.try_emplace(r.robot, key);
+    if (!free && holder->second != key) r.robot.clear();
+  }
   spdlog::info(
       "request {}: resumed from server run {:016x} at revision {} ({}, {} steps executed{})",
       msg::excerpt(request.request_id), st.server_incarnation, st.revision,
@@ -1024,7 +1037,21 @@ void Engine::adopt(const msg::PlanRequest& request, const msg::ExecutionStatus& 
         std::count(r.node_states.begin(), r.node_states.end(), msg::NodeState::kDone));
   }
   const auto& f = st.in_flight;
-  if (f.command_id != 0 && f.incarnation != 0) {
+  // A step in flight has its entry open in the executed list (dispatch opens it before the
+  // status naming the command is published), and its command is no other resumed request's.
+  // A status that names a command without either is not trusted with it: that request goes on
+  // from its executed history, and before its next step is sent the agent is asked about
+  // whatever it ran last (probe_unknown_command). Two requests waiting on one command's answer
+  // would leave one of them waiting for ever.
+  const bool entry_open = has_step_in_flight(st);
+  const bool claimed = command_owner_.contains({f.incarnation, f.command_id});
+  if (f.command_id != 0 && f.incarnation != 0 && (!entry_open || claimed)) {
+    spdlog::warn(
+        "request {}: its status names command {} of server run {:016x} (step {}) {}; "
+        "going on from its executed history instead",
+        msg::excerpt(request.request_id), f.command_id, f.incarnation, f.step_id,
+        claimed ? "that another resumed request holds" : "without an executed entry");
+  } else if (f.command_id != 0 && f.incarnation != 0) {
     std::optional<uint32_t> node;
     if (r.plan) {
       for (uint32_t i = 0; i < r.plan->nodes.size(); ++i) {

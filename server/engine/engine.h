@@ -69,6 +69,11 @@ inline std::string to_string(const RequestKey& key) {
   return key.client_id + '\x1f' + key.request_id;
 }
 
+/// Whether the status names a command in flight whose step has its entry open in the executed
+/// list: what Engine::adopt trusts as a step that may be running. Adopt those first, so that a
+/// status out of step with its request cannot take their command or robot.
+bool has_step_in_flight(const msg::ExecutionStatus& status);
+
 class Engine {
  public:
   using Clock = std::chrono::steady_clock;

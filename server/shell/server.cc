@@ -1,5 +1,6 @@
 #include "server/shell/server.h"
 
+#include <algorithm>
 #include <deque>
 #include <mutex>
 #include <unordered_map>
@@ -170,7 +171,12 @@ struct Server::Impl final : Outbox {
     statuses_in.reset();
     size_t resumed = 0, started = 0, finished = 0;
     std::vector<Follower::Entry> fresh;  // requests no server has answered yet
-    for (auto& e : follower.entries()) {
+    auto entries = follower.entries();
+    // Requests with a step that may be running first: they hold their robot and their command.
+    std::stable_partition(entries.begin(), entries.end(), [](const Follower::Entry& e) {
+      return e.status && has_step_in_flight(*e.status);
+    });
+    for (auto& e : entries) {
       const auto key = to_string(e.key);
       if (e.status && msg::is_terminal(e.status->state)) {
         slots.adopt(key, e.status->slot, true);

@@ -903,3 +903,54 @@ TEST_F(Takeover, ALastCommandOfAnotherStepDoesNotHoldTheNextStep) {
   EXPECT_EQ(out_b.commands.back().step_id, c2.step_id);
   EXPECT_EQ(b_executes(c2.step_id), 1u);
 }
+
+// A resumed request whose status names another request's command (and no step of its own in
+// flight) neither waits for that command's answer nor takes the robot: the request that runs
+// the command settles it, and the other then runs all its own steps. Adopted in the shell's
+// order: statuses with a step in flight first.
+TEST_F(Takeover, AStatusNamingAnotherRequestsCommandHoldsNeitherTheCommandNorTheRobot) {
+  const auto st = run_a_to_second_step();
+  const auto c2 = out.commands.back();
+  ASSERT_TRUE(has_step_in_flight(st));
+  auto phantom = st;
+  phantom.request_id = "p";
+  phantom.slot = 1;
+  phantom.executed.clear();
+  ASSERT_FALSE(has_step_in_flight(phantom));
+  auto plan_p = plan_a;
+  plan_p.request_id = "p";
+  b->on_agent_status(beat_of_a(c2.command_id, 0), now);
+  b->adopt(request("q", true), st, plan_a, now);
+  b->adopt(request("p", true), phantom, plan_p, now);
+  // Only q asks about the command; p waits for the robot.
+  size_t queries = 0;
+  for (const auto& c : out_b.commands) queries += c.kind == msg::CommandKind::kQuery;
+  EXPECT_EQ(queries, 1u);
+  EXPECT_EQ(out_b.commands.back().request_id, "q");
+  b->on_step_result(result_of(c2, msg::StepState::kSucceeded), now);
+  ASSERT_EQ(out_b.commands.back().request_id, "q");  // q's third step
+  b->on_agent_status(beat_of_a(0, 0), now);
+  b->on_step_result(result_of(out_b.commands.back(), msg::StepState::kSucceeded), now);
+  EXPECT_EQ(out_b.terminal_count("q"), 1);
+  // p runs its three steps under the new run's ids (the agent's last command was q's).
+  for (int i = 0; i < 10 && out_b.terminal_count("p") == 0; ++i) {
+    now += 100ms;
+    b->on_tick(now);
+    const auto& c = out_b.commands.back();
+    if (c.request_id != "p") continue;
+    if (c.kind == msg::CommandKind::kQuery) {
+      b->on_step_result(result_of(c, msg::StepState::kSucceeded), now);
+      continue;
+    }
+    b->on_step_result(result_of(c, msg::StepState::kAccepted), now);
+    b->on_step_result(result_of(c, msg::StepState::kSucceeded), now);
+  }
+  EXPECT_EQ(out_b.terminal_count("p"), 1);
+  EXPECT_EQ(out_b.statuses.back().request_id, "p");
+  EXPECT_EQ(out_b.last_state(), msg::RequestState::kSucceeded);
+  size_t p_steps = 0;
+  for (const auto& c : out_b.commands) {
+    p_steps += c.request_id == "p" && c.kind == msg::CommandKind::kExecute;
+  }
+  EXPECT_EQ(p_steps, 3u);
+}
