@@ -28,3 +28,5 @@ kvp_warnings(kvp_cli)
 add_executable(kvp cli/main.cc)
 target_link_libraries(kvp PRIVATE kvp_cli)
 kvp_warnings(kvp)
+
+add_subdirectory(web)

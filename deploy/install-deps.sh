@@ -25,6 +25,10 @@ packages=(
   graphviz procps iproute2
   # the tests and the demo check every plan JSON against idl/schema/kvp-plan-1.schema.json
   python3-jsonschema
+  # kvp-web (client/web/): its HTTP server is Debian's cpp-httplib (a small library with
+  # pkg-config; nothing vendored); its browser test drives Debian's headless Chromium with
+  # python3-selenium
+  libcpp-httplib-dev chromium chromium-driver python3-selenium
 )
 
 missing=()

@@ -25,7 +25,7 @@ function(kvp_discover_tests target)
 endfunction()
 
 foreach(sub support util layering idl schema knowledge geometry motion server client drivers pddl
-    e2e reliability fleet security install bench)
+    e2e reliability fleet security install bench web)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

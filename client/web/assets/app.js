@@ -1,0 +1,416 @@
+// kvp-web's page: the fleet, the requests, one request's plan (an SVG per revision, rendered
+// once by the server) with the executed path and the current step highlighted by toggling CSS
+// classes on the SVG's element ids, and its step log. Long lists draw only their visible rows.
+'use strict';
+
+const ROW = 20;  // px, the rows of the virtual lists (app.css)
+const $ = (sel) => document.querySelector(sel);
+const state = {
+  fleet: null, requests: [], selected: null, detail: null,
+  plans: new Map(),     // revision -> plan JSON of the selected request
+  svgs: new Map(),      // revision -> SVG text of the selected request
+  shownRev: 0, pinnedRev: false, applied: new Map(), cancelAllowed: false,
+};
+
+async function getJson(url) {
+  const r = await fetch(url, { cache: 'no-store' });
+  if (!r.ok) throw new Error(url + ': ' + r.status);
+  return r.json();
+}
+const q = (id) => encodeURIComponent(id);
+function fmtTime(t) { return t > 0 ? new Date(t * 1000).toISOString().slice(11, 23) : ''; }
+function fmtSecs(s) { return s > 0 ? s.toFixed(1) : ''; }
+function el(tag, cls, text) {
+  const e = document.createElement(tag);
+  if (cls) e.className = cls;
+  if (text !== undefined) e.textContent = text;
+  return e;
+}
+
+// A list that keeps only the rows in view (plus a margin) in the DOM.
+class VirtualList {
+  constructor(box, renderRow) {
+    this.box = box; this.spacer = box.querySelector('.spacer'); this.render = renderRow;
+    this.items = []; this.drawn = new Map();
+    box.addEventListener('scroll', () => this.draw());
+  }
+  set(items) { this.items = items; this.drawn.forEach((e) => e.remove()); this.drawn.clear(); this.draw(); }
+  draw() {
+    this.spacer.style.height = (this.items.length * ROW) + 'px';
+    const first = Math.max(0, Math.floor(this.box.scrollTop / ROW) - 10);
+    const last = Math.min(this.items.length, Math.ceil((this.box.scrollTop + this.box.clientHeight) / ROW) + 10);
+    for (const [i, e] of this.drawn) if (i < first || i >= last) { e.remove(); this.drawn.delete(i); }
+    for (let i = first; i < last; ++i) {
+      if (this.drawn.has(i)) continue;
+      const row = this.render(this.items[i], i);
+      row.classList.add('row');
+      row.style.top = (i * ROW) + 'px';
+      this.box.appendChild(row);
+      this.drawn.set(i, row);
+    }
+  }
+  scrollTo(i) {
+    const top = i * ROW;
+    if (top < this.box.scrollTop || top > this.box.scrollTop + this.box.clientHeight - ROW)
+      this.box.scrollTop = Math.max(0, top - this.box.clientHeight / 2);
+  }
+}
+
+const requestList = new VirtualList($('#requests'), (r) => {
+  const row = el('div');
+  row.dataset.id = r.id;
+  if (r.id === state.selected) row.classList.add('selected');
+  const pos = r.queue_position > 0 ? ` (#${r.queue_position})` : '';
+  for (const [text, cls] of [[r.id, 'id'], [r.state, 'state state-' + r.state], [r.robot_id + pos, ''],
+    [String(r.revision), ''], [Math.round(r.progress * 100) + '%', ''], [fmtSecs(r.duration), '']]) {
+    row.appendChild(el('span', cls, text));
+  }
+  row.title = r.reason || '';
+  row.addEventListener('click', () => select(r.id));
+  return row;
+});
+
+const stepLog = new VirtualList($('#steplog'), (s, i) => {
+  const row = el('div', s.state);
+  row.dataset.ref = `r${s.revision}:${s.step_id}`;
+  const dur = s.end > 0 ? (s.end - s.start).toFixed(2) : '';
+  for (const text of [String(i + 1), row.dataset.ref, [s.action, ...s.arguments].join(' '),
+    `${s.robot_id}/${s.role}`, fmtTime(s.start), fmtTime(s.end), dur, s.state,
+    s.outcome === null ? '' : (s.sensed ? `${s.sensed}=${s.outcome}` : s.outcome)]) {
+    row.appendChild(el('span', '', text));
+  }
+  return row;
+});
+
+function drawFleet() {
+  const f = state.fleet;
+  if (!f) return;
+  const active = f.servers.find((s) => s.incarnation === f.active_server);
+  $('#server').textContent = active
+    ? `server ${active.incarnation.slice(0, 8)} active (epoch ${active.epoch}); ${f.servers.filter((s) => s.alive).length} live`
+    : 'no active server';
+  const body = $('#fleet tbody');
+  body.replaceChildren();
+  $('#queues').replaceChildren();
+  for (const robot of f.robots) {
+    for (const a of robot.agents) {
+      const tr = el('tr');
+      tr.dataset.robot = a.robot_id; tr.dataset.role = a.role;
+      tr.appendChild(el('td', '', a.robot_id));
+      tr.appendChild(el('td', '', a.role));
+      tr.appendChild(el('td', a.alive ? 'alive' : 'dead', a.alive ? a.state : 'lost'));
+      tr.appendChild(el('td', '', a.request_id ? `${a.request_id} ${a.step} ${a.action}` : ''));
+      tr.appendChild(el('td', '', fmtTime(a.last_heartbeat)));
+      body.appendChild(tr);
+    }
+    if (robot.queue.length) {
+      $('#queues').appendChild(el('div', '', `${robot.robot_id} queue: ` +
+        robot.queue.map((x) => `${x.request_id}${x.queue_position ? ' #' + x.queue_position : ' (executing)'}`).join(', ')));
+    }
+  }
+}
+
+function drawRequests() {
+  $('#request-count').textContent = `(${state.requests.length})`;
+  requestList.set(state.requests);
+}
+
+// Which nodes of revision `rev` ran, which runs now, which edges were taken.
+function highlights(rev) {
+  const d = state.detail, plan = state.plans.get(rev);
+  const cls = new Map();
+  if (!d || !plan) return cls;
+  const add = (id, c) => { if (!cls.has(id)) cls.set(id, new Set()); cls.get(id).add(c); };
+  const visited = new Set();
+  for (const e of d.executed) {
+    if (e.revision !== rev) continue;
+    visited.add(e.step_id);
+    add(`r${rev}-s${e.step_id}`, e.state === 'active' ? 'kvp-current' : e.state === 'failed' ? 'kvp-failed' : 'kvp-executed');
+  }
+  if (d.revision === rev) {
+    for (const [step, st] of d.nodes) {
+      if (st === 'done') { visited.add(step); add(`r${rev}-s${step}`, 'kvp-executed'); }
+      if (st === 'active') { visited.add(step); add(`r${rev}-s${step}`, 'kvp-current'); }
+      if (st === 'failed') { visited.add(step); add(`r${rev}-s${step}`, 'kvp-failed'); }
+      if (st === 'skipped') add(`r${rev}-s${step}`, 'kvp-skipped');
+    }
+    for (const step of d.active_steps) { visited.add(step); add(`r${rev}-s${step}`, 'kvp-current'); }
+  }
+  const taken = new Map();
+  for (const b of d.branches) if (b.revision === rev) { taken.set(b.step_id, b.outcome); visited.add(b.step_id); add(`r${rev}-s${b.step_id}`, 'kvp-executed'); }
+  for (const n of plan.nodes) {
+    if (!visited.has(n.step_id)) continue;
+    for (const e of n.edges) {
+      if (!visited.has(e.to)) continue;
+      if (n.kind === 'branch' && taken.has(n.step_id) && taken.get(n.step_id) !== e.outcome) continue;
+      add(`r${rev}-e${n.step_id}-${e.to}`, 'kvp-taken');
+    }
+  }
+  return cls;
+}
+
+// Toggles only the classes that changed since the last call: cheap on a 2000-step plan.
+function applyHighlights() {
+  const box = $('#svg-box');
+  const next = highlights(state.shownRev);
+  for (const [id, set] of state.applied) {
+    const e = document.getElementById(id);
+    if (!e) continue;
+    for (const c of set) if (!next.get(id)?.has(c)) e.classList.remove(c);
+  }
+  let current = null;
+  for (const [id, set] of next) {
+    const e = document.getElementById(id);
+    if (!e) continue;
+    for (const c of set) e.classList.add(c);
+    if (set.has('kvp-current')) current = e;
+  }
+  state.applied = next;
+  if (current && !state.pinnedRev) {
+    const b = current.getBoundingClientRect(), v = box.getBoundingClientRect();
+    if (b.top < v.top || b.bottom > v.bottom || b.left < v.left || b.right > v.right) {
+      box.scrollTop += b.top - v.top - box.clientHeight / 2;
+      box.scrollLeft += b.left - v.left - box.clientWidth / 2;
+    }
+  }
+}
+
+async function showRevision(rev) {
+  const id = state.selected;
+  if (!id || !rev) return;
+  if (!state.plans.has(rev)) {
+    try { state.plans.set(rev, await getJson(`/api/plan?id=${q(id)}&rev=${rev}`)); } catch (e) { return; }
+  }
+  if (!state.svgs.has(rev)) {
+    const r = await fetch(`/api/svg?id=${q(id)}&rev=${rev}`);
+    if (!r.ok) { $('#svg-box').textContent = `no SVG for revision ${rev}: ${await r.text()}`; return; }
+    state.svgs.set(rev, await r.text());
+  }
+  if (id !== state.selected) return;
+  if (state.shownRev !== rev || !$('#svg-box svg')) {
+    state.shownRev = rev;
+    state.applied = new Map();
+    $('#svg-box').innerHTML = state.svgs.get(rev);
+    $('#svg-box').dataset.revision = rev;
+  }
+  drawRevisionTabs();
+  applyHighlights();
+}
+
+function drawRevisionTabs() {
+  const d = state.detail, box = $('#revisions');
+  box.replaceChildren(el('span', '', 'revisions: '));
+  for (const r of d.revisions) {
+    const b = el('button', r.revision === state.shownRev ? 'shown' : '', `r${r.revision}`);
+    b.title = `${r.status}, ${r.nodes} nodes, planned in ${r.planning_time.toFixed(2)} s` + (r.replan_reason ? `; replanned: ${r.replan_reason}` : '');
+    b.addEventListener('click', () => { state.pinnedRev = r.revision !== d.revision; showRevision(r.revision); });
+    box.appendChild(b);
+  }
+}
+
+function drawDetail() {
+  const d = state.detail;
+  $('#detail-empty').hidden = !!d;
+  $('#detail').hidden = !d;
+  if (!d) return;
+  $('#detail-id').textContent = d.id;
+  const st = $('#detail-state');
+  st.textContent = d.state.toUpperCase();
+  st.className = 'state state-' + d.state;
+  const terminal = ['succeeded', 'failed', 'canceled', 'aborted'].includes(d.state);
+  $('#cancel').hidden = !state.cancelAllowed || terminal;
+  const pos = d.queue_position > 0 ? `, waiting #${d.queue_position}` : '';
+  $('#detail-info').textContent = `client ${d.client_id}; robot ${d.robot_id || '-'}${pos}; revision ${d.revision}; ` +
+    `${Math.round(d.progress * 100)}%; ${fmtSecs(d.duration)} s` + (d.reason ? `; ${d.reason}` : '') +
+    (d.writer_lost ? '; server lost' : '');
+  const running = d.executed.filter((e) => e.state === 'active');
+  $('#current-step').textContent = running.length
+    ? running.map((e) => `r${e.revision}:${e.step_id} ${[e.action, ...e.arguments].join(' ')}`).join('; ') : 'none';
+  const ul = $('#branches');
+  ul.replaceChildren();
+  const sensedOf = new Map();
+  for (const e of d.executed) if (e.sensed && e.outcome !== null) sensedOf.set(e.sensed, e);
+  for (const b of d.branches) {
+    const plan = state.plans.get(b.revision);
+    const node = plan && plan.nodes.find((n) => n.step_id === b.step_id);
+    const sensed = node ? node.sensed || node.label : '';
+    const li = el('li', 'outcome-' + b.outcome, `r${b.revision}:${b.step_id} ${sensed} = ${b.outcome}`);
+    li.dataset.sensed = sensed; li.dataset.outcome = b.outcome; li.dataset.ref = `r${b.revision}:${b.step_id}`;
+    const s = sensedOf.get(sensed);
+    if (s) li.title = `sensed by r${s.revision}:${s.step_id} ${s.action} at ${fmtTime(s.end)}`;
+    ul.appendChild(li);
+  }
+  $('#step-count').textContent = `(${d.executed.length})`;
+  const atEnd = stepLog.box.scrollTop + stepLog.box.clientHeight >= stepLog.items.length * ROW - ROW;
+  stepLog.set(d.executed);
+  if (atEnd) stepLog.scrollTo(d.executed.length - 1);
+  drawRevisionTabs();
+  if (!state.pinnedRev && d.revision && d.revision !== state.shownRev) showRevision(d.revision);
+  else if (state.shownRev) applyHighlights();
+}
+
+async function loadDetail() {
+  const id = state.selected;
+  if (!id) return;
+  try {
+    const d = await getJson(`/api/request?id=${q(id)}`);
+    if (id !== state.selected) return;
+    state.detail = d;
+    // Plans of the revisions the branches name (for the sensed formula of each branch node).
+    for (const b of d.branches) {
+      if (!state.plans.has(b.revision)) {
+        try { state.plans.set(b.revision, await getJson(`/api/plan?id=${q(id)}&rev=${b.revision}`)); } catch (e) { /* not held */ }
+      }
+    }
+    if (!state.shownRev && d.revision) await showRevision(d.revision);
+    drawDetail();
+  } catch (e) { /* not known (yet) */ }
+}
+
+function select(id) {
+  if (state.selected !== id) {
+    state.selected = id; state.detail = null; state.plans = new Map(); state.svgs = new Map();
+    state.shownRev = 0; state.pinnedRev = false; state.applied = new Map();
+    $('#svg-box').replaceChildren();
+    history.replaceState(null, '', '#' + encodeURIComponent(id));
+  }
+  requestList.set(state.requests);
+  loadDetail();
+}
+
+async function loadFleet() { try { state.fleet = await getJson('/api/fleet'); drawFleet(); } catch (e) { /* retried on the next change */ } }
+async function loadRequests() {
+  try {
+    state.requests = await getJson('/api/requests');
+    drawRequests();
+    if (!state.selected && state.requests.length) {
+      const live = state.requests.find((r) => !['succeeded', 'failed', 'canceled', 'aborted'].includes(r.state));
+      select((live || state.requests[0]).id);
+    }
+  } catch (e) { /* retried on the next change */ }
+}
+
+// Changes arrive as events; they are gathered for 100 ms and then fetched once each.
+const pending = { fleet: false, requests: false, detail: false, timer: null };
+function schedule(what) {
+  pending[what] = true;
+  if (pending.timer) return;
+  pending.timer = setTimeout(() => {
+    pending.timer = null;
+    if (pending.fleet) { pending.fleet = false; loadFleet(); }
+    if (pending.requests) { pending.requests = false; loadRequests(); }
+    if (pending.detail) { pending.detail = false; loadDetail(); }
+  }, 100);
+}
+
+function connect() {
+  const es = new EventSource('/api/events');
+  es.onopen = () => { $('#link').textContent = 'live'; $('#link').className = 'up'; schedule('fleet'); schedule('requests'); schedule('detail'); };
+  es.onerror = () => { $('#link').textContent = 'reconnecting'; $('#link').className = 'down'; };
+  es.addEventListener('change', (ev) => {
+    const c = JSON.parse(ev.data);
+    if (c.reset) { schedule('fleet'); schedule('requests'); schedule('detail'); return; }
+    for (const x of c.changes) {
+      if (x.kind === 'fleet') schedule('fleet');
+      else {
+        schedule('requests');
+        if (x.id === state.selected) schedule('detail');
+      }
+    }
+  });
+}
+
+$('#cancel').addEventListener('click', async () => {
+  if (!state.selected) return;
+  const r = await fetch(`/api/cancel?id=${q(state.selected)}`, { method: 'POST' });
+  if (!r.ok) alert(await r.text());
+});
+
+async function loadScene() {
+  const r = await fetch('/scene.glb');
+  if (!r.ok) return;
+  drawTopView($('#scene'), await r.arrayBuffer());
+  $('#scene').hidden = false; $('#scene-title').hidden = false;
+}
+
+// A top view of a glTF binary: every mesh's triangles projected onto the ground plane
+// (glTF is y-up: x right, -z up the screen), node transforms applied (translation, rotation,
+// scale, matrix).
+function drawTopView(canvas, buf) {
+  const dv = new DataView(buf);
+  if (dv.getUint32(0, true) !== 0x46546C67) return;
+  let off = 12, json = null, bin = null;
+  while (off < buf.byteLength) {
+    const len = dv.getUint32(off, true), type = dv.getUint32(off + 4, true);
+    if (type === 0x4E4F534A) json = JSON.parse(new TextDecoder().decode(new Uint8Array(buf, off + 8, len)));
+    if (type === 0x004E4942) bin = off + 8;
+    off += 8 + len;
+  }
+  if (!json || bin === null) return;
+  const mul = (a, b) => { const o = new Array(16).fill(0); for (let i = 0; i < 4; ++i) for (let j = 0; j < 4; ++j) for (let k = 0; k < 4; ++k) o[j * 4 + i] += a[k * 4 + i] * b[j * 4 + k]; return o; };
+  const local = (n) => {
+    if (n.matrix) return n.matrix;
+    const [x, y, z, w] = n.rotation || [0, 0, 0, 1], [sx, sy, sz] = n.scale || [1, 1, 1], t = n.translation || [0, 0, 0];
+    return [(1 - 2 * (y * y + z * z)) * sx, 2 * (x * y + z * w) * sx, 2 * (x * z - y * w) * sx, 0,
+      2 * (x * y - z * w) * sy, (1 - 2 * (x * x + z * z)) * sy, 2 * (y * z + x * w) * sy, 0,
+      2 * (x * z + y * w) * sz, 2 * (y * z - x * w) * sz, (1 - 2 * (x * x + y * y)) * sz, 0, t[0], t[1], t[2], 1];
+  };
+  const tris = [];
+  const accessor = (i) => {
+    const a = json.accessors[i], v = json.bufferViews[a.bufferView];
+    const start = bin + (v.byteOffset || 0) + (a.byteOffset || 0);
+    const comps = { SCALAR: 1, VEC3: 3 }[a.type] || 1;
+    const stride = v.byteStride || comps * ({ 5126: 4, 5125: 4, 5123: 2, 5121: 1 }[a.componentType]);
+    const out = [];
+    for (let k = 0; k < a.count; ++k) for (let c = 0; c < comps; ++c) {
+      const p = start + k * stride + c * ({ 5126: 4, 5125: 4, 5123: 2, 5121: 1 }[a.componentType]);
+      out.push(a.componentType === 5126 ? dv.getFloat32(p, true) : a.componentType === 5125 ? dv.getUint32(p, true)
+        : a.componentType === 5123 ? dv.getUint16(p, true) : dv.getUint8(p));
+    }
+    return out;
+  };
+  const visit = (ni, parent) => {
+    const n = json.nodes[ni], m = mul(parent, local(n));
+    if (n.mesh !== undefined) for (const prim of json.meshes[n.mesh].primitives) {
+      const pos = accessor(prim.attributes.POSITION);
+      const idx = prim.indices !== undefined ? accessor(prim.indices) : [...Array(pos.length / 3).keys()];
+      const color = prim.material !== undefined && json.materials?.[prim.material]?.pbrMetallicRoughness?.baseColorFactor;
+      const pts = [];
+      for (let k = 0; k < pos.length; k += 3) {
+        const [x, y, z] = [pos[k], pos[k + 1], pos[k + 2]];
+        pts.push([m[0] * x + m[4] * y + m[8] * z + m[12], m[2] * x + m[6] * y + m[10] * z + m[14]]);
+      }
+      for (let k = 0; k + 2 < idx.length; k += 3) tris.push([pts[idx[k]], pts[idx[k + 1]], pts[idx[k + 2]], color]);
+    }
+    for (const c of n.children || []) visit(c, m);
+  };
+  const id = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1];
+  for (const ni of json.scenes[json.scene || 0].nodes) visit(ni, id);
+  if (!tris.length) return;
+  let [x0, x1, z0, z1] = [Infinity, -Infinity, Infinity, -Infinity];
+  for (const t of tris) for (const p of t.slice(0, 3)) { x0 = Math.min(x0, p[0]); x1 = Math.max(x1, p[0]); z0 = Math.min(z0, p[1]); z1 = Math.max(z1, p[1]); }
+  const ctx = canvas.getContext('2d'), s = 0.9 * Math.min(canvas.width / (x1 - x0 || 1), canvas.height / (z1 - z0 || 1));
+  ctx.clearRect(0, 0, canvas.width, canvas.height);
+  for (const [a, b, c, color] of tris) {
+    ctx.beginPath();
+    for (const [i, p] of [a, b, c].entries()) {
+      const X = (p[0] - x0) * s + 0.05 * canvas.width, Y = (p[1] - z0) * s + 0.05 * canvas.height;
+      if (i === 0) ctx.moveTo(X, Y); else ctx.lineTo(X, Y);
+    }
+    ctx.closePath();
+    ctx.fillStyle = color ? `rgba(${color.slice(0, 3).map((v) => Math.round(v * 255)).join(',')},0.25)` : 'rgba(80,80,160,0.15)';
+    ctx.fill();
+  }
+}
+
+(async function main() {
+  try { state.cancelAllowed = (await getJson('/api/health')).cancel_allowed; } catch (e) { /* keep false */ }
+  if (location.hash.length > 1) state.selected = decodeURIComponent(location.hash.slice(1));
+  await Promise.all([loadFleet(), loadRequests()]);
+  if (state.selected) select(state.selected);
+  // ?snapshot: no live stream, so that a headless browser's --virtual-time-budget ends (the
+  // demo's screenshot); the page then shows the state at load time.
+  if (!new URLSearchParams(location.search).has('snapshot')) connect();
+  else { $('#link').textContent = 'snapshot'; $('#link').className = 'up'; }
+  loadScene();
+})();

@@ -1,0 +1,16 @@
+# cmake -DOUT=assets.cc -DDIR=assets -P embed_assets.cmake: writes the page's files as
+# std::string_view constants (raw string literals; the delimiter must not occur in a file).
+set(body "// Generated from client/web/assets/ by embed_assets.cmake; do not edit.\n")
+string(APPEND body "#include \"client/web/assets.h\"\n\nnamespace kvp::client::web::assets {\n")
+foreach(pair "index.html;kIndexHtml" "app.js;kAppJs" "app.css;kAppCss")
+  list(GET pair 0 file)
+  list(GET pair 1 name)
+  file(READ ${DIR}/${file} text)
+  string(FIND "${text}" ")KVPWEB\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "${file} contains the raw-string delimiter )KVPWEB\"")
+  endif()
+  string(APPEND body "extern const std::string_view ${name} = R\"KVPWEB(${text})KVPWEB\";\n")
+endforeach()
+string(APPEND body "}  // namespace kvp::client::web::assets\n")
+file(WRITE ${OUT} "${body}")

@@ -1,0 +1,67 @@
+#pragma once
+// SVGs of plan revisions, rendered once each (Graphviz, through client::render_svg) and kept
+// in a cache bounded by bytes (least recently used out first). A background thread renders
+// the revisions announced with prefetch(), so that a page asking for a new revision's SVG
+// usually gets it at once; get() renders on the caller's thread when it is not there yet, and
+// two callers wanting the same revision wait for one rendering.
+//
+// Thread safety: every method may be called from any thread. Ownership: the cache owns its
+// thread; the plan source must outlive it.
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "client/error.h"
+#include "idl/msg/types.h"
+
+namespace kvp::client::web {
+
+class SvgCache {
+ public:
+  /// Gives the stored plan of (request id, revision), nullopt when not held.
+  using PlanSource = std::function<std::optional<msg::Plan>(const std::string&, uint32_t)>;
+
+  SvgCache(PlanSource source, size_t max_bytes = 64u << 20, std::string dot_program = "dot");
+  SvgCache(const SvgCache&) = delete;
+  SvgCache& operator=(const SvgCache&) = delete;
+  ~SvgCache();
+
+  /// The SVG (with the contract ids, svg_ids.h); kInvalidArgument when the plan is not held,
+  /// kTool when Graphviz fails.
+  Result<std::shared_ptr<const std::string>> get(const std::string& id, uint32_t revision);
+  /// Queues a background rendering.
+  void prefetch(const std::string& id, uint32_t revision);
+
+  size_t bytes() const;
+  size_t renders() const;  // renderings done (a cache hit renders nothing)
+
+ private:
+  using Key = std::pair<std::string, uint32_t>;
+  void run();
+
+  PlanSource source_;
+  size_t max_bytes_;
+  std::string dot_program_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::map<Key, std::pair<std::shared_ptr<const std::string>, std::list<Key>::iterator>> entries_;
+  std::list<Key> lru_;  // front: most recently used
+  std::set<Key> rendering_;
+  std::deque<Key> queue_;
+  size_t bytes_ = 0;
+  size_t renders_ = 0;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace kvp::client::web

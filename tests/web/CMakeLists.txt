@@ -1,0 +1,12 @@
+# kvp-web's tests (client/README.md, "kvp-web").
+#  - kvp_web_unit_tests: the model, the SVG ids, the HTTP side (no DDS);
+#  - kvp_web_dds_tests: the monitor-only participant over loopback DDS (domains 41..44);
+#  - web.browser: a real headless Chromium (Debian's chromium + chromium-driver, driven by
+#    python3-selenium) on the page during a real run (kvp-server, kvp-sim, agents, domain 45).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB_TEST REQUIRED IMPORTED_TARGET cpp-httplib)
+
+add_executable(kvp_web_unit_tests fleet_model_test.cc svg_ids_test.cc http_test.cc)
+target_link_libraries(kvp_web_unit_tests PRIVATE kvp_web PkgConfig::HTTPLIB_TEST GTest::gtest_main)
+kvp_warnings(kvp_web_unit_tests)
+kvp_discover_tests(kvp_web_unit_tests LABELS unit web)

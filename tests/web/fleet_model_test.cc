@@ -1,0 +1,236 @@
+// FleetModel: bounds, change log, agents, servers, the request detail. No DDS.
+#include "client/web/fleet_model.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+#include <thread>
+
+#include "plan_gen.h"
+
+using namespace kvp;
+using client::web::FleetModel;
+using client::web::ModelLimits;
+using namespace std::chrono_literals;
+
+TEST(FleetModel, RequestsStayBoundedAndLiveOnesOutliveFinishedOnes) {
+  std::mt19937 rng(18);
+  ModelLimits limits;
+  limits.max_requests = 50;
+  limits.max_requests_with_plans = 5;
+  FleetModel model(limits);
+  std::set<std::string> live;
+  for (int i = 0; i < 2000; ++i) {
+    const std::string id = "q/" + std::to_string(i);
+    // At most 20 live at once, far fewer than the bound.
+    auto s = live.size() < 20 && rng() % 4 == 0 ? msg::RequestState::kExecuting
+                                                : msg::RequestState::kSucceeded;
+    if (s == msg::RequestState::kExecuting) live.insert(id);
+    model.on_status(test::web::status_of(id, static_cast<uint32_t>(i % 64), s, i));
+    if (rng() % 3 == 0) model.on_plan(test::web::random_plan(rng, id, 1, 30));
+    ASSERT_LE(model.request_count(), 50u);
+    ASSERT_LE(model.plan_count(), 5u * limits.max_revisions);
+  }
+  const auto list = model.requests_json();
+  std::set<std::string> held;
+  for (const auto& r : list) held.insert(r["id"].get<std::string>());
+  for (const auto& id : live) EXPECT_TRUE(held.contains(id)) << id << " live but forgotten";
+  // Newest stamp first.
+  for (size_t i = 1; i < list.size(); ++i) {
+    EXPECT_GE(list[i - 1]["stamp"].get<double>(), list[i]["stamp"].get<double>());
+  }
+}
+
+TEST(FleetModel, RevisionsPerRequestAreBoundedAndMotionsStripped) {
+  std::mt19937 rng(7);
+  ModelLimits limits;
+  limits.max_revisions = 4;
+  FleetModel model(limits);
+  for (uint32_t rev = 1; rev <= 10; ++rev) {
+    auto p = test::web::random_plan(rng, "a", rev, 20);
+    p.nodes[0].motion.joints.joint_names = {"j1"};
+    model.on_plan(p);
+  }
+  EXPECT_FALSE(model.plan("a", 6));
+  ASSERT_TRUE(model.plan("a", 7));
+  EXPECT_TRUE(model.plan("a", 7)->nodes[0].motion.joints.joint_names.empty());
+  auto d = model.request_json("a");
+  ASSERT_TRUE(d);
+  EXPECT_EQ((*d)["revisions"].size(), 4u);
+  EXPECT_EQ((*d)["revisions"][0]["revision"], 7);
+}
+
+TEST(FleetModel, PlanJsonNamesEdgesByStepId) {
+  std::mt19937 rng(3);
+  FleetModel model;
+  const auto p = test::web::random_plan(rng, "a", 2, 200);
+  model.on_plan(p);
+  auto j = model.plan_json("a", 2);
+  ASSERT_TRUE(j);
+  ASSERT_EQ((*j)["nodes"].size(), p.nodes.size());
+  for (size_t i = 0; i < p.nodes.size(); ++i) {
+    const auto& n = (*j)["nodes"][i];
+    EXPECT_EQ(n["step_id"], p.nodes[i].step_id);
+    ASSERT_EQ(n["edges"].size(), p.nodes[i].edges.size());
+    for (size_t e = 0; e < p.nodes[i].edges.size(); ++e) {
+      EXPECT_EQ(n["edges"][e]["to"], p.nodes[p.nodes[i].edges[e].child].step_id);
+    }
+    const std::string kind = n["kind"];
+    if (p.nodes[i].kind == msg::NodeKind::kBranch) {
+      EXPECT_EQ(kind, "branch");
+    }
+    if (p.nodes[i].kind == msg::NodeKind::kGoal) {
+      EXPECT_EQ(kind, "goal");
+    }
+  }
+  EXPECT_FALSE(model.plan_json("a", 3));
+  EXPECT_FALSE(model.plan_json("b", 2));
+}
+
+TEST(FleetModel, WaitChangesReportsWhatChangedAndResetsPastTheLog) {
+  ModelLimits limits;
+  limits.max_changes = 8;
+  FleetModel model(limits);
+  const auto v0 = model.version();
+  std::thread writer([&] {
+    std::this_thread::sleep_for(50ms);
+    model.on_status(test::web::status_of("x", 1, msg::RequestState::kExecuting, 1));
+  });
+  auto c = model.wait_changes(v0, 30s);
+  writer.join();
+  ASSERT_FALSE(c.reset);
+  ASSERT_EQ(c.changes.size(), 1u);
+  EXPECT_EQ(c.changes[0].kind, "request");
+  EXPECT_EQ(c.changes[0].id, "x");
+  const auto v1 = c.version;
+  for (int i = 0; i < 20; ++i) {
+    model.on_status(test::web::status_of("x", 1, msg::RequestState::kExecuting, 2 + i));
+  }
+  EXPECT_TRUE(model.wait_changes(v1, 0ms).reset);
+  // Nothing new: returns after the time-out with no change.
+  auto none = model.wait_changes(model.version(), 20ms);
+  EXPECT_FALSE(none.reset);
+  EXPECT_TRUE(none.changes.empty());
+}
+
+TEST(FleetModel, HeartbeatsOnlyChangeTheFleetWhenTheirContentChanges) {
+  FleetModel model;
+  msg::AgentStatus a;
+  a.robot_id = "lwr1";
+  a.role = msg::Role::kArm;
+  a.agent_incarnation = 5;
+  model.on_agent(a, true);
+  const auto v = model.version();
+  for (int i = 1; i < 10; ++i) {
+    a.stamp = {i, 0};
+    model.on_agent(a, true);
+  }
+  EXPECT_EQ(model.version(), v);
+  a.state = msg::AgentState::kBusy;
+  model.on_agent(a, true);
+  EXPECT_GT(model.version(), v);
+  auto f = model.fleet_json();
+  ASSERT_EQ(f["agents"].size(), 1u);
+  EXPECT_EQ(f["agents"][0]["state"], "busy");
+  EXPECT_TRUE(f["agents"][0]["alive"].get<bool>());
+  model.on_agent(a, false);
+  EXPECT_FALSE(model.fleet_json()["agents"][0]["alive"].get<bool>());
+}
+
+TEST(FleetModel, AnAgentsCommandIsNamedByTheRequestWhoseInFlightItIs) {
+  FleetModel model;
+  auto s = test::web::status_of("job", 3, msg::RequestState::kExecuting, 1);
+  s.revision = 2;
+  s.in_flight.incarnation = 77;
+  s.in_flight.command_id = 9;
+  s.in_flight.step_id = 14;
+  s.in_flight.action = "lift";
+  s.robot_id = "lwr1";
+  model.on_status(s);
+  auto q = test::web::status_of("next", 4, msg::RequestState::kAccepted, 2);
+  q.robot_id = "lwr1";
+  q.queue_position = 1;
+  model.on_status(q);
+  msg::AgentStatus a;
+  a.robot_id = "lwr1";
+  a.role = msg::Role::kForceSensor;
+  a.state = msg::AgentState::kBusy;
+  a.current_incarnation = 77;
+  a.current_command_id = 9;
+  model.on_agent(a, true);
+  auto f = model.fleet_json();
+  EXPECT_EQ(f["agents"][0]["request_id"], "job");
+  EXPECT_EQ(f["agents"][0]["step"], "r2:14");
+  ASSERT_EQ(f["robots"].size(), 1u);
+  ASSERT_EQ(f["robots"][0]["queue"].size(), 2u);
+  EXPECT_EQ(f["robots"][0]["queue"][0]["request_id"], "job");
+  EXPECT_EQ(f["robots"][0]["queue"][1]["request_id"], "next");
+  // Another server run's command with the same id is not this request's.
+  a.current_incarnation = 78;
+  model.on_agent(a, true);
+  EXPECT_TRUE(model.fleet_json()["agents"][0]["request_id"].is_null());
+}
+
+TEST(FleetModel, TheActiveServerIsTheLiveActiveOneOfTheHighestEpoch) {
+  FleetModel model;
+  msg::ServerPresence a{.incarnation = 1, .state = msg::ServerState::kActive, .epoch = 1};
+  msg::ServerPresence b{.incarnation = 2, .state = msg::ServerState::kStandby, .epoch = 0};
+  model.on_server(a, true);
+  model.on_server(b, true);
+  EXPECT_EQ(model.fleet_json()["active_server"], "0000000000000001");
+  // Takeover: a is cut off (still alive, still says ACTIVE), b claims epoch 2.
+  b.state = msg::ServerState::kActive;
+  b.epoch = 2;
+  model.on_server(b, true);
+  EXPECT_EQ(model.fleet_json()["active_server"], "0000000000000002");
+  model.on_server(b, false);
+  EXPECT_EQ(model.fleet_json()["active_server"], "0000000000000001");
+  model.on_server(a, false);
+  EXPECT_TRUE(model.fleet_json()["active_server"].is_null());
+}
+
+TEST(FleetModel, RequestDetailCarriesTheExecutedStepsBranchesAndReplanReasons) {
+  FleetModel model;
+  auto s = test::web::status_of("r", 1, msg::RequestState::kExecuting, 10);
+  msg::ExecutedStep e;
+  e.revision = 1;
+  e.step_id = 4;
+  e.action = "lift";
+  e.arguments = {"c1"};
+  e.start = {100, 0};
+  e.end = {102, 500000000};
+  e.state = msg::NodeState::kDone;
+  e.outcome = {.kind = msg::OutcomeKind::kBool, .flag = true};
+  e.sensed = "isSpillable(c1)";
+  s.executed.push_back(e);
+  s.branches.push_back({.step_id = 5, .outcome = e.outcome, .revision = 1});
+  s.effects.resize(3);
+  model.on_status(s);
+  s.revision = 2;
+  s.reason = "the world changed";
+  model.on_status(s);
+  auto d = model.request_json("r");
+  ASSERT_TRUE(d);
+  EXPECT_EQ((*d)["state"], "executing");
+  ASSERT_EQ((*d)["executed"].size(), 1u);
+  EXPECT_EQ((*d)["executed"][0]["outcome"], "true");
+  EXPECT_DOUBLE_EQ((*d)["executed"][0]["end"].get<double>(), 102.5);
+  EXPECT_DOUBLE_EQ((*d)["duration"].get<double>(), 2.5);
+  EXPECT_EQ((*d)["branches"][0]["step_id"], 5);
+  model.on_plan([] {
+    msg::Plan p;
+    p.request_id = "r";
+    p.revision = 2;
+    p.nodes.resize(1);
+    p.nodes[0].kind = msg::NodeKind::kGoal;
+    return p;
+  }());
+  d = model.request_json("r");
+  EXPECT_EQ((*d)["revisions"][0]["replan_reason"], "the world changed");
+  // The server holding it went away.
+  model.on_status_lost(1);
+  EXPECT_TRUE(model.request_json("r")->at("writer_lost").get<bool>());
+  model.on_status(s);
+  EXPECT_FALSE(model.request_json("r")->at("writer_lost").get<bool>());
+}

@@ -1,0 +1,129 @@
+// kvp-web's HTTP side on 127.0.0.1 with an ephemeral port: the JSON API, the SVG, the event
+// stream and the refusal to cancel without --allow-cancel. No DDS.
+#include "client/web/http_server.h"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <random>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "plan_gen.h"
+
+using namespace kvp;
+using namespace std::chrono_literals;
+using Json = nlohmann::json;
+
+namespace {
+
+struct Fixture {
+  client::web::FleetModel model;
+  client::web::SvgCache svgs{
+      [this](const std::string& id, uint32_t rev) { return model.plan(id, rev); }};
+  std::unique_ptr<client::web::HttpServer> server;
+
+  explicit Fixture(client::web::HttpOptions options = {}) {
+    options.port = 0;
+    auto s = client::web::HttpServer::start(std::move(options), model, svgs);
+    if (s) server = std::move(*s);
+  }
+  httplib::Client http() const {
+    httplib::Client c("127.0.0.1", server->port());
+    c.set_read_timeout(30, 0);
+    return c;
+  }
+};
+
+}  // namespace
+
+TEST(WebHttp, ServesThePageAndTheJsonApi) {
+  Fixture f;
+  ASSERT_TRUE(f.server);
+  std::mt19937 rng(11);
+  auto plan = test::web::random_plan(rng, "robot/1", 1, 40);
+  f.model.on_plan(plan);
+  f.model.on_status(test::web::status_of("robot/1", 0, msg::RequestState::kExecuting, 5));
+  auto c = f.http();
+  auto page = c.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find("<script src=\"/app.js\">"), std::string::npos);
+  EXPECT_EQ(c.Get("/app.js")->status, 200);
+  EXPECT_EQ(c.Get("/app.css")->status, 200);
+  auto list = Json::parse(c.Get("/api/requests")->body);
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0]["id"], "robot/1");
+  EXPECT_EQ(list[0]["state"], "executing");
+  auto detail = c.Get("/api/request?id=robot%2F1");
+  ASSERT_EQ(detail->status, 200);
+  EXPECT_EQ(Json::parse(detail->body)["id"], "robot/1");
+  EXPECT_EQ(c.Get("/api/request?id=nobody")->status, 404);
+  auto pj = c.Get("/api/plan?id=robot%2F1&rev=1");
+  ASSERT_EQ(pj->status, 200);
+  EXPECT_EQ(Json::parse(pj->body)["nodes"].size(), plan.nodes.size());
+  EXPECT_EQ(c.Get("/api/plan?id=robot%2F1&rev=x")->status, 400);
+  auto svg = c.Get("/api/svg?id=robot%2F1&rev=1");
+  ASSERT_EQ(svg->status, 200);
+  EXPECT_NE(svg->body.find(fmt::format("id=\"r1-s{}\"", plan.nodes[0].step_id)), std::string::npos);
+  EXPECT_EQ(c.Get("/api/svg?id=robot%2F1&rev=2")->status, 404);
+  // Rendered once: a second request is served from the cache.
+  EXPECT_EQ(c.Get("/api/svg?id=robot%2F1&rev=1")->status, 200);
+  EXPECT_EQ(f.svgs.renders(), 1u);
+  auto health = Json::parse(c.Get("/api/health")->body);
+  EXPECT_GT(health["rss_bytes"].get<size_t>(), 0u);
+  EXPECT_FALSE(health["cancel_allowed"].get<bool>());
+  EXPECT_EQ(c.Get("/scene.glb")->status, 404);
+}
+
+TEST(WebHttp, RefusesToCancelWithoutTheCancelRight) {
+  Fixture f;
+  ASSERT_TRUE(f.server);
+  auto r = f.http().Post("/api/cancel?id=a");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 403);
+}
+
+TEST(WebHttp, CancelsThroughTheCancelerWhenAllowed) {
+  std::vector<std::string> asked;
+  client::web::HttpOptions o;
+  o.cancel = [&asked](const std::string& id, const std::string&) -> client::Result<void> {
+    asked.push_back(id);
+    return {};
+  };
+  Fixture f(o);
+  ASSERT_TRUE(f.server);
+  auto r = f.http().Post("/api/cancel?id=c%2F7");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(asked, std::vector<std::string>{"c/7"});
+}
+
+TEST(WebHttp, ListensOnLoopbackByDefault) {
+  EXPECT_EQ(client::web::HttpOptions{}.host, "127.0.0.1");
+}
+
+TEST(WebHttp, TheEventStreamCarriesEachChange) {
+  Fixture f;
+  ASSERT_TRUE(f.server);
+  std::string received;
+  std::atomic<bool> done{false};
+  std::thread reader([&] {
+    auto c = f.http();
+    c.Get("/api/events", [&](const char* data, size_t n) {
+      received.append(data, n);
+      if (received.find("\"id\":\"late\"") != std::string::npos) done = true;
+      return !done;
+    });
+  });
+  // The stream is open once the server holds it; then each change must arrive.
+  for (int i = 0; i < 600 && !done; ++i) {
+    f.model.on_status(test::web::status_of("late", 2, msg::RequestState::kExecuting, i));
+    std::this_thread::sleep_for(50ms);
+  }
+  f.server->stop();
+  reader.join();
+  EXPECT_TRUE(done) << received;
+  EXPECT_NE(received.find("event: change\ndata: "), std::string::npos);
+}

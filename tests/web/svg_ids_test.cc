@@ -1,0 +1,61 @@
+// The SVG contract ids (client/web/svg_ids.h) on Graphviz's real output of random plans.
+#include "client/web/svg_ids.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <fmt/format.h>
+
+#include "client/render.h"
+#include "plan_gen.h"
+
+using namespace kvp;
+
+namespace {
+
+size_t count(const std::string& hay, const std::string& needle) {
+  size_t n = 0;
+  for (size_t p = hay.find(needle); p != std::string::npos; p = hay.find(needle, p + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST(SvgIds, EveryNodeAndEdgeOfRandomPlansGetsItsContractIdOnce) {
+  std::mt19937 rng(1805);
+  for (int round = 0; round < 12; ++round) {
+    const uint32_t rev = 1 + static_cast<uint32_t>(rng() % 5);
+    const auto plan = test::web::random_plan(rng, "s", rev, 5 + rng() % 120);
+    auto svg = client::render_svg(plan);
+    ASSERT_TRUE(svg) << svg.error().message;
+    const auto out = client::web::with_contract_ids(*svg, plan);
+    size_t edges = 0;
+    for (const auto& n : plan.nodes) {
+      const std::string id = fmt::format("id=\"r{}-s{}\"", rev, n.step_id);
+      EXPECT_EQ(count(out, id), 1u) << id;
+      EXPECT_EQ(
+          count(out, id + " class=\"node kvp-node kvp-" + client::web::node_kind_class(n) + "\""),
+          1u)
+          << id;
+      for (const auto& e : n.edges) {
+        ++edges;
+        const std::string eid = fmt::format("id=\"r{}-e{}-{}\" class=\"edge kvp-edge\"", rev,
+                                            n.step_id, plan.nodes[e.child].step_id);
+        EXPECT_EQ(count(out, eid), 1u) << eid;
+      }
+    }
+    EXPECT_EQ(count(out, "kvp-node"), plan.nodes.size());
+    EXPECT_EQ(count(out, "kvp-edge"), edges);
+    // Graphviz's own ids are all replaced; the rest of the document is untouched.
+    EXPECT_EQ(count(out, "class=\"node\""), 0u);
+    EXPECT_EQ(count(out, "<text"), count(*svg, "<text"));
+  }
+}
+
+TEST(SvgIds, AnSvgThatAlreadyHasTheContractIsLeftAlone) {
+  std::mt19937 rng(2);
+  const auto plan = test::web::random_plan(rng, "s", 1, 10);
+  const std::string svg = "<svg><g id=\"r1-s5\" class=\"node kvp-node kvp-action\"></g></svg>";
+  EXPECT_EQ(client::web::with_contract_ids(svg, plan), svg);
+}
