@@ -10,3 +10,14 @@ add_executable(kvp_web_unit_tests fleet_model_test.cc svg_ids_test.cc http_test.
 target_link_libraries(kvp_web_unit_tests PRIVATE kvp_web PkgConfig::HTTPLIB_TEST GTest::gtest_main)
 kvp_warnings(kvp_web_unit_tests)
 kvp_discover_tests(kvp_web_unit_tests LABELS unit web)
+
+add_executable(kvp_web_dds_tests dds_monitor_test.cc)
+target_link_libraries(kvp_web_dds_tests PRIVATE kvp_web kvp_idl GTest::gtest_main)
+kvp_warnings(kvp_web_dds_tests)
+kvp_discover_tests(kvp_web_dds_tests LABELS integration web TIMEOUT 120)
+
+# The browser test: Debian's python3 (the one python3-selenium installs into), not a PATH one.
+add_test(NAME web.browser
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.py
+          --build ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy --domain 45)
+set_tests_properties(web.browser PROPERTIES LABELS "integration;web;slow" TIMEOUT 600)
