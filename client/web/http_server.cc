@@ -16,14 +16,23 @@ namespace {
 
 using Json = nlohmann::json;
 
+// Content types with a charset parameter: Debian's cpp-httplib is built with brotli and
+// compresses "application/json", "image/svg+xml" and "text/*" whenever the browser accepts
+// "br", at a cost of about 1 s for a 2000-step plan's JSON and 5 s for its 1.3 MB SVG on this
+// machine (measured; see tests/bench/README.md, "web"). It compresses only those exact types,
+// so these pass uncompressed: on loopback, bytes are cheaper than the CPU.
+constexpr const char* kJson = "application/json; charset=utf-8";
+constexpr const char* kSvg = "image/svg+xml; charset=utf-8";
+constexpr const char* kJs = "application/javascript; charset=utf-8";
+
 void send_json(httplib::Response& res, const Json& j) {
   res.set_header("Cache-Control", "no-store");
-  res.set_content(j.dump(), "application/json");
+  res.set_content(j.dump(), kJson);
 }
 
 void send_error(httplib::Response& res, int code, const std::string& message) {
   res.status = code;
-  res.set_content(Json{{"error", message}}.dump(), "application/json");
+  res.set_content(Json{{"error", message}}.dump(), kJson);
 }
 
 std::optional<uint32_t> revision_param(const httplib::Request& req) {
@@ -75,6 +84,8 @@ Result<std::unique_ptr<HttpServer>> HttpServer::start(HttpOptions options, Fleet
   im.options = std::move(options);
   const int threads = std::max(2, im.options.threads);
   im.server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // An idle keep-alive connection holds a pool thread: let it go after 2 s, not 5.
+  im.server.set_keep_alive_timeout(2);
   auto& srv = im.server;
   Impl* p = &im;
 
@@ -82,7 +93,7 @@ Result<std::unique_ptr<HttpServer>> HttpServer::start(HttpOptions options, Fleet
     res.set_content(std::string(assets::kIndexHtml), "text/html; charset=utf-8");
   });
   srv.Get("/app.js", [](const httplib::Request&, httplib::Response& res) {
-    res.set_content(std::string(assets::kAppJs), "text/javascript; charset=utf-8");
+    res.set_content(std::string(assets::kAppJs), kJs);
   });
   srv.Get("/app.css", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(std::string(assets::kAppCss), "text/css; charset=utf-8");
@@ -115,7 +126,7 @@ Result<std::unique_ptr<HttpServer>> HttpServer::start(HttpOptions options, Fleet
     }
     // A revision never changes: the browser may keep it.
     res.set_header("Cache-Control", "private, max-age=3600");
-    res.set_content(**svg, "image/svg+xml");
+    res.set_content(**svg, kSvg);
   });
   srv.Get("/api/health", [p](const httplib::Request&, httplib::Response& res) {
     send_json(res, Json{{"requests", p->model->request_count()},
@@ -152,7 +163,9 @@ Result<std::unique_ptr<HttpServer>> HttpServer::start(HttpOptions options, Fleet
     res.set_chunked_content_provider(
         "text/event-stream", [p, seen](size_t, httplib::DataSink& sink) {
           if (p->stopping) return false;
-          const auto c = p->model->wait_changes(*seen, std::chrono::seconds(10));
+          // At most 2 s without a write: writing is how a closed page is noticed (the write
+          // fails and the stream ends), so a gone page holds its pool thread for 2-4 s only.
+          const auto c = p->model->wait_changes(*seen, std::chrono::seconds(2));
           if (p->stopping) return false;
           std::string out;
           if (c.version == *seen) {

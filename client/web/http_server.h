@@ -10,7 +10,7 @@
 //   GET /api/plan?id=ID&rev=N  FleetModel::plan_json(), 404 when not held
 //   GET /api/svg?id=ID&rev=N   the revision's SVG (svg_cache.h), 404 / 500 (Graphviz)
 //   GET /api/events            SSE: "event: change" with {version, reset, changes: [...]},
-//                              a ": keep-alive" comment every 10 s without changes
+//                              a ": keep-alive" comment after 2 s without changes
 //   GET /api/health            counters: requests, plans, SVG cache bytes, process RSS
 //   GET /scene.glb             the glTF given with --scene (404 without)
 //   POST /api/cancel?id=ID     only with a canceler (kvp-web --allow-cancel); 403 otherwise
@@ -32,8 +32,8 @@ namespace kvp::client::web {
 
 struct HttpOptions {
   std::string host = "127.0.0.1";
-  int port = 8080;  // 0: any free port (port() tells which)
-  int threads = 16;
+  int port = 8080;         // 0: any free port (port() tells which)
+  int threads = 32;        // each open event stream holds one
   std::string scene_file;  // a .glb to serve at /scene.glb; empty: none
   /// Cancels a request (id, reason); empty: cancelling is refused (monitor rights only).
   std::function<Result<void>(const std::string&, const std::string&)> cancel;

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
                  "address to listen on (default 127.0.0.1: this machine only)");
   app.add_option("--port", http.port, "TCP port (default 8080; 0: any free port)")
       ->check(CLI::Range(0, 65535));
-  app.add_option("--threads", http.threads, "HTTP threads (each open page holds one; default 16)")
+  app.add_option("--threads", http.threads, "HTTP threads (each open page holds one; default 32)")
       ->check(CLI::Range(2, 256));
   app.add_option("--scene", http.scene_file, "a glTF binary (.glb, as kvp-scene writes) to show");
   app.add_option("--dot-program", dot_program, "Graphviz dot (default: dot on PATH)");

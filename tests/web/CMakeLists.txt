@@ -21,3 +21,15 @@ add_test(NAME web.browser
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.py
           --build ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy --domain 45)
 set_tests_properties(web.browser PROPERTIES LABELS "integration;web;slow" TIMEOUT 600)
+
+# The benchmarks' load generator (a stand-in for a server's plan/status writers, benchmarks
+# only) and bench_web.py: page load of a 2000-step plan, memory under churn
+# (tests/bench/README.md, "web"). ctest runs a short smoke of it (labels bench, web, slow).
+add_executable(kvp_web_feeder feeder.cc)
+target_link_libraries(kvp_web_feeder PRIVATE kvp_idl)
+kvp_warnings(kvp_web_feeder)
+add_test(NAME web.bench_smoke
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench_web.py
+          --build ${PROJECT_BINARY_DIR} --feeder $<TARGET_FILE:kvp_web_feeder> --domain 46
+          --loads 3 --churn 30)
+set_tests_properties(web.bench_smoke PROPERTIES LABELS "bench;web;slow" TIMEOUT 600)

@@ -150,51 +150,68 @@ function highlights(rev) {
 }
 
 // Toggles only the classes that changed since the last call: cheap on a 2000-step plan.
-function applyHighlights() {
-  const box = $('#svg-box');
+// `root`: the document, or the fragment of an SVG not yet put in.
+function applyHighlights(root = document) {
   const next = highlights(state.shownRev);
   for (const [id, set] of state.applied) {
-    const e = document.getElementById(id);
+    const e = root.getElementById(id);
     if (!e) continue;
     for (const c of set) if (!next.get(id)?.has(c)) e.classList.remove(c);
   }
-  let current = null;
   for (const [id, set] of next) {
-    const e = document.getElementById(id);
+    const e = root.getElementById(id);
     if (!e) continue;
     for (const c of set) e.classList.add(c);
-    if (set.has('kvp-current')) current = e;
   }
   state.applied = next;
-  if (current && !state.pinnedRev) {
-    const b = current.getBoundingClientRect(), v = box.getBoundingClientRect();
-    if (b.top < v.top || b.bottom > v.bottom || b.left < v.left || b.right > v.right) {
-      box.scrollTop += b.top - v.top - box.clientHeight / 2;
-      box.scrollLeft += b.left - v.left - box.clientWidth / 2;
-    }
+  if (root === document) scrollToCurrent();
+}
+
+// Keeps the current step in view unless the user looks at another revision.
+function scrollToCurrent() {
+  const box = $('#svg-box'), current = box.querySelector('.kvp-current');
+  if (!current || state.pinnedRev) return;
+  const b = current.getBoundingClientRect(), v = box.getBoundingClientRect();
+  if (b.top < v.top || b.bottom > v.bottom || b.left < v.left || b.right > v.right) {
+    box.scrollTop += b.top - v.top - box.clientHeight / 2;
+    box.scrollLeft += b.left - v.left - box.clientWidth / 2;
   }
 }
 
 async function showRevision(rev) {
   const id = state.selected;
   if (!id || !rev) return;
-  if (!state.plans.has(rev)) {
-    try { state.plans.set(rev, await getJson(`/api/plan?id=${q(id)}&rev=${rev}`)); } catch (e) { return; }
-  }
-  if (!state.svgs.has(rev)) {
-    const r = await fetch(`/api/svg?id=${q(id)}&rev=${rev}`);
-    if (!r.ok) { $('#svg-box').textContent = `no SVG for revision ${rev}: ${await r.text()}`; return; }
-    state.svgs.set(rev, await r.text());
-  }
-  if (id !== state.selected) return;
+  // The plan (for the highlights) and its SVG in parallel.
+  const wantPlan = !state.plans.has(rev), wantSvg = !state.svgs.has(rev);
+  const [plan, svg] = await Promise.all([
+    wantPlan ? getJson(`/api/plan?id=${q(id)}&rev=${rev}`).catch(() => null) : null,
+    wantSvg ? fetch(`/api/svg?id=${q(id)}&rev=${rev}`).then(async (r) => (r.ok ? r.text() : Promise.reject(await r.text())))
+      .catch((e) => { $('#svg-box').textContent = `no SVG for revision ${rev}: ${e}`; return null; }) : null]);
+  if (plan) state.plans.set(rev, plan);
+  if (svg) { state.svgs.set(rev, svg); performance.mark('kvp-svg-fetched'); }
+  if (id !== state.selected || !state.plans.has(rev) || !state.svgs.has(rev)) return;
   if (state.shownRev !== rev || !$('#svg-box svg')) {
+    // Parsed and highlighted off-document, then put in at once: one style and layout pass
+    // for the whole plan rather than one for the SVG and another for its highlights.
+    const t = document.createElement('template');
+    t.innerHTML = state.svgs.get(rev);
     state.shownRev = rev;
     state.applied = new Map();
-    $('#svg-box').innerHTML = state.svgs.get(rev);
+    applyHighlights(t.content);
+    $('#svg-box').replaceChildren(t.content);
     $('#svg-box').dataset.revision = rev;
+    performance.mark('kvp-svg-inserted');
+    scrollToCurrent();
+  } else {
+    applyHighlights();
   }
   drawRevisionTabs();
-  applyHighlights();
+  // For the benchmark (tests/web/bench_web.py): when the first plan was on screen, highlighted,
+  // and when the frame showing it had been laid out and painted.
+  if (!performance.getEntriesByName('kvp-plan-shown').length) {
+    performance.mark('kvp-plan-shown');
+    requestAnimationFrame(() => setTimeout(() => performance.mark('kvp-plan-painted')));
+  }
 }
 
 function drawRevisionTabs() {
@@ -305,6 +322,9 @@ function schedule(what) {
 
 function connect() {
   const es = new EventSource('/api/events');
+  // Close the stream when the page goes: a browser has only 6 connections per host, and a
+  // stream the page left open would hold one until the server's next write fails.
+  window.addEventListener('pagehide', () => es.close());
   es.onopen = () => { $('#link').textContent = 'live'; $('#link').className = 'up'; schedule('fleet'); schedule('requests'); schedule('detail'); };
   es.onerror = () => { $('#link').textContent = 'reconnecting'; $('#link').className = 'down'; };
   es.addEventListener('change', (ev) => {
