@@ -5,7 +5,10 @@
 #   FORCE SENSING: an arm lifts 3 containers, senses which are spillable, carries those upright.
 # One kvp-server plans and executes; kvp-sim holds the ground truth; one kvp-agent process per
 # robot role executes steps; `kvp monitor` shows each plan live. Each plan is written as JSON,
-# DOT and SVG and each scene as glTF into the output folder.
+# DOT and SVG and each scene as glTF into the output folder. kvp-web serves the live view to a
+# browser beside the run (its URL is printed; KVP_WEB_PORT, default 0: any free port), and a
+# headless Chromium leaves a screenshot of it during FORCE SENSING's execution in
+# $KVP_DEMO_OUT/force_sensing-web.png.
 # Environment: KVP_BUILD_DIR (build/), KVP_DEMO_OUT (build/demo), KVP_DEMO_DOMAIN (DDS domain
 # id, 0), KVP_DEMO_SPEED (simulated seconds per second, 10).
 # --secure: the same with DDS Security (deploy/security/README.md): a fresh deployment made by
@@ -25,12 +28,13 @@ speed=${KVP_DEMO_SPEED:-10}
 
 "$root/deploy/install-deps.sh"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build "$build" -j "$(nproc)" --target kvp-server kvp-agent kvp-sim kvp kvp-scene kvp-plan
+cmake --build "$build" -j "$(nproc)" --target kvp-server kvp-agent kvp-sim kvp kvp-scene kvp-plan kvp-web
 mkdir -p "$out"
 bin_server=$build/server/kvp-server
 bin_scene=$build/server/kvp-scene
 bin_agent=$build/drivers/kvp-agent
 bin_sim=$build/drivers/kvp-sim
+bin_web=$build/client/web/kvp-web
 kvp=("$build/client/kvp" --domain-id "$domain" --timeout 60)
 
 # dds IDENTITY: the options that put a process under IDENTITY (nothing when not --secure).
@@ -58,6 +62,37 @@ for _ in $(seq 100); do grep -q "up" "$out/server.log" 2>/dev/null && break; sle
 grep -q "up" "$out/server.log" || { cat "$out/server.log"; echo "kvp-server did not start"; exit 1; }
 echo "   kvp-server is up"
 
+# kvp-web: monitor rights only (it writes nothing on DDS), on 127.0.0.1.
+"$bin_web" --domain-id "$domain" $([ "$secure" -eq 0 ] || echo --dds-config "$out/security/client-demo.xml") \
+  --port "${KVP_WEB_PORT:-0}" --scene "$out/force_sensing-scene.glb" >"$out/web.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 100); do grep -q "^kvp-web: http" "$out/web.log" 2>/dev/null && break; sleep 0.1; done
+web_url=$(sed -n 's/^kvp-web: \(http[^ ]*\).*/\1/p' "$out/web.log")
+[ -n "$web_url" ] || { cat "$out/web.log"; echo "kvp-web did not start"; exit 1; }
+echo "== kvp-web: open $web_url in a browser on this machine (fleet, requests, live plans)"
+
+# web_screenshot ID PNG: once request ID executes a step, a headless Chromium screenshot of
+# kvp-web's page on it (?snapshot: the state at load, so the virtual time budget ends).
+web_screenshot() {
+  local id=$1 png=$2
+  for _ in $(seq 600); do
+    /usr/bin/python3 - "$web_url" "$id" <<'PY' && break
+import json, sys, urllib.parse, urllib.request
+url, rid = sys.argv[1], sys.argv[2]
+try:
+    with urllib.request.urlopen(url + "api/request?id=" + urllib.parse.quote(rid, safe=""), timeout=5) as r:
+        d = json.load(r)
+except Exception:
+    sys.exit(1)
+sys.exit(0 if any(e["state"] == "active" for e in d["executed"]) else 1)
+PY
+    sleep 0.05
+  done
+  chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=1400,1000 \
+    --virtual-time-budget=5000 --screenshot="$png" "${web_url}?snapshot#$id" >/dev/null 2>&1 ||
+    echo "   (no screenshot: chromium failed)"
+}
+
 # run_scenario NAME SCENARIO ROBOT PROBLEM ROLE...
 run_scenario() {
   local name=$1 scenario=$2 robot=$3 problem=$4
@@ -83,11 +118,20 @@ run_scenario() {
   # `kvp monitor ID` says at once when the server knows no such request: start it once the
   # request is sent.
   for _ in $(seq 300); do grep -q "sent to domain" "$out/$name-execute.log" 2>/dev/null && break; sleep 0.1; done
+  local shot_pid=
+  if [ "$name" = force_sensing ]; then
+    web_screenshot "$id" "$out/$name-web.png" &
+    shot_pid=$!
+  fi
   # The live view: refreshed as status arrives, until the request ends.
   "${kvp[@]}" monitor "$id" --color never || true
   local rc=0
   wait "$exec_pid" || rc=$?
   tail -n 3 "$out/$name-execute.log"
+  if [ -n "$shot_pid" ]; then
+    wait "$shot_pid" || true
+    [ -f "$out/$name-web.png" ] && echo "   kvp-web's page during the execution: $out/$name-web.png"
+  fi
   for fmt in json dot svg; do
     "${kvp[@]}" export "$id" --format "$fmt" --output "$out/$name-plan.$fmt" ||
       echo "   (no $fmt export: see above)"

@@ -41,7 +41,7 @@ Result<std::shared_ptr<const std::string>> SvgCache::get(const std::string& id, 
   } else if (auto svg = render_svg(*plan, dot_program_); !svg) {
     result = std::unexpected(svg.error());
   } else {
-    result = std::make_shared<const std::string>(with_contract_ids(*svg, *plan));
+    result = std::make_shared<const std::string>(compact_svg(with_contract_ids(*svg, *plan)));
   }
   {
     std::lock_guard lock(mutex_);

@@ -77,4 +77,24 @@ std::string with_contract_ids(const std::string& svg, const msg::Plan& plan) {
   return out;
 }
 
+std::string compact_svg(const std::string& svg) {
+  std::string out;
+  out.reserve(svg.size());
+  size_t pos = 0;
+  while (pos < svg.size()) {
+    const size_t comment = svg.find("<!--", pos);
+    const size_t title = svg.find("<title>", pos);
+    const size_t next = std::min(comment, title);
+    if (next == std::string::npos) break;
+    const bool is_comment = next == comment;
+    const size_t end = is_comment ? svg.find("-->", next) : svg.find("</title>", next);
+    if (end == std::string::npos) break;
+    out.append(svg, pos, next - pos);
+    pos = end + (is_comment ? 3 : 8);
+    if (pos < svg.size() && svg[pos] == '\n') ++pos;  // the line it stood on
+  }
+  out.append(svg, pos, std::string::npos);
+  return out;
+}
+
 }  // namespace kvp::client::web

@@ -17,6 +17,11 @@ namespace kvp::client::web {
 /// `svg` is Graphviz's SVG of render_dot(plan) for `plan` (node i of the DOT is plan.nodes[i]).
 std::string with_contract_ids(const std::string& svg, const msg::Plan& plan);
 
+/// Graphviz's SVG without its XML comments and <title> elements (a comment and a title per node
+/// and edge, naming DOT ids the page never shows): about a quarter fewer DOM nodes for the
+/// browser to parse and style on a plan of thousands of steps.
+std::string compact_svg(const std::string& svg);
+
 /// "action", "sensing", "branch" or "goal": the kvp-* class of a node.
 const char* node_kind_class(const msg::PlanNode& node);
 

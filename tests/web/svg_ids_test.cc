@@ -59,3 +59,21 @@ TEST(SvgIds, AnSvgThatAlreadyHasTheContractIsLeftAlone) {
   const std::string svg = "<svg><g id=\"r1-s5\" class=\"node kvp-node kvp-action\"></g></svg>";
   EXPECT_EQ(client::web::with_contract_ids(svg, plan), svg);
 }
+
+TEST(SvgIds, CompactingDropsCommentsAndTitlesAndKeepsEveryIdAndShape) {
+  std::mt19937 rng(77);
+  for (int round = 0; round < 4; ++round) {
+    const auto plan = test::web::random_plan(rng, "s", 1, 10 + rng() % 200);
+    auto svg = client::render_svg(plan);
+    ASSERT_TRUE(svg) << svg.error().message;
+    const auto full = client::web::with_contract_ids(*svg, plan);
+    const auto small = client::web::compact_svg(full);
+    EXPECT_EQ(count(small, "<!--"), 0u);
+    EXPECT_EQ(count(small, "<title>"), 0u);
+    EXPECT_LT(small.size(), full.size());
+    for (const char* kept : {"kvp-node", "kvp-edge", "<text", "<ellipse", "<polygon", "<path",
+                             "</g>", "<svg", "</svg>"}) {
+      EXPECT_EQ(count(small, kept), count(full, kept)) << kept;
+    }
+  }
+}

@@ -99,7 +99,10 @@ function drawFleet() {
       tr.appendChild(el('td', '', a.robot_id));
       tr.appendChild(el('td', '', a.role));
       tr.appendChild(el('td', a.alive ? 'alive' : 'dead', a.alive ? a.state : 'lost'));
-      tr.appendChild(el('td', '', a.request_id ? `${a.request_id} ${a.step} ${a.action}` : ''));
+      const doing = a.request_id ? `${a.request_id} ${a.step} ${a.action}` : '';
+      const td = el('td', '', doing);
+      td.title = doing;
+      tr.appendChild(td);
       tr.appendChild(el('td', '', fmtTime(a.last_heartbeat)));
       body.appendChild(tr);
     }
