@@ -143,7 +143,9 @@ int main(int argc, char** argv) {
       credit -= 1;
       const std::string id = "churn/" + std::to_string(started++);
       Live l{test::web::random_plan(rng, id, 1, size(rng)), {}, 0};
-      l.plan.slot = static_cast<uint32_t>(1 + started % 4096);
+      // Slots reused as a server reuses them (its slot ring): Cyclone keeps memory per key
+      // a writer ever wrote (idl/README.md, "Keys"), which is not kvp-web's to measure.
+      l.plan.slot = static_cast<uint32_t>(1 + started % 128);
       l.status = test::web::status_of(id, l.plan.slot, msg::RequestState::kExecuting, 0);
       l.status.stamp = msg::now();
       (void)plans.write(l.plan);
