@@ -1,0 +1,24 @@
+#pragma once
+// The SVG contract the page is written against (client/README.md, "kvp-web"): every plan node
+// of revision R is an element `id="r<R>-s<step_id>"` with classes `kvp-node` and one of
+// `kvp-action kvp-sensing kvp-branch kvp-goal`; every edge `id="r<R>-e<from_step>-<to_step>"`
+// with class `kvp-edge`. The page highlights by toggling classes on those ids.
+//
+// render_dot writes these attributes (client/render.h) and Graphviz copies them into the SVG;
+// compact_svg makes that SVG smaller for the page. Pure functions; thread-safe.
+
+#include <string>
+
+#include "idl/msg/types.h"
+
+namespace kvp::client::web {
+
+/// Graphviz's SVG without its XML comments and <title> elements (a comment and a title per node
+/// and edge, naming DOT ids the page never shows): about a quarter fewer DOM nodes for the
+/// browser to parse and style on a plan of thousands of steps), "&#45;" written as '-'.
+std::string compact_svg(const std::string& svg);
+
+/// "action", "sensing", "branch" or "goal": the kvp-* class of a node.
+const char* node_kind_class(const msg::PlanNode& node);
+
+}  // namespace kvp::client::web
