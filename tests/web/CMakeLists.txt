@@ -33,3 +33,9 @@ add_test(NAME web.bench_smoke
           --build ${PROJECT_BINARY_DIR} --feeder $<TARGET_FILE:kvp_web_feeder> --domain 46
           --loads 3 --churn 30)
 set_tests_properties(web.bench_smoke PROPERTIES LABELS "bench;web;slow" TIMEOUT 600)
+
+# The monitor beside real kvp-server processes: a standby takes over and the model follows it.
+add_executable(kvp_web_standby_tests web_standby_test.cc)
+target_link_libraries(kvp_web_standby_tests PRIVATE kvp_web kvp_fleet GTest::gtest_main)
+kvp_warnings(kvp_web_standby_tests)
+kvp_discover_tests(kvp_web_standby_tests LABELS integration web standby TIMEOUT 300)
