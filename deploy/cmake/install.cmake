@@ -33,7 +33,7 @@ install(TARGETS ${kvp_exported_targets} EXPORT kvpTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS kvp-server kvp-plan kvp-scene kvp kvp-agent kvp-sim
+install(TARGETS kvp-server kvp-plan kvp-scene kvp kvp-agent kvp-sim kvp-web
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Headers keep their folder ("server/core/planning_core.h"); private folders stay out.
