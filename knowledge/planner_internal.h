@@ -7,8 +7,10 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
@@ -170,7 +172,9 @@ class Planner {
   std::vector<int> comp_of_atom_;                // Kx component of each atom, -1: none
   std::vector<std::vector<AtomId>> comp_atoms_;  // per component
   std::vector<std::vector<int>> comp_sets_;      // per component
-  std::vector<int> candidates_;
+  // Plan nodes with a reuse condition, by the components it pins, then by their hashes
+  // (components_key); ids ascending.
+  std::map<std::vector<int>, std::unordered_map<uint64_t, std::vector<int>>> reuse_index_;
   int goal_node_ = -1;
   std::vector<Macro> macros_;
   TieRanks ranks_;                      // empty unless PlannerOptions::structural_ties

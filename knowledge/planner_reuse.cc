@@ -6,6 +6,18 @@
 #include <unordered_map>
 
 namespace kvp::knowledge::planner_internal {
+namespace {
+
+// One hash of a reuse condition's pinned components, from their hashes in order: equal
+// component hashes give equal keys, so a lookup by key misses no candidate comps_match accepts.
+template <class HashOf>
+uint64_t components_key(const std::vector<int>& comps, HashOf hash_of) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t k = 0; k < comps.size(); ++k) h = h * 0x9E3779B97F4A7C15ull ^ hash_of(k);
+  return h;
+}
+
+}  // namespace
 
 // ---- plan nodes and their weakest conditions (for reuse) -------------------------------
 
@@ -19,7 +31,10 @@ int Planner::add_node(PlanNode n, std::optional<ReuseCond> w) {
     c.erase(std::unique(c.begin(), c.end()), c.end());
   }
   w_.push_back(std::move(w));
-  if (w_.back()) candidates_.push_back(id);
+  if (const auto& r = w_.back()) {
+    const uint64_t key = components_key(r->comps, [&](size_t k) { return r->hash[k]; });
+    reuse_index_[r->comps][key].push_back(id);
+  }
   return id;
 }
 
@@ -190,15 +205,29 @@ std::optional<ReuseCond> Planner::branch_w(AtomId p, int t, int f, const Knowled
   return make_cond(std::move(w), std::move(comps), s);
 }
 
+// The newest plan node whose condition holds in `s`, or -1. Candidates are looked up by the
+// hash of the components their condition pins (reuse_index_), not scanned: a scan of every node
+// made the search quadratic in the plan's size (colorballs-04-4: 70 % of the time in
+// comps_match, the 60 s limit; with the index 9.8 s, the same search).
 int Planner::find_reuse(const KnowledgeState& s) {
   std::vector<uint64_t> hashes;
   for (size_t c = 0; c < comp_atoms_.size(); ++c)
     hashes.push_back(comp_hash(s, static_cast<int>(c)));
-  for (auto it = candidates_.rbegin(); it != candidates_.rend(); ++it) {
-    const ReuseCond& r = *w_[*it];
-    if (comps_match(r, s, &hashes) && holds_all(task_, r.w, s, &cache_)) return *it;
+  int best = -1;
+  for (const auto& [comps, buckets] : reuse_index_) {
+    const uint64_t key =
+        components_key(comps, [&](size_t k) { return hashes[static_cast<size_t>(comps[k])]; });
+    auto bucket = buckets.find(key);
+    if (bucket == buckets.end()) continue;
+    for (auto it = bucket->second.rbegin(); it != bucket->second.rend() && *it > best; ++it) {
+      const ReuseCond& r = *w_[*it];
+      if (comps_match(r, s, &hashes) && holds_all(task_, r.w, s, &cache_)) {
+        best = *it;
+        break;
+      }
+    }
   }
-  return -1;
+  return best;
 }
 
 }  // namespace kvp::knowledge::planner_internal
