@@ -21,6 +21,11 @@ std::string node_label(const msg::PlanNode& node);
 /// unique within a revision, so they are always shown with it.
 std::string node_text(const msg::PlanNode& node, uint32_t revision);
 
+/// "action", "sensing", "branch" or "goal": what a node is in the pictures (render_dot's
+/// kvp-<kind> class) and in kvp-web's plan JSON. A branching action of an older producer is a
+/// "branch".
+const char* node_kind_name(const msg::PlanNode& node);
+
 /// True for a node whose edges are chosen by an outcome: a NODE_BRANCH, or (older producers)
 /// an action with several or outcome-labelled edges.
 bool is_branching(const msg::PlanNode& node);

@@ -58,12 +58,6 @@ Execution execution_of(const msg::Plan& plan, const msg::ExecutionStatus* status
   return e;
 }
 
-std::string kind_class(const msg::PlanNode& n) {
-  if (n.kind == msg::NodeKind::kGoal) return "kvp-goal";
-  if (is_branching(n)) return "kvp-branch";
-  return n.sensed.empty() ? "kvp-action" : "kvp-sensing";
-}
-
 // The state class and the fill that shows it without CSS; nullopt: not reached.
 std::optional<std::pair<std::string, std::string>> state_style(const msg::PlanNode& n,
                                                                const Execution& e, bool reached) {
@@ -208,7 +202,7 @@ std::string render_dot(const msg::Plan& plan, const msg::ExecutionStatus* status
   }
   for (size_t i = 0; i < plan.nodes.size(); ++i) {
     const auto& n = plan.nodes[i];
-    std::string cls = "kvp-node " + kind_class(n);
+    std::string cls = fmt::format("kvp-node kvp-{}", node_kind_name(n));
     std::string attrs = fmt::format("label={}", quoted(label_of(n, rev, e)));
     if (n.kind == msg::NodeKind::kGoal) attrs += ", shape=ellipse, peripheries=2";
     if (is_branching(n)) attrs += ", shape=diamond, style=filled";

@@ -77,6 +77,12 @@ std::string node_label(const msg::PlanNode& node) {
   return s;
 }
 
+const char* node_kind_name(const msg::PlanNode& node) {
+  if (node.kind == msg::NodeKind::kGoal) return "goal";
+  if (is_branching(node)) return "branch";
+  return node.sensed.empty() ? "action" : "sensing";
+}
+
 bool is_branching(const msg::PlanNode& node) {
   if (node.kind == msg::NodeKind::kBranch || node.edges.size() > 1) return true;
   return !node.edges.empty() && node.edges.front().outcome.kind != msg::OutcomeKind::kNone;

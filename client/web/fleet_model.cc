@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 
 #include "client/render.h"
-#include "client/web/svg_ids.h"
 #include "idl/msg/names.h"
 
 namespace kvp::client::web {
@@ -342,7 +341,7 @@ std::optional<Json> FleetModel::plan_json(const std::string& id, uint32_t revisi
       edges.push_back({{"to", p->nodes[e.child].step_id}, {"outcome", outcome_json(e.outcome)}});
     }
     nodes.push_back({{"step_id", n.step_id},
-                     {"kind", node_kind_class(n)},
+                     {"kind", node_kind_name(n)},
                      {"label", n.kind == msg::NodeKind::kGoal ? "Goal!" : node_label(n)},
                      {"robot_id", n.robot_id},
                      {"role", msg::to_string(n.role)},

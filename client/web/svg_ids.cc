@@ -4,13 +4,6 @@
 
 namespace kvp::client::web {
 
-const char* node_kind_class(const msg::PlanNode& n) {
-  if (n.kind == msg::NodeKind::kGoal) return "goal";
-  if (n.kind == msg::NodeKind::kBranch) return "branch";
-  if (!n.sensed.empty()) return "sensing";
-  return "action";
-}
-
 std::string compact_svg(const std::string& svg) {
   std::string out;
   out.reserve(svg.size());

@@ -9,16 +9,11 @@
 
 #include <string>
 
-#include "idl/msg/types.h"
-
 namespace kvp::client::web {
 
 /// Graphviz's SVG without its XML comments and <title> elements (a comment and a title per node
 /// and edge, naming DOT ids the page never shows): about a quarter fewer DOM nodes for the
-/// browser to parse and style on a plan of thousands of steps), "&#45;" written as '-'.
+/// browser to parse and style on a plan of thousands of steps); "&#45;" written as '-'.
 std::string compact_svg(const std::string& svg);
-
-/// "action", "sensing", "branch" or "goal": the kvp-* class of a node.
-const char* node_kind_class(const msg::PlanNode& node);
 
 }  // namespace kvp::client::web

@@ -115,11 +115,12 @@ void expect_runs_in_turn(const test::Fleet& f, const Scenario& s, size_t runs) {
   }
 }
 
-}  // namespace
-
-TEST(Standby, TheActiveServerKilledMidStepOfForceSensingIsReplacedAndTheRequestSucceeds) {
+// FORCE SENSING with a standby: the active server SIGKILLed while the third step runs; the
+// request keeps the simulator's truth, no step runs twice, two server runs issued commands, and
+// the standby logged its takeover: `took`, seconds after it saw the active server gone.
+void kill_force_sensing_mid_step(const test::FleetOptions& o, double* took) {
   const auto s = force_sensing();
-  test::Fleet f(options(190, s));
+  test::Fleet f(o);
   ASSERT_TRUE(start_with_standby(f));
   std::chrono::steady_clock::time_point killed;
   auto outcome = run_and_kill_mid_step(f, s, 3, &killed);
@@ -128,10 +129,19 @@ TEST(Standby, TheActiveServerKilledMidStepOfForceSensingIsReplacedAndTheRequestS
   // Both runs issued commands, one after the other.
   EXPECT_EQ(f.issuing_runs().size(), 2u);
   ASSERT_TRUE(f.server(1)->wait_for_line("took over", 1s));
-  const auto took = takeover_seconds(f.server(1)->output());
-  ASSERT_TRUE(took) << f.server(1)->output();
-  RecordProperty("takeover_after_loss_s", fmt::format("{:.3f}", *took));
-  EXPECT_LE(*took, 2.0) << "takeover after the active server was seen gone";
+  const auto seconds = takeover_seconds(f.server(1)->output());
+  ASSERT_TRUE(seconds) << f.server(1)->output();
+  *took = *seconds;
+}
+
+}  // namespace
+
+TEST(Standby, TheActiveServerKilledMidStepOfForceSensingIsReplacedAndTheRequestSucceeds) {
+  double took = 0;
+  kill_force_sensing_mid_step(options(190, force_sensing()), &took);
+  if (HasFatalFailure()) return;
+  RecordProperty("takeover_after_loss_s", fmt::format("{:.3f}", took));
+  EXPECT_LE(took, 2.0) << "takeover after the active server was seen gone";
 }
 
 TEST(Standby, TheActiveServerKilledMidStepOfMobileManipulationIsReplacedAndTheRequestSucceeds) {
@@ -349,17 +359,10 @@ TEST(Standby, TwoStandbysReplaceTwoKilledServersOneAtATime) {
 // the active server killed mid-step, the request succeeds with the simulator's truth, and no
 // step runs twice.
 TEST(Standby, UnderTenPercentLossTheStandbyTakesOverWithoutRunningAStepTwice) {
-  const auto s = force_sensing();
-  auto o = options(198, s);
+  auto o = options(198, force_sensing());
   o.loss_permille = 100;
-  test::Fleet f(o);
-  ASSERT_TRUE(start_with_standby(f));
-  std::chrono::steady_clock::time_point killed;
-  auto outcome = run_and_kill_mid_step(f, s, 3, &killed);
-  test::expect_truthful_force_sensing(outcome);
-  expect_no_step_twice(f);
-  EXPECT_EQ(f.issuing_runs().size(), 2u);
-  const auto took = takeover_seconds(f.server(1)->output());
-  ASSERT_TRUE(took) << f.server(1)->output();
-  RecordProperty("takeover_after_loss_s_lossy", fmt::format("{:.3f}", *took));
+  double took = 0;
+  kill_force_sensing_mid_step(o, &took);
+  if (HasFatalFailure()) return;
+  RecordProperty("takeover_after_loss_s_lossy", fmt::format("{:.3f}", took));
 }

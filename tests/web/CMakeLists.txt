@@ -12,7 +12,7 @@ kvp_warnings(kvp_web_unit_tests)
 kvp_discover_tests(kvp_web_unit_tests LABELS unit web)
 
 add_executable(kvp_web_dds_tests dds_monitor_test.cc)
-target_link_libraries(kvp_web_dds_tests PRIVATE kvp_web kvp_idl GTest::gtest_main)
+target_link_libraries(kvp_web_dds_tests PRIVATE kvp_web kvp_idl kvp_test_support GTest::gtest_main)
 kvp_warnings(kvp_web_dds_tests)
 kvp_discover_tests(kvp_web_dds_tests LABELS integration web TIMEOUT 120)
 

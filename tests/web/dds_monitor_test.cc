@@ -7,6 +7,7 @@
 #include <optional>
 #include <thread>
 
+#include "eventually.h"
 #include "idl/dds/typed.h"
 #include "plan_gen.h"
 
@@ -15,16 +16,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// Polls `pred` every 20 ms for up to `timeout`: discovery and delivery times vary with load.
-template <class Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout = 30s) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return pred();
-}
+using test::eventually;
 
 template <class M>
 bool no_writer_matched(const dds::Participant& p) {

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "client/render.h"
 #include "client/render_image.h"
 #include "plan_gen.h"
 
@@ -35,9 +36,8 @@ TEST(SvgIds, EveryNodeAndEdgeOfRandomPlansHasItsContractIdOnce) {
     for (const auto& n : plan.nodes) {
       const std::string id = fmt::format("id=\"r{}-s{}\"", rev, n.step_id);
       EXPECT_EQ(count(out, id), 1u) << id;
-      EXPECT_EQ(
-          count(out, id + " class=\"node kvp-node kvp-" + client::web::node_kind_class(n) + "\""),
-          1u)
+      EXPECT_EQ(count(out, id + " class=\"node kvp-node kvp-" + client::node_kind_name(n) + "\""),
+                1u)
           << id;
       for (const auto& e : n.edges) {
         ++edges;

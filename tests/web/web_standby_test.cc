@@ -10,6 +10,7 @@
 
 #include "client/web/dds_monitor.h"
 #include "client/web/fleet_model.h"
+#include "eventually.h"
 #include "fleet.h"
 
 using namespace kvp;
@@ -17,15 +18,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-template <class Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout = 30s) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return pred();
-}
+using test::eventually;
 
 // The run id a server's log names when it becomes active ("server run X: active (epoch").
 std::string active_run(test::ChildProcess& server) {
