@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   std::string robot, execution_log;
   std::vector<std::string> role_texts;
   double lease = msg::kAgentLease, heartbeat = msg::kHeartbeatPeriod;
+  double truth_timeout = 30.0;
   add_common_options(app, options);
   app.set_version_flag("--version", "kvp-agent " KVP_VERSION);
   app.add_option("--liveliness-lease", lease,
@@ -45,6 +46,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--heartbeat-period", heartbeat, "seconds between AgentStatus heartbeats")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--truth-timeout", truth_timeout,
+                 "seconds a step waits for the simulator's truth before it fails")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--execution-log", execution_log,
@@ -115,8 +120,12 @@ int main(int argc, char** argv) {
     Hosted h;
     h.link = std::move(*link);
     h.backend = std::make_unique<drivers::sim::SimBackend>(
-        drivers::sim::SimConfig{.robot_id = robot, .role = role, .speed = options.speed}, *scenario,
-        *h.link);
+        drivers::sim::SimConfig{
+            .robot_id = robot,
+            .role = role,
+            .speed = options.speed,
+            .truth_timeout = std::chrono::milliseconds(static_cast<int64_t>(truth_timeout * 1000))},
+        *scenario, *h.link);
     auto agent = drivers::Agent::create(
         {.robot_id = robot,
          .role = role,

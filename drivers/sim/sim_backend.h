@@ -22,8 +22,11 @@ struct SimConfig {
   msg::Role role = msg::Role::kNone;
   /// Simulated seconds per wall-clock second: a 4 s motion takes 0.4 s at speed 10.
   double speed = 1.0;
-  /// How long a step waits for a first truth from the simulator before it fails.
-  std::chrono::milliseconds truth_timeout{5000};
+  /// How long a step waits for the simulator's truth (a first one, or one that includes the
+  /// steps it depends on) before it fails. Long because a restarted simulator must first be
+  /// discovered: under heavy packet loss on a loaded machine that takes well over 5 s, and a
+  /// step that waits loses nothing (the server supervises the agent, not the step's duration).
+  std::chrono::milliseconds truth_timeout{30000};
   /// How long a step waits for the simulator to reflect its effects (a warning, not a failure).
   std::chrono::milliseconds report_timeout{2000};
 };

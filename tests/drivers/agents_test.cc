@@ -176,7 +176,8 @@ TEST(Agents, StopCancelsARunningMotionAndTheBaseStaysWhereItStopped) {
 
 TEST(Agents, RejectsAnUnknownActionAndACommandWhileBusy) {
   StepBench bench(kReject);
-  auto agent = test::start_agent(kReject, "r1", "base", test::test_scenario(), 4.0);
+  auto agent = test::start_agent(kReject, "r1", "base", test::test_scenario(), 4.0,
+                                 {"--truth-timeout", "5"});
   ASSERT_TRUE(agent);
   ASSERT_TRUE(bench.wait_for_agent("r1", kBase, 20s));
   ASSERT_TRUE(bench.send(bench.command("r1", kBase, 1, "fly", {"l1"})));

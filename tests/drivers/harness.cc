@@ -20,10 +20,20 @@ std::optional<ChildProcess> start_sim(uint32_t domain, const std::string& scenar
 
 std::optional<ChildProcess> start_agent(uint32_t domain, const std::string& robot,
                                         const std::string& role, const std::string& scenario,
-                                        double speed) {
-  auto p = ChildProcess::spawn({agent_path(), "--domain-id", std::to_string(domain), "--robot",
-                                robot, "--role", role, "--scenario", scenario, "--speed",
-                                std::to_string(speed)});
+                                        double speed, const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = {agent_path(),
+                                   "--domain-id",
+                                   std::to_string(domain),
+                                   "--robot",
+                                   robot,
+                                   "--role",
+                                   role,
+                                   "--scenario",
+                                   scenario,
+                                   "--speed",
+                                   std::to_string(speed)};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  auto p = ChildProcess::spawn(argv);
   if (!p || !p->wait_for_line("kvp-agent ready", 20s)) return std::nullopt;
   return p;
 }

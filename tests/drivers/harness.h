@@ -28,10 +28,11 @@ inline std::string test_scenario() { return KVP_TEST_SCENARIO; }
 
 /// Starts kvp-sim on `domain` with `scenario`; nullopt if it does not report ready.
 std::optional<ChildProcess> start_sim(uint32_t domain, const std::string& scenario);
-/// Starts kvp-agent (robot, role) on `domain` with `scenario` at `speed`.
+/// Starts kvp-agent (robot, role) on `domain` with `scenario` at `speed`, plus `extra` options.
 std::optional<ChildProcess> start_agent(uint32_t domain, const std::string& robot,
                                         const std::string& role, const std::string& scenario,
-                                        double speed = 4.0);
+                                        double speed = 4.0,
+                                        const std::vector<std::string>& extra = {});
 
 class StepBench {
  public:
