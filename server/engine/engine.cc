@@ -234,7 +234,9 @@ void Engine::publish(Record& r) {
       s.nodes.push_back({r.plan->nodes[i].step_id, r.node_states[i]});
     }
     if (r.node) s.active_steps.push_back(r.plan->nodes[*r.node].step_id);
-    if (r.node && r.command_id != 0) {
+    // A command being asked about (probing) may be another request's: it is named only once
+    // the agent's answer says it is this step's.
+    if (r.node && r.command_id != 0 && !r.probing) {
       const auto& n = r.plan->nodes[*r.node];
       s.in_flight = {
           r.command_incarnation, r.command_id, r.agent_incarnation, n.step_id, n.role, n.action,
@@ -679,6 +681,10 @@ void Engine::on_step_result(const msg::StepResult& result, TimePoint now) {
       resume_unrun_step(r, "the agent's last command was another step's", now);
       return;
     }
+    // It is this step's: its entry opens and the status names it, so that a server taking
+    // over from here asks about it as the step in flight.
+    open_executed(r);
+    publish(r);
   }
   switch (result.state) {
     case msg::StepState::kAccepted:
@@ -1171,7 +1177,8 @@ bool Engine::probe_unknown_command(Record& r, const AgentInfo& agent, TimePoint 
   r.probing = true;
   r.sent_at = now;
   command_owner_[cmd] = r.key;
-  open_executed(r);  // this step's entry, in case the command is this step's
+  // No entry and no in-flight command in the status yet (publish): the answer says whose
+  // command it is (on_step_result).
   query_result(r, now);
   publish(r);
   return true;

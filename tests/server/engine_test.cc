@@ -885,6 +885,42 @@ TEST_F(Takeover, ACommandOnlyTheAgentKnowsIsAskedAboutBeforeTheStepIsSent) {
   EXPECT_NE(out_b.commands.back().step_id, c2.step_id);
 }
 
+// While the standby asks the agent about a command of the dead run, nothing tells it whose
+// command that is: it may be another request's. The request's status names it in flight (and
+// opens its entry) only once the answer says it is this step's; a server taking over in
+// between asks the agent itself. A status naming another request's command made two requests
+// wait on one answer (issue 14's takeover stall).
+TEST_F(Takeover, AProbedCommandIsNamedInTheStatusOnlyOnceTheAnswerSaysItIsThisStep) {
+  auto st = run_a_to_second_step();
+  const auto c2 = out.commands.back();
+  st.in_flight = {};
+  for (auto& n : st.nodes) {
+    if (n.step_id == c2.step_id) n.state = msg::NodeState::kPending;
+  }
+  st.executed.pop_back();
+  b->on_agent_status(beat_of_a(c2.command_id, 0), now);
+  b->adopt(request("q", true), st, plan_a, now);
+  ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kQuery);
+  ASSERT_FALSE(out_b.statuses.empty());
+  for (const auto& s : out_b.statuses) {
+    EXPECT_NE(s.in_flight.command_id, c2.command_id) << "named before the agent's answer";
+    EXPECT_FALSE(has_step_in_flight(s));
+  }
+  const size_t before = out_b.statuses.size();
+  b->on_step_result(result_of(c2, msg::StepState::kRunning), now);
+  ASSERT_GT(out_b.statuses.size(), before) << "the answer is not published";
+  const auto& confirmed = out_b.statuses.back();
+  EXPECT_EQ(confirmed.in_flight.command_id, c2.command_id);
+  EXPECT_EQ(confirmed.in_flight.incarnation, engine->incarnation());
+  EXPECT_TRUE(has_step_in_flight(confirmed));
+  b->on_step_result(result_of(c2, msg::StepState::kSucceeded), now);
+  EXPECT_EQ(b_executes(c2.step_id), 0u);
+  const auto& executed = out_b.statuses.back().executed;
+  EXPECT_EQ(std::count_if(executed.begin(), executed.end(),
+                          [&](const msg::ExecutedStep& e) { return e.step_id == c2.step_id; }),
+            1);
+}
+
 TEST_F(Takeover, ALastCommandOfAnotherStepDoesNotHoldTheNextStep) {
   auto st = run_a_to_second_step();
   const auto c1 = out.commands.front();
