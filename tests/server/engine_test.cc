@@ -807,6 +807,18 @@ struct Takeover : EngineTest {
     b = std::make_unique<Engine>(out_b, config, std::vector<std::string>{"r1"});
     return out.statuses.back();
   }
+  // The same, but the status naming the second step's command was lost: the last one shows
+  // step 1 done and nothing in flight (only the agent knows of step 2's command).
+  msg::ExecutionStatus run_a_with_second_step_unknown() {
+    auto st = run_a_to_second_step();
+    const auto c2 = out.commands.back();
+    st.in_flight = {};
+    for (auto& n : st.nodes) {
+      if (n.step_id == c2.step_id) n.state = msg::NodeState::kPending;
+    }
+    st.executed.pop_back();
+    return st;
+  }
   // A heartbeat of the arm agent naming commands of engine A.
   msg::AgentStatus beat_of_a(uint64_t current, uint64_t last) const {
     auto s = heartbeat(*engine, msg::Role::kArm, 7, current, last);
@@ -865,13 +877,8 @@ TEST_F(Takeover, AStepTheAgentNeverReceivedIsSentAgainUnderTheNewRunsId) {
 TEST_F(Takeover, ACommandOnlyTheAgentKnowsIsAskedAboutBeforeTheStepIsSent) {
   // The dead run's status naming step 2's command was lost: the standby's last status shows
   // step 1 done and nothing in flight, but the agent's heartbeat names step 2's command.
-  auto st = run_a_to_second_step();
+  const auto st = run_a_with_second_step_unknown();
   const auto c2 = out.commands.back();
-  st.in_flight = {};
-  for (auto& n : st.nodes) {
-    if (n.step_id == c2.step_id) n.state = msg::NodeState::kPending;
-  }
-  st.executed.pop_back();
   b->on_agent_status(beat_of_a(c2.command_id, 0), now);
   b->adopt(request("q", true), st, plan_a, now);
   ASSERT_FALSE(out_b.commands.empty());
@@ -891,13 +898,8 @@ TEST_F(Takeover, ACommandOnlyTheAgentKnowsIsAskedAboutBeforeTheStepIsSent) {
 // between asks the agent itself. A status naming another request's command made two requests
 // wait on one answer (issue 14's takeover stall).
 TEST_F(Takeover, AProbedCommandIsNamedInTheStatusOnlyOnceTheAnswerSaysItIsThisStep) {
-  auto st = run_a_to_second_step();
+  const auto st = run_a_with_second_step_unknown();
   const auto c2 = out.commands.back();
-  st.in_flight = {};
-  for (auto& n : st.nodes) {
-    if (n.step_id == c2.step_id) n.state = msg::NodeState::kPending;
-  }
-  st.executed.pop_back();
   b->on_agent_status(beat_of_a(c2.command_id, 0), now);
   b->adopt(request("q", true), st, plan_a, now);
   ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kQuery);
@@ -922,14 +924,9 @@ TEST_F(Takeover, AProbedCommandIsNamedInTheStatusOnlyOnceTheAnswerSaysItIsThisSt
 }
 
 TEST_F(Takeover, ALastCommandOfAnotherStepDoesNotHoldTheNextStep) {
-  auto st = run_a_to_second_step();
+  const auto st = run_a_with_second_step_unknown();
   const auto c1 = out.commands.front();
   const auto c2 = out.commands.back();
-  st.in_flight = {};
-  for (auto& n : st.nodes) {
-    if (n.step_id == c2.step_id) n.state = msg::NodeState::kPending;
-  }
-  st.executed.pop_back();
   b->on_agent_status(beat_of_a(0, c1.command_id), now);  // it last ran step 1
   b->adopt(request("q", true), st, plan_a, now);
   ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kQuery);
