@@ -16,7 +16,8 @@ add_executable(kvp_pddl_tests
   validator_test.cc
 )
 find_package(nlohmann_json REQUIRED)
-target_link_libraries(kvp_pddl_tests PRIVATE kvp_pddl GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(kvp_pddl_tests PRIVATE kvp_pddl kvp_test_support GTest::gtest_main
+                                             nlohmann_json::nlohmann_json)
 target_compile_definitions(kvp_pddl_tests PRIVATE
   KVP_PDDL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   KVP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -15,26 +15,10 @@
 #include <string>
 
 #include "knowledge/pddl/solve.h"
+#include "temp_dir.h"
 
 namespace kvp::pddl {
 namespace {
-
-class Files {
- public:
-  explicit Files(const std::string& name)
-      : dir_(std::filesystem::temp_directory_path() / ("kvp_and_or_limit_" + name)) {
-    std::filesystem::create_directories(dir_);
-  }
-  ~Files() { std::filesystem::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
-
- private:
-  std::filesystem::path dir_;
-};
 
 struct Traps {
   std::string domain, problem;
@@ -84,7 +68,7 @@ TEST(AndOrLimitTest, TheAttemptBoundIsALimitNeverAProof) {
     const int steps = std::uniform_int_distribution<int>(3, 5)(rng);
     for (bool safe : {true, false}) {
       const Traps t = traps(n, steps, safe, rng);
-      Files files("r" + std::to_string(round) + (safe ? "s" : "u"));
+      kvp::test::TempDir files("and_or_limit_r" + std::to_string(round) + (safe ? "s" : "u"));
       const std::string d = files.write("d.pddl", t.domain);
       const std::string p = files.write("p.pddl", t.problem);
       SCOPED_TRACE("n " + std::to_string(n) + " steps " + std::to_string(steps) +

@@ -21,26 +21,10 @@
 #include "knowledge/pddl/load.h"
 #include "knowledge/pddl/solve.h"
 #include "knowledge/pddl/validator.h"
+#include "temp_dir.h"
 
 namespace kvp::pddl {
 namespace {
-
-class Files {
- public:
-  explicit Files(const std::string& name)
-      : dir_(std::filesystem::temp_directory_path() / ("kvp_belief_search_" + name)) {
-    std::filesystem::create_directories(dir_);
-  }
-  ~Files() { std::filesystem::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
-
- private:
-  std::filesystem::path dir_;
-};
 
 // n switches, (on s_i) unknown; fix-on makes (ok s_i) when it is on, fix-off when it is off
 // (only when `both`). Goal: every (ok s_i). With both a conformant plan exists (fix-on and
@@ -68,7 +52,7 @@ TEST(BeliefSearchTest, SolvesWhatTheApproximationLosesAndProvesOnlyWhatHolds) {
   for (int n = 1; n <= 5; ++n) {
     for (bool both : {true, false}) {
       const auto [domain, problem] = switches(n, both);
-      Files files("sw" + std::to_string(n) + (both ? "b" : "o"));
+      kvp::test::TempDir files("belief_search_sw" + std::to_string(n) + (both ? "b" : "o"));
       auto s = solve_pddl(files.write("d.pddl", domain), files.write("p.pddl", problem));
       ASSERT_TRUE(s.has_value()) << s.error().to_string();
       ASSERT_FALSE(s->incomplete.empty());  // the translation approximates the effects
@@ -181,7 +165,7 @@ TEST(BeliefSearchTest, RandomTasksPlansPassTheValidator) {
     if (atoms > 4) init += " (oneof (a3) (a4))";
     const std::string problem = "(define (problem rnd) (:domain rnd) (:init " + init +
                                 ") (:goal (and " + lit() + " " + lit() + ")))\n";
-    Files files("rnd" + std::to_string(round));
+    kvp::test::TempDir files("belief_search_rnd" + std::to_string(round));
     auto input = load_pddl(files.write("d.pddl", domain), files.write("p.pddl", problem));
     ASSERT_TRUE(input.has_value()) << input.error().to_string() << "\n" << domain << problem;
     auto task = ground(*input);
@@ -225,7 +209,7 @@ TEST(BeliefSearchTest, RandomTasksPlansPassTheValidator) {
 // limit, not "unsolvable".
 TEST(BeliefSearchTest, CancelledIsALimitNeverAProof) {
   const auto [domain, problem] = switches(4, false);
-  Files files("cancel");
+  kvp::test::TempDir files("belief_search_cancel");
   auto input = load_pddl(files.write("d.pddl", domain), files.write("p.pddl", problem));
   ASSERT_TRUE(input.has_value()) << input.error().to_string();
   auto task = ground(*input);

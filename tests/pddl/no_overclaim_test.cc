@@ -18,26 +18,10 @@
 #include "knowledge/pddl/solve.h"
 #include "knowledge/pddl/translate.h"
 #include "knowledge/pddl/validator.h"
+#include "temp_dir.h"
 
 namespace kvp::pddl {
 namespace {
-
-class Files {
- public:
-  explicit Files(const std::string& name)
-      : dir_(std::filesystem::temp_directory_path() / ("kvp_no_overclaim_" + name)) {
-    std::filesystem::create_directories(dir_);
-  }
-  ~Files() { std::filesystem::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
-
- private:
-  std::filesystem::path dir_;
-};
 
 // A conformant problem of n switches: (s_i) unknown; `fix-on i` makes (ok i) when s_i holds,
 // `fix-off i` when it does not; goal: every (ok i). The plan "fix-on i, fix-off i" for every
@@ -89,7 +73,7 @@ TEST(NoOverclaimTest, AnApproximationThatLosesThePlanSaysNoPlanFound) {
   int not_solved = 0;
   for (int n = 1; n <= 4; ++n) {
     const Switches sw = switches(n, rng);
-    Files files("switches" + std::to_string(n));
+    kvp::test::TempDir files("no_overclaim_switches" + std::to_string(n));
     const std::string d = files.write("d.pddl", sw.domain);
     const std::string p = files.write("p.pddl", sw.problem);
 
@@ -150,7 +134,7 @@ TEST(NoOverclaimTest, AnExactTranslationProvesUnsolvable) {
     const std::string problem = "(define (problem rooms-1) (:domain rooms)\n (:objects r0 " +
                                 objects + "- room)\n (:init " + init + ")\n (:goal (at r" +
                                 std::to_string(blocked) + ")))\n";
-    Files files("rooms" + std::to_string(n));
+    kvp::test::TempDir files("no_overclaim_rooms" + std::to_string(n));
     auto s = solve_pddl(files.write("d.pddl", domain), files.write("p.pddl", problem));
     ASSERT_TRUE(s.has_value()) << s.error().to_string();
     EXPECT_TRUE(s->incomplete.empty()) << s->incomplete[0];

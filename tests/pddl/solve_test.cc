@@ -13,6 +13,7 @@
 #include "knowledge/pddl/dot_reader.h"
 #include "knowledge/pddl/grounder.h"
 #include "knowledge/pddl/load.h"
+#include "temp_dir.h"
 #include "test_util.h"
 
 namespace kvp::pddl {
@@ -206,25 +207,9 @@ TEST(SolvePddlTest, BadInputFailsWithFileLineColumn) {
   EXPECT_NE(missing.error().message.find("cannot read"), std::string::npos);
 }
 
-class TempDir {
- public:
-  TempDir() : path_(std::filesystem::temp_directory_path() / "kvp_pddl_solve_test") {
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  std::string write(const std::string& name, const std::string& text) const {
-    const std::string p = (path_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
-
- private:
-  std::filesystem::path path_;
-};
-
 TEST(SolvePddlTest, RejectionIsAStatusWithTheSourcePosition) {
   // A clause over an atom that actions change cannot be kept as a static constraint.
-  TempDir dir;
+  kvp::test::TempDir dir("pddl_solve_test");
   const std::string d = dir.write("d.pddl",
                                   "(define (domain d) (:predicates (p) (q) (done))\n"
                                   " (:action flip :effect (and (not (p)) (done))))\n");
@@ -262,7 +247,7 @@ TEST(SolvePddlTest, PlanSizeOfAVeryDeepPlan) {
 }
 
 TEST(SolvePddlTest, LooksLikePddl) {
-  TempDir dir;
+  kvp::test::TempDir dir("pddl_solve_test");
   EXPECT_TRUE(looks_like_pddl(data("sense_domain.pddl")));  // by extension
   EXPECT_TRUE(looks_like_pddl(dir.write("pfile3", "; a comment\n\n  ( DEFINE (problem p) )")));
   EXPECT_TRUE(looks_like_pddl(dir.write("x.PDDL", "")));
