@@ -49,7 +49,8 @@ target_compile_definitions(kvp-scene PRIVATE KVP_MODELS_DIR="${PROJECT_SOURCE_DI
 kvp_warnings(kvp-scene)
 
 # kvp-plan: plan from files (KVP language or PDDL), optionally with geometry and motions.
-add_executable(kvp-plan tools/kvp_plan_main.cc tools/plan_documents.cc tools/world_robot.cc)
+add_executable(kvp-plan tools/kvp_plan_main.cc tools/plan_documents.cc tools/world_robot.cc
+                        tools/process_age.cc)
 target_link_libraries(kvp-plan PRIVATE kvp_server kvp_pddl kvp_plan_schema kvp_version CLI11::CLI11
                       yaml-cpp)
 target_compile_definitions(kvp-plan PRIVATE KVP_MODELS_DIR="${PROJECT_SOURCE_DIR}/deploy/models")

@@ -232,8 +232,8 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   PddlSolution sol;
   sol.domain_file = domain_path;
   sol.problem_file = problem_path;
-  const auto limit = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(std::max(0.0, options.time_limit_s)));
+  const auto limit = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+      std::max(0.0, options.time_limit_s - std::max(0.0, options.elapsed_before_s))));
   Watchdog watchdog(start + limit, options.memory_limit_mb << 20, options.cancel,
                     std::chrono::milliseconds(
                         static_cast<long>(std::max(0.0, options.unresponsive_grace_s) * 1000)),
@@ -296,7 +296,8 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   kn::SymbolicOracle oracle(kn::SymbolicRules{});
   kn::PlannerOptions popt;
   // The planner's own clock is a second line: the watchdog's stop flag is the limit.
-  popt.time_limit_s = std::max(0.0, options.time_limit_s - since(start));
+  popt.time_limit_s =
+      std::max(0.0, options.time_limit_s - std::max(0.0, options.elapsed_before_s) - since(start));
   popt.node_limit = options.node_limit;
   popt.and_or_attempts = options.and_or_attempts;
   popt.cancel = &watchdog.stop();

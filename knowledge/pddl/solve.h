@@ -40,6 +40,9 @@ struct PddlSolveOptions {
   /// (watchdog.h) stops the planner and the validator when it passes; phases that cannot be
   /// interrupted (parsing, grounding, translation) are followed by a check.
   double time_limit_s = 60.0;
+  /// Seconds already spent, before the call, that count toward time_limit_s (kvp-plan: the
+  /// process's start-up, so that the limit counts from the command's start).
+  double elapsed_before_s = 0;
   /// Bound on the process's resident memory, MB (0: none), watched like the time limit
   /// (sampled every 10 ms, so a run may exceed it by what it allocates in that time). It is
   /// the whole process's resident set: with concurrent calls it counts all of them.

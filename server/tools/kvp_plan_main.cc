@@ -38,6 +38,7 @@
 #include "server/core/swept_export.h"
 #include "server/shell/world_file.h"
 #include "server/tools/plan_documents.h"
+#include "server/tools/process_age.h"
 #include "server/tools/world_robot.h"
 
 namespace k = kvp::knowledge;
@@ -126,6 +127,7 @@ int pddl_bad_input(const Options& o, const kvp::pddl::Error& e) {
 int plan_pddl(const Options& o) {
   kvp::pddl::PddlSolveOptions opt;
   opt.time_limit_s = o.time_limit;
+  opt.elapsed_before_s = kvp::server::tools::process_age_s();  // from the command's start
   opt.memory_limit_mb = o.memory_limit_mb;
   // A limit reached while solve_pddl cannot return promptly (a phase that cannot be
   // interrupted, such as a huge grounding, or the planner releasing millions of states): report
@@ -287,7 +289,8 @@ int plan_kvp(const Options& o) {
   }
 
   k::PlannerOptions opt;
-  opt.time_limit_s = o.time_limit;
+  // The limit counts from the command's start (process_age.h), not from here.
+  opt.time_limit_s = std::max(1e-3, o.time_limit - kvp::server::tools::process_age_s());
   k::PlanResult r = k::plan(task, *oracle, opt);
   const bool solved = r.status == k::PlanStatus::kSolved;
   std::string validation;

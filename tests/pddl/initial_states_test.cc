@@ -12,14 +12,7 @@ namespace kvp::pddl {
 namespace {
 
 using test::data;
-
-GroundTask ground_files(const std::string& d, const std::string& p) {
-  auto input = load_pddl(data(d), data(p));
-  EXPECT_TRUE(input.has_value()) << input.error().to_string();
-  auto task = ground(*input);
-  EXPECT_TRUE(task.has_value());
-  return *task;
-}
+using test::ground_files;
 
 bool consistent(const GroundTask& t, const State& s) {
   for (int a : t.init_true) {

@@ -17,17 +17,10 @@ namespace {
 
 namespace kn = kvp::knowledge;
 using test::data;
+using test::ground_files;
 
 GroundTask ground_text(const std::string& d, const std::string& p) {
   auto input = load_pddl_text(d, "d.pddl", p, "p.pddl");
-  EXPECT_TRUE(input.has_value()) << input.error().to_string();
-  auto task = ground(*input);
-  EXPECT_TRUE(task.has_value());
-  return *task;
-}
-
-GroundTask ground_files(const std::string& d, const std::string& p) {
-  auto input = load_pddl(data(d), data(p));
   EXPECT_TRUE(input.has_value()) << input.error().to_string();
   auto task = ground(*input);
   EXPECT_TRUE(task.has_value());

@@ -1,5 +1,6 @@
 add_executable(kvp_server_engine_tests engine_test.cc slot_ring_test.cc journal_test.cc
-                                       robot_distances_test.cc)
+                                       robot_distances_test.cc process_age_test.cc
+                                       ${PROJECT_SOURCE_DIR}/server/tools/process_age.cc)
 target_link_libraries(kvp_server_engine_tests PRIVATE kvp_server GTest::gtest_main)
 kvp_warnings(kvp_server_engine_tests)
 kvp_discover_tests(kvp_server_engine_tests LABELS unit server)
