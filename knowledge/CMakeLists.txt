@@ -16,6 +16,7 @@ add_library(kvp_knowledge
   extern_oracle.cc
   relaxation.cc
   tie_ranks.cc
+  role_ranks.cc
   goal_agenda.cc
   planner.cc
   planner_reuse.cc

@@ -10,6 +10,7 @@
 #include "knowledge/goal_agenda.h"
 #include "knowledge/planner_internal.h"
 #include "knowledge/relaxation.h"
+#include "knowledge/role_ranks.h"
 #include "knowledge/semantics.h"
 
 namespace kvp::knowledge {
@@ -155,8 +156,10 @@ void Planner::setup(const KnowledgeState& init) {
   std::iota(action_order_.begin(), action_order_.end(), 0);
   atom_order_.resize(task_.num_atoms());
   std::iota(atom_order_.begin(), atom_order_.end(), 0);
-  if (opt_.structural_ties) {
-    ranks_ = structural_ranks(relaxed_, init);
+  if (opt_.structural_ties) ranks_ = structural_ranks(relaxed_, init);
+  if (opt_.goal_role_ties)
+    ranks_ = goal_role_ranks(relaxed_, opt_.structural_ties ? &ranks_ : nullptr);
+  if (opt_.structural_ties || opt_.goal_role_ties) {
     ff_.use_ranks(ranks_);
     std::sort(action_order_.begin(), action_order_.end(),
               [&](ActionId a, ActionId b) { return ranks_.action[a] < ranks_.action[b]; });

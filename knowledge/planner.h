@@ -57,6 +57,11 @@ struct PlannerOptions {
   /// often than in the generator's order (generate.py stacking 100: 45 s instead of 0.4 s;
   /// tests/bench/README.md, knowledge section, "Issue 15, third pass").
   bool structural_ties = false;
+  /// Order equally good actions by the roles of their arguments (goal objects first, objects
+  /// the initial fluents mention last; knowledge/role_ranks.h), then by id or, with
+  /// structural_ties, by structural rank: the order of the problem's lines then no longer
+  /// decides which of several equally helpful moves hill-climbing takes first.
+  bool goal_role_ties = true;
   /// Also when the task has Kx sets: a reused sub-plan then also needs the state of every Kx
   /// component its conditions touch to be the same (planner_internal.h, ReuseCond). Off: no reuse
   /// in tasks with Kx sets (the behaviour before).

@@ -177,7 +177,7 @@ class Planner {
   std::map<std::vector<int>, std::unordered_map<uint64_t, std::vector<int>>> reuse_index_;
   int goal_node_ = -1;
   std::vector<Macro> macros_;
-  TieRanks ranks_;                      // empty unless PlannerOptions::structural_ties
+  TieRanks ranks_;  // empty unless PlannerOptions::structural_ties or goal_role_ties
   std::vector<ActionId> action_order_;  // actions by rank (or id)
   std::vector<AtomId> atom_order_;      // atoms by rank (or id)
   std::vector<int> schema_of_;          // per action

@@ -5,10 +5,12 @@
 //
 // Usage: kvp_stacking_bench [--families seed,reverse,transfer,transfer-reversed,random]
 //          [--sizes 4,6,8,10,20,30] [--seeds K] [--time-limit S] [--permute] [--exact-up-to N]
-//          [--no-macros] [--structural-ties]
+//          [--no-macros] [--structural-ties] [--no-role-ties]
 // --no-macros plans without the plateau-escaping macros (PlannerOptions::macros), the planner
 // before issue 15's third pass, for before/after rows from one binary. --structural-ties
-// breaks the search's ties by structural ranks (PlannerOptions::structural_ties).
+// breaks the search's ties by structural ranks (PlannerOptions::structural_ties); --no-role-ties
+// turns off the goal-role tie order (PlannerOptions::goal_role_ties), the planner before issue
+// 15's fourth pass.
 // Exit status 1 when a plan fails validation or an optimum formula disagrees with exhaustive
 // search.
 #include <fmt/format.h>
@@ -60,6 +62,7 @@ struct Run {
 
 bool g_macros = true;
 bool g_structural_ties = false;
+bool g_role_ties = true;
 
 Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   Run out;
@@ -78,6 +81,7 @@ Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   opt.time_limit_s = time_limit;
   opt.macros = g_macros;
   opt.structural_ties = g_structural_ties;
+  opt.goal_role_ties = g_role_ties;
   PlanResult r = plan(c->task, oracle, opt);
   out.status = r.status;
   out.search_s = r.stats.search_time_s;
@@ -123,6 +127,8 @@ int main(int argc, char** argv) {
       g_macros = false;
     else if (!std::strcmp(argv[i], "--structural-ties"))
       g_structural_ties = true;
+    else if (!std::strcmp(argv[i], "--no-role-ties"))
+      g_role_ties = false;
   }
   auto dt = read_text_file(std::string(KVP_DOMAINS_DIR) + "/mobile_manipulation.kvp");
   if (!dt) return 2;
@@ -133,7 +139,8 @@ int main(int argc, char** argv) {
       "{:<18} {:>4} {:>4} {:>5} {:>9} {:>9} {:>9} {:>10} {:>8} {:>7} {:>9} {:>6} {:>6} {:>15}",
       "family", "n", "seed", "tiers", "search_s", "expanded", "evaluated", "memory_B", "rss_MB",
       "pickups", "optimum", "ratio", "valid", "status");
-  if (permute) fmt::print(" {:>9} {:>9} {:>7} {:>6}", "perm_s", "perm_exp", "perm_pu", "t_x");
+  if (permute)
+    fmt::print(" {:>9} {:>9} {:>7} {:>6} {:>6}", "perm_s", "perm_exp", "perm_pu", "t_x", "exp_x");
   fmt::print("\n");
   for (const auto& fam : families)
     for (int n : sizes)
@@ -178,8 +185,10 @@ int main(int argc, char** argv) {
           for (int i = 0; i < n; ++i) names.push_back(fmt::format("b{}", perm[i]));
           Run q = run(*domain, kvp::bench::problem_text(inst, names, rng() | 1), time_limit);
           if (q.status == PlanStatus::kSolved && !q.valid) ++invalid;
-          fmt::print(" {:>9.4f} {:>9} {:>7} {:>6.2f}", q.search_s, q.expanded, q.pickups,
-                     r.search_s > 0 ? q.search_s / r.search_s : 0.0);
+          // exp_x: the expansions' ratio, which the box's load does not blur.
+          fmt::print(" {:>9.4f} {:>9} {:>7} {:>6.2f} {:>6.2f}", q.search_s, q.expanded, q.pickups,
+                     r.search_s > 0 ? q.search_s / r.search_s : 0.0,
+                     r.expanded > 0 ? static_cast<double>(q.expanded) / r.expanded : 0.0);
         }
         fmt::print("\n");
         if (!r.error.empty()) fmt::print("  {}\n", r.error);

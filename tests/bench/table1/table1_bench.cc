@@ -70,8 +70,9 @@ int main(int argc, char** argv) {
   int min_n = 1, max_n = 12;
   double time_limit = 300;
   bool validate = false;
-  bool macros = true;  // --no-macros: the planner without plateau-escaping macros (before)
-  std::string only;    // diagnosis: geometry for this extern only
+  bool macros = true;     // --no-macros: the planner without plateau-escaping macros (before)
+  bool role_ties = true;  // --no-role-ties: ties by ids only (before issue 15's fourth pass)
+  std::string only;       // diagnosis: geometry for this extern only
   c::WorldLayoutOptions layout;
   c::GeometricOracleOptions oracle_options;
   for (int i = 1; i < argc; ++i) {
@@ -100,10 +101,12 @@ int main(int argc, char** argv) {
       validate = true;
     } else if (a == "--no-macros") {
       macros = false;
+    } else if (a == "--no-role-ties") {
+      role_ties = false;
     } else {
       std::fprintf(stderr,
                    "usage: kvp_table1_bench [--min N] [--max N] [--time-limit S] [--validate] "
-                   "[--no-macros]\n");
+                   "[--no-macros] [--no-role-ties]\n");
       return 2;
     }
   }
@@ -148,6 +151,7 @@ int main(int argc, char** argv) {
     k::PlannerOptions options;
     options.time_limit_s = time_limit;
     options.macros = macros;
+    options.goal_role_ties = role_ties;
     OnlyOracle only_oracle(oracle, only);
     auto result = only.empty() ? k::plan(compiled->task, oracle, options)
                                : k::plan(compiled->task, only_oracle, options);
