@@ -178,9 +178,9 @@ class Planner {
   int goal_node_ = -1;
   std::vector<Macro> macros_;
   TieRanks ranks_;  // empty unless PlannerOptions::structural_ties or goal_role_ties
-  std::vector<ActionId> action_order_;  // actions by rank (or id)
-  std::vector<AtomId> atom_order_;      // atoms by rank (or id)
-  std::vector<int> schema_of_;          // per action
+  std::vector<ActionId> action_order_;                                   // actions by rank (or id)
+  std::vector<AtomId> atom_order_;                                       // atoms by rank (or id)
+  std::vector<int> schema_of_;                                           // per action
   std::vector<std::vector<std::vector<std::vector<ActionId>>>> by_arg_;  // [schema][pos][object]
   std::vector<std::vector<ActionId>> of_schema_;                         // per schema
   std::unordered_set<KnowledgeState, StateHash> dead_;
