@@ -10,6 +10,7 @@ add_executable(kvp_knowledge_tests
   explain_test.cc
   stacking_random_test.cc
   stacking_scale_test.cc
+  role_ranks_test.cc
   ${PROJECT_SOURCE_DIR}/tests/bench/knowledge/stacking_families.cc
 )
 # stacking_random_test.cc uses the benchmark's stack generator and exhaustive optimum.

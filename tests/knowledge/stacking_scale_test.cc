@@ -21,7 +21,8 @@ struct Outcome {
   long evaluated = 0;
 };
 
-Outcome solve(const std::string& problem, bool macros = true, bool structural_ties = false) {
+Outcome solve(const std::string& problem, bool macros = true, bool structural_ties = false,
+              bool role_ties = true) {
   auto dom = testing::read_text_file(testing::domains_dir() + "/mobile_manipulation.kvp");
   EXPECT_TRUE(dom);
   auto c = testing::compile_text(*dom, problem);
@@ -29,6 +30,7 @@ Outcome solve(const std::string& problem, bool macros = true, bool structural_ti
   opt.time_limit_s = 120;  // a limit hit is a failure of the guidance, not of the machine
   opt.macros = macros;
   opt.structural_ties = structural_ties;
+  opt.goal_role_ties = role_ties;
   PlanResult r = testing::plan_and_validate(c, opt);
   Outcome o;
   o.status = r.status;
@@ -97,6 +99,30 @@ TEST(StackingScale, StructuralTiesMakeTheSearchIndependentOfNamesAndLines) {
           EXPECT_EQ(p.pickups, base.pickups);
         }
       }
+}
+
+// With the default tie order (goal roles, then ids) a renamed and reordered random stack is
+// searched about as the original: at most 1.5x its expansions (plus a few for tiny searches)
+// and about as many pick-ups. With ids alone the permuted searches took 4-9x the expansions
+// at these sizes (tests/bench/README.md, knowledge, "Issue 15, fourth pass"): hill-climbing
+// put lifted blocks back on their start places, which had the lower ids after shuffling.
+TEST(StackingScale, PermutedRandomStacksSearchLikeTheOriginal) {
+  std::mt19937_64 rng(1517);
+  for (int n : {10, 14, 18})
+    for (uint64_t seed : {1, 2, 3}) {
+      auto inst = bench::make_family("random", n, seed);
+      Outcome base = solve(bench::problem_text(inst));
+      ASSERT_EQ(base.status, PlanStatus::kSolved) << "n=" << n << " seed=" << seed;
+      for (int k = 0; k < 2; ++k) {
+        Outcome p = solve(permuted_text(inst, rng));
+        SCOPED_TRACE(fmt::format("n={} seed={} permutation {}: {} against {} expanded", n, seed, k,
+                                 p.expanded, base.expanded));
+        ASSERT_EQ(p.status, PlanStatus::kSolved);
+        EXPECT_LE(2 * p.expanded, 3 * base.expanded + 60);
+        EXPECT_GE(p.pickups, bench::lower_bound(inst));
+        EXPECT_LE(p.pickups, base.pickups + 2);
+      }
+    }
 }
 
 // The macros replace the plateau searches of the stack-clearing tier: the same plan with a
