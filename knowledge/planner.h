@@ -53,9 +53,11 @@ struct PlannerOptions {
   /// Break the search's ties (h_add supporters, the order of helpful actions and successors)
   /// by ranks from the task's structure instead of by ids (knowledge/tie_ranks.h): the search
   /// is then the same for any renaming of the objects and any order of the problem's lines.
-  /// Off by default: with the colour classes in hash order hill-climbing gets stuck far more
-  /// often than in the generator's order (generate.py stacking 100: 45 s instead of 0.4 s;
-  /// tests/bench/README.md, knowledge section, "Issue 15, third pass").
+  /// Together with goal_role_ties (the roles first, these ranks within a role) the search is
+  /// exactly the same under renaming and about as fast as by ids (random stacks n = 30: 0.1 s);
+  /// alone, in hash order, it was far slower (generate.py stacking 100: 45 s). Off by default:
+  /// it changes plans elsewhere (Table 1 n = 6, 7, 10: one step longer; tests/bench/README.md,
+  /// knowledge section, "Issue 15, fourth pass").
   bool structural_ties = false;
   /// Order equally good actions by the roles of their arguments (goal objects first, objects
   /// the initial fluents mention last; knowledge/role_ranks.h), then by id or, with

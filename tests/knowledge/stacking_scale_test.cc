@@ -144,8 +144,10 @@ TEST(StackingScale, MacrosCutEvaluationsWithoutChangingThePlan) {
 
 // generate.py stacking 100 (the seed family): solved, every step validated, the optimal
 // 2n - 1 pick-ups and the 12n - 5 steps of the smaller instances; also a seeded random
-// rearrangement of 100 blocks solved and validated (about 2 s of search; with names permuted
-// it can take 80 s, tests/bench/README.md, knowledge section, so that form is not here).
+// rearrangement of 100 blocks solved and validated (about 1 s of search), and the same
+// rearrangement renamed and reordered within 1.5x of the original's expansions (with ties by
+// id alone a permuted form of it took 82 s, 96071 expansions; tests/bench/README.md,
+// knowledge, "Issue 15, third pass" and "fourth pass").
 TEST(StackingScaleSlow, HundredBlocksSolvedAndValidated) {
   auto seed = bench::make_family("seed", 100, 1);
   Outcome o = solve(bench::problem_text(seed));
@@ -156,6 +158,11 @@ TEST(StackingScaleSlow, HundredBlocksSolvedAndValidated) {
   Outcome r = solve(bench::problem_text(random));
   ASSERT_EQ(r.status, PlanStatus::kSolved);
   EXPECT_GE(r.pickups, bench::lower_bound(random));
+  std::mt19937_64 rng(100);
+  Outcome p = solve(permuted_text(random, rng));
+  ASSERT_EQ(p.status, PlanStatus::kSolved);
+  EXPECT_GE(p.pickups, bench::lower_bound(random));
+  EXPECT_LE(2 * p.expanded, 3 * r.expanded) << p.expanded << " against " << r.expanded;
 }
 
 }  // namespace

@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
   bool validate = false;
   bool macros = true;     // --no-macros: the planner without plateau-escaping macros (before)
   bool role_ties = true;  // --no-role-ties: ties by ids only (before issue 15's fourth pass)
+  bool structural = k::PlannerOptions{}.structural_ties;  // --structural-ties / --id-ties
   std::string only;       // diagnosis: geometry for this extern only
   c::WorldLayoutOptions layout;
   c::GeometricOracleOptions oracle_options;
@@ -103,10 +104,14 @@ int main(int argc, char** argv) {
       macros = false;
     } else if (a == "--no-role-ties") {
       role_ties = false;
+    } else if (a == "--structural-ties") {
+      structural = true;
+    } else if (a == "--id-ties") {
+      structural = false;
     } else {
       std::fprintf(stderr,
                    "usage: kvp_table1_bench [--min N] [--max N] [--time-limit S] [--validate] "
-                   "[--no-macros] [--no-role-ties]\n");
+                   "[--no-macros] [--no-role-ties] [--structural-ties | --id-ties]\n");
       return 2;
     }
   }
@@ -152,6 +157,7 @@ int main(int argc, char** argv) {
     options.time_limit_s = time_limit;
     options.macros = macros;
     options.goal_role_ties = role_ties;
+    options.structural_ties = structural;
     OnlyOracle only_oracle(oracle, only);
     auto result = only.empty() ? k::plan(compiled->task, oracle, options)
                                : k::plan(compiled->task, only_oracle, options);
