@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   bool macros = true;     // --no-macros: the planner without plateau-escaping macros (before)
   bool role_ties = true;  // --no-role-ties: ties by ids only (before issue 15's fourth pass)
   bool structural = k::PlannerOptions{}.structural_ties;  // --structural-ties / --id-ties
-  std::string only;       // diagnosis: geometry for this extern only
+  std::string only;  // diagnosis: geometry for this extern only
   c::WorldLayoutOptions layout;
   c::GeometricOracleOptions oracle_options;
   for (int i = 1; i < argc; ++i) {
