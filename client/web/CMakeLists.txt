@@ -20,6 +20,7 @@ add_custom_command(
 # The model, the SVG cache and the HTTP side: what the tests drive without DDS.
 add_library(kvp_web STATIC
   fleet_model.cc
+  plan_hash.cc
   svg_cache.cc
   svg_ids.cc
   dds_monitor.cc

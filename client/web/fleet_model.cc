@@ -62,8 +62,8 @@ double seconds(const msg::Time& t) { return t.sec + t.nanosec * 1e-9; }
 
 FleetModel::FleetModel(ModelLimits limits) : limits_(limits) {}
 
-void FleetModel::note_locked(std::string kind, std::string id, uint32_t revision) {
-  log_.push_back({++version_, std::move(kind), std::move(id), revision});
+void FleetModel::note_locked(std::string kind, std::string id, uint32_t revision, uint64_t hash) {
+  log_.push_back({++version_, std::move(kind), std::move(id), revision, hash});
   while (log_.size() > limits_.max_changes) log_.pop_front();
   changed_.notify_all();
 }
@@ -167,11 +167,14 @@ void FleetModel::on_plan(const msg::Plan& plan) {
   rev.planning_time = plan.planning_time;
   rev.node_count = plan.nodes.size();
   rev.stamp = plan.stamp;
-  rev.plan = plan;
-  for (auto& n : rev.plan->nodes) n.motion = {};
+  auto stored = std::make_shared<msg::Plan>(plan);
+  for (auto& n : stored->nodes) n.motion = {};
+  rev.hash = plan_hash(*stored);
+  rev.plan = std::move(stored);
+  const uint64_t hash = rev.hash;
   while (r.revisions.size() > limits_.max_revisions) r.revisions.erase(r.revisions.begin());
   if (older(r.stamp, plan.stamp)) r.stamp = plan.stamp;
-  note_locked("plan", plan.request_id, plan.revision);
+  note_locked("plan", plan.request_id, plan.revision, hash);
   trim_requests_locked();
   trim_plans_locked();
 }
@@ -272,7 +275,8 @@ std::optional<Json> FleetModel::request_json(const std::string& id) const {
                     {"planning_time", rev.planning_time},
                     {"nodes", rev.node_count},
                     {"stamp", seconds(rev.stamp)},
-                    {"plan_held", rev.plan.has_value()}});
+                    {"hash", hex(rev.hash)},
+                    {"plan_held", rev.plan != nullptr}});
   }
   j["revisions"] = std::move(revs);
   Json nodes = Json::array(), active = Json::array(), branches = Json::array(),
@@ -321,18 +325,25 @@ std::optional<Json> FleetModel::request_json(const std::string& id) const {
   return j;
 }
 
-std::optional<msg::Plan> FleetModel::plan(const std::string& id, uint32_t revision) const {
+HeldPlan FleetModel::held_plan(const std::string& id, uint32_t revision) const {
   std::lock_guard lock(mutex_);
   auto it = requests_.find(id);
-  if (it == requests_.end()) return std::nullopt;
+  if (it == requests_.end()) return {};
   auto rev = it->second.revisions.find(revision);
-  if (rev == it->second.revisions.end() || !rev->second.plan) return std::nullopt;
-  return rev->second.plan;
+  if (rev == it->second.revisions.end() || !rev->second.plan) return {};
+  return {rev->second.plan, rev->second.hash};
+}
+
+std::optional<msg::Plan> FleetModel::plan(const std::string& id, uint32_t revision) const {
+  auto held = held_plan(id, revision);
+  if (!held.plan) return std::nullopt;
+  return *held.plan;
 }
 
 std::optional<Json> FleetModel::plan_json(const std::string& id, uint32_t revision) const {
-  auto p = plan(id, revision);
-  if (!p) return std::nullopt;
+  const auto held = held_plan(id, revision);
+  if (!held.plan) return std::nullopt;
+  const msg::Plan* p = held.plan.get();
   Json nodes = Json::array();
   for (const auto& n : p->nodes) {
     Json edges = Json::array();
@@ -348,11 +359,9 @@ std::optional<Json> FleetModel::plan_json(const std::string& id, uint32_t revisi
                      {"sensed", n.sensed},
                      {"edges", std::move(edges)}});
   }
-  return Json{{"request_id", id},
-              {"revision", revision},
-              {"status", msg::to_string(p->status)},
-              {"reason", p->reason},
-              {"nodes", std::move(nodes)}};
+  return Json{
+      {"request_id", id},    {"revision", revision},   {"status", msg::to_string(p->status)},
+      {"reason", p->reason}, {"hash", hex(held.hash)}, {"nodes", std::move(nodes)}};
 }
 
 Json FleetModel::fleet_json() const {
@@ -472,7 +481,7 @@ size_t FleetModel::plan_count() const {
   std::lock_guard lock(mutex_);
   size_t n = 0;
   for (const auto& [id, r] : requests_) {
-    for (const auto& [k, rev] : r.revisions) n += rev.plan.has_value();
+    for (const auto& [k, rev] : r.revisions) n += rev.plan != nullptr;
   }
   return n;
 }

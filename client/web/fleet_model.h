@@ -27,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "client/web/plan_hash.h"
 #include "idl/msg/types.h"
 
 namespace kvp::client::web {
@@ -40,13 +41,15 @@ struct ModelLimits {
   size_t max_changes = 4096;  // change log entries kept for wait_changes()
 };
 
-/// One change, as the event stream reports it: kind "fleet", "request" (id set) or "plan" (id
-/// and revision set).
+/// One change, as the event stream reports it: kind "fleet", "request" (id set) or "plan" (id,
+/// revision and the plan's content hash set: a revision republished with other content, e.g.
+/// its robots filled in by dispatch, is a new picture under the same revision number).
 struct Change {
   uint64_t seq = 0;
   std::string kind;
   std::string id;
   uint32_t revision = 0;
+  uint64_t hash = 0;
 };
 
 /// Changes since a version; `reset` when the log no longer reaches back that far (the page
@@ -87,6 +90,8 @@ class FleetModel {
   std::optional<nlohmann::json> plan_json(const std::string& id, uint32_t revision) const;
   /// The stored plan (motions stripped).
   std::optional<msg::Plan> plan(const std::string& id, uint32_t revision) const;
+  /// The stored plan without a copy, with its plan_hash (plan null when not held).
+  HeldPlan held_plan(const std::string& id, uint32_t revision) const;
 
   uint64_t version() const;
   /// Blocks until the version passes `seen` or `timeout` passes; returns what changed since.
@@ -105,7 +110,8 @@ class FleetModel {
     double planning_time = 0;
     size_t node_count = 0;
     msg::Time stamp;
-    std::optional<msg::Plan> plan;  // dropped for old requests (max_requests_with_plans)
+    uint64_t hash = 0;                      // plan_hash of the latest sample
+    std::shared_ptr<const msg::Plan> plan;  // dropped for old requests (max_requests_with_plans)
   };
   struct Request {
     std::optional<msg::ExecutionStatus> status;
@@ -128,7 +134,7 @@ class FleetModel {
   };
 
   Request& request_locked(const std::string& id);
-  void note_locked(std::string kind, std::string id = "", uint32_t revision = 0);
+  void note_locked(std::string kind, std::string id = "", uint32_t revision = 0, uint64_t hash = 0);
   void trim_requests_locked();
   void trim_plans_locked();
   nlohmann::json request_summary_locked(const std::string& id, const Request& r) const;

@@ -58,7 +58,10 @@ Json changes_json(const Changes& c) {
   for (const auto& x : c.changes) {
     Json j = {{"kind", x.kind}};
     if (!x.id.empty()) j["id"] = x.id;
-    if (x.kind == "plan") j["revision"] = x.revision;
+    if (x.kind == "plan") {
+      j["revision"] = x.revision;
+      j["hash"] = fmt::format("{:016x}", x.hash);
+    }
     list.push_back(std::move(j));
   }
   return Json{{"version", c.version}, {"reset", c.reset}, {"changes", std::move(list)}};
@@ -124,9 +127,15 @@ Result<std::unique_ptr<HttpServer>> HttpServer::start(HttpOptions options, Fleet
       return send_error(res, svg.error().code == ErrorCode::kInvalidArgument ? 404 : 500,
                         svg.error().message);
     }
-    // A revision never changes: the browser may keep it.
-    res.set_header("Cache-Control", "private, max-age=3600");
-    res.set_content(**svg, kSvg);
+    // The page asks for a content (&h=, the plan's hash from /api/plan or /api/request): that
+    // URL always names the same picture, so the browser may keep it. Without h, or when the
+    // revision has been republished with other content since, it is not to be kept.
+    const std::string hash = fmt::format("{:016x}", svg->hash);
+    res.set_header("Cache-Control", req.has_param("h") && req.get_param_value("h") == hash
+                                        ? "private, max-age=3600"
+                                        : "no-store");
+    res.set_header("X-Plan-Hash", hash);
+    res.set_content(*svg->text, kSvg);
   });
   srv.Get("/api/health", [p](const httplib::Request&, httplib::Response& res) {
     send_json(res, Json{{"requests", p->model->request_count()},

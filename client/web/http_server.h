@@ -8,8 +8,10 @@
 //   GET /api/requests          FleetModel::requests_json()
 //   GET /api/request?id=ID     FleetModel::request_json(), 404 when unknown
 //   GET /api/plan?id=ID&rev=N  FleetModel::plan_json(), 404 when not held
-//   GET /api/svg?id=ID&rev=N   the revision's SVG (svg_cache.h), 404 / 500 (Graphviz)
-//   GET /api/events            SSE: "event: change" with {version, reset, changes: [...]},
+//   GET /api/svg?id=ID&rev=N[&h=HASH]  the revision's current SVG (svg_cache.h), 404 / 500
+//                              (Graphviz); cacheable only when h is its plan's hash (X-Plan-Hash)
+//   GET /api/events            SSE: "event: change" with {version, reset, changes: [...]}
+//                              (a plan change carries its hash: a new picture to fetch),
 //                              a ": keep-alive" comment after 2 s without changes
 //   GET /api/health            counters: requests, plans, SVG cache bytes, process RSS
 //   GET /scene.glb             the glTF given with --scene (404 without)

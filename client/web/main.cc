@@ -48,8 +48,9 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   web::FleetModel model;
-  web::SvgCache svgs([&model](const std::string& id, uint32_t rev) { return model.plan(id, rev); },
-                     64u << 20);
+  web::SvgCache svgs(
+      [&model](const std::string& id, uint32_t rev) { return model.held_plan(id, rev); },
+      64u << 20);
   auto monitor = web::DdsMonitor::create(
       {.domain_id = domain_id, .dds_config = dds_config}, model,
       [&svgs](const std::string& id, uint32_t rev) { svgs.prefetch(id, rev); });

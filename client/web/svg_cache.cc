@@ -21,42 +21,49 @@ SvgCache::~SvgCache() {
   thread_.join();
 }
 
-Result<std::shared_ptr<const std::string>> SvgCache::get(const std::string& id, uint32_t revision) {
+void SvgCache::erase_locked(std::map<Key, Entry>::iterator it) {
+  bytes_ -= it->second.svg.text->size();
+  lru_.erase(it->second.lru);
+  entries_.erase(it);
+}
+
+Result<SvgCache::Svg> SvgCache::get(const std::string& id, uint32_t revision) {
   const Key key{id, revision};
+  // The plan first, outside the cache's lock (the source takes the model's).
+  const HeldPlan held = source_(id, revision);
   {
     std::unique_lock lock(mutex_);
     cv_.wait(lock, [&] { return !rendering_.contains(key) || stop_; });
-    if (auto it = entries_.find(key); it != entries_.end()) {
-      lru_.splice(lru_.begin(), lru_, it->second.second);
-      return it->second.first;
+    auto it = entries_.find(key);
+    if (!held.plan) {
+      // Dropped by the model (bounds): its picture goes too.
+      if (it != entries_.end()) erase_locked(it);
+      return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                   fmt::format("no plan revision {} of {} is held", revision, id)});
+    }
+    if (it != entries_.end() && it->second.svg.hash == held.hash) {
+      lru_.splice(lru_.begin(), lru_, it->second.lru);
+      return it->second.svg;
     }
     rendering_.insert(key);
   }
   // Render without the lock: Graphviz takes seconds on a plan of thousands of steps.
-  Result<std::shared_ptr<const std::string>> result;
-  auto plan = source_(id, revision);
-  if (!plan) {
-    result = std::unexpected(Error{ErrorCode::kInvalidArgument,
-                                   fmt::format("no plan revision {} of {} is held", revision, id)});
-  } else if (auto svg = render_svg(*plan); !svg) {
+  Result<Svg> result;
+  if (auto svg = render_svg(*held.plan); !svg) {
     result = std::unexpected(svg.error());
   } else {
-    result = std::make_shared<const std::string>(compact_svg(*svg));
+    result = Svg{std::make_shared<const std::string>(compact_svg(*svg)), held.hash};
   }
   {
     std::lock_guard lock(mutex_);
     rendering_.erase(key);
     if (result) {
       ++renders_;
+      if (auto old = entries_.find(key); old != entries_.end()) erase_locked(old);
       lru_.push_front(key);
       entries_[key] = {*result, lru_.begin()};
-      bytes_ += (*result)->size();
-      while (bytes_ > max_bytes_ && lru_.size() > 1) {
-        auto victim = entries_.find(lru_.back());
-        bytes_ -= victim->second.first->size();
-        entries_.erase(victim);
-        lru_.pop_back();
-      }
+      bytes_ += result->text->size();
+      while (bytes_ > max_bytes_ && lru_.size() > 1) erase_locked(entries_.find(lru_.back()));
     }
   }
   cv_.notify_all();
@@ -81,8 +88,8 @@ void SvgCache::run() {
       if (stop_) return;
       key = std::move(queue_.front());
       queue_.pop_front();
-      if (entries_.contains(key)) continue;
     }
+    // A hit costs a lookup; a republished revision (another hash) is rendered again.
     (void)get(key.first, key.second);
   }
 }

@@ -1,6 +1,9 @@
 #pragma once
-// SVGs of plan revisions, rendered once each (Graphviz's library, client/render_image.h) and kept
-// in a cache bounded by bytes (least recently used out first). A background thread renders
+// SVGs of plan revisions, rendered once per content (Graphviz's library, client/render_image.h)
+// and kept in a cache bounded by bytes (least recently used out first). A revision is keyed on
+// (request id, revision) and holds the picture of one plan_hash: when the source's plan of that
+// revision has another hash (the server republished it, e.g. with the robots dispatch chose),
+// the next get() renders it again and replaces the old picture. A background thread renders
 // the revisions announced with prefetch(), so that a page asking for a new revision's SVG
 // usually gets it at once; get() renders on the caller's thread when it is not there yet, and
 // two callers wanting the same revision wait for one rendering.
@@ -22,23 +25,28 @@
 #include <thread>
 
 #include "client/error.h"
-#include "idl/msg/types.h"
+#include "client/web/plan_hash.h"
 
 namespace kvp::client::web {
 
 class SvgCache {
  public:
-  /// Gives the stored plan of (request id, revision), nullopt when not held.
-  using PlanSource = std::function<std::optional<msg::Plan>(const std::string&, uint32_t)>;
+  /// Gives the stored plan of (request id, revision) and its hash (plan null when not held).
+  /// Called without the cache's lock held.
+  using PlanSource = std::function<HeldPlan(const std::string&, uint32_t)>;
+  struct Svg {
+    std::shared_ptr<const std::string> text;
+    uint64_t hash = 0;  // plan_hash of the plan it shows
+  };
 
   explicit SvgCache(PlanSource source, size_t max_bytes = 64u << 20);
   SvgCache(const SvgCache&) = delete;
   SvgCache& operator=(const SvgCache&) = delete;
   ~SvgCache();
 
-  /// The SVG (with the contract ids, svg_ids.h); kInvalidArgument when the plan is not held,
-  /// kTool when Graphviz fails.
-  Result<std::shared_ptr<const std::string>> get(const std::string& id, uint32_t revision);
+  /// The SVG of the revision's current plan (with the contract ids, svg_ids.h);
+  /// kInvalidArgument when the plan is not held, kTool when Graphviz fails.
+  Result<Svg> get(const std::string& id, uint32_t revision);
   /// Queues a background rendering.
   void prefetch(const std::string& id, uint32_t revision);
 
@@ -53,7 +61,13 @@ class SvgCache {
   size_t max_bytes_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  std::map<Key, std::pair<std::shared_ptr<const std::string>, std::list<Key>::iterator>> entries_;
+  struct Entry {
+    Svg svg;
+    std::list<Key>::iterator lru;
+  };
+  void erase_locked(std::map<Key, Entry>::iterator it);
+
+  std::map<Key, Entry> entries_;
   std::list<Key> lru_;  // front: most recently used
   std::set<Key> rendering_;
   std::deque<Key> queue_;

@@ -234,3 +234,48 @@ TEST(FleetModel, RequestDetailCarriesTheExecutedStepsBranchesAndReplanReasons) {
   model.on_status(s);
   EXPECT_FALSE(model.request_json("r")->at("writer_lost").get<bool>());
 }
+
+// A revision republished with other content is announced with its new hash; the hash ignores
+// the stamp, the planning time and the motions (none of which the page shows).
+TEST(FleetModel, APlanChangeCarriesTheContentHash) {
+  std::mt19937 rng(4242);
+  FleetModel model;
+  auto p = test::web::random_plan(rng, "h", 3, 80);
+  model.on_plan(p);
+  const auto h1 = model.held_plan("h", 3).hash;
+  ASSERT_NE(h1, 0u);
+  auto seen = model.version();
+  p.stamp.sec += 5;
+  p.planning_time += 1;
+  p.nodes[1].motion.joints.joint_names = {"j"};
+  model.on_plan(p);
+  EXPECT_EQ(model.held_plan("h", 3).hash, h1);
+  // Any one field the page shows changes it: a seeded random node and field.
+  for (int trial = 0; trial < 20; ++trial) {
+    auto q = p;
+    auto& n = q.nodes[rng() % q.nodes.size()];
+    switch (trial % 4) {
+      case 0:
+        n.robot_id += "x";
+        break;
+      case 1:
+        n.step_id += 1;
+        break;
+      case 2:
+        n.sensed += "y";
+        break;
+      case 3:
+        n.arguments.push_back("z");
+        break;
+    }
+    seen = model.version();
+    model.on_plan(q);
+    const auto c = model.wait_changes(seen, 0ms);
+    ASSERT_FALSE(c.changes.empty());
+    EXPECT_EQ(c.changes.back().kind, "plan");
+    EXPECT_NE(c.changes.back().hash, h1) << "trial " << trial;
+    EXPECT_EQ(c.changes.back().hash, model.held_plan("h", 3).hash);
+    model.on_plan(p);
+    EXPECT_EQ(model.held_plan("h", 3).hash, h1);
+  }
+}

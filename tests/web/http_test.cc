@@ -21,7 +21,7 @@ namespace {
 struct Fixture {
   client::web::FleetModel model;
   client::web::SvgCache svgs{
-      [this](const std::string& id, uint32_t rev) { return model.plan(id, rev); }};
+      [this](const std::string& id, uint32_t rev) { return model.held_plan(id, rev); }};
   std::unique_ptr<client::web::HttpServer> server;
 
   explicit Fixture(client::web::HttpOptions options = {}) {
@@ -126,4 +126,68 @@ TEST(WebHttp, TheEventStreamCarriesEachChange) {
   reader.join();
   EXPECT_TRUE(done) << received;
   EXPECT_NE(received.find("event: change\ndata: "), std::string::npos);
+}
+
+// The server republishes a revision once dispatch has chosen its robots: same request, same
+// revision, other content. The picture must follow (it used to keep the first one).
+TEST(WebHttp, ARevisionRepublishedWithItsRobotsIsDrawnAgain) {
+  Fixture f;
+  ASSERT_TRUE(f.server);
+  std::mt19937 rng(1807);
+  auto plan = test::web::random_plan(rng, "fleet/3", 2, 60);
+  for (auto& n : plan.nodes) n.robot_id.clear();
+  f.model.on_plan(plan);
+  auto c = f.http();
+  auto first = c.Get("/api/svg?id=fleet%2F3&rev=2");
+  ASSERT_EQ(first->status, 200);
+  const std::string robot = fmt::format("robot{}", rng() % 1000 + 1000);
+  EXPECT_EQ(first->body.find(robot), std::string::npos);
+  const auto hash1 = Json::parse(c.Get("/api/plan?id=fleet%2F3&rev=2")->body)["hash"];
+
+  for (auto& n : plan.nodes) n.robot_id = robot;
+  plan.stamp.sec += 1;
+  f.model.on_plan(plan);
+  const auto pj = Json::parse(c.Get("/api/plan?id=fleet%2F3&rev=2")->body);
+  EXPECT_NE(pj["hash"], hash1);
+  EXPECT_EQ(pj["nodes"][0]["robot_id"], robot);
+  const auto detail = Json::parse(c.Get("/api/request?id=fleet%2F3")->body);
+  EXPECT_EQ(detail["revisions"][0]["hash"], pj["hash"]);
+  auto second = c.Get("/api/svg?id=fleet%2F3&rev=2&h=" + pj["hash"].get<std::string>());
+  ASSERT_EQ(second->status, 200);
+  EXPECT_NE(second->body.find(robot), std::string::npos) << "the old picture was served";
+  EXPECT_EQ(second->get_header_value("X-Plan-Hash"), pj["hash"]);
+  EXPECT_EQ(second->get_header_value("Cache-Control"), "private, max-age=3600");
+  EXPECT_EQ(f.svgs.renders(), 2u);
+  // A stale hash in the URL gets the current picture, not to be kept under that URL.
+  auto stale = c.Get("/api/svg?id=fleet%2F3&rev=2&h=" + hash1.get<std::string>());
+  EXPECT_NE(stale->body.find(robot), std::string::npos);
+  EXPECT_EQ(stale->get_header_value("Cache-Control"), "no-store");
+
+  // Republished unchanged (a new stamp only): the same hash, no new rendering.
+  plan.stamp.sec += 1;
+  f.model.on_plan(plan);
+  EXPECT_EQ(Json::parse(c.Get("/api/plan?id=fleet%2F3&rev=2")->body)["hash"], pj["hash"]);
+  EXPECT_EQ(c.Get("/api/svg?id=fleet%2F3&rev=2")->status, 200);
+  EXPECT_EQ(f.svgs.renders(), 2u);
+}
+
+// The background prefetch (what kvp-web runs for every plan sample) renders the new content
+// too, so the page's fetch after the change event is a cache hit.
+TEST(WebHttp, PrefetchRendersARepublishedRevision) {
+  Fixture f;
+  std::mt19937 rng(99);
+  auto plan = test::web::random_plan(rng, "p", 1, 30);
+  f.model.on_plan(plan);
+  f.svgs.prefetch("p", 1);
+  for (int i = 0; i < 3000 && f.svgs.renders() < 1; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_EQ(f.svgs.renders(), 1u);
+  plan.nodes[0].robot_id = "late-robot";
+  f.model.on_plan(plan);
+  f.svgs.prefetch("p", 1);
+  for (int i = 0; i < 3000 && f.svgs.renders() < 2; ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(f.svgs.renders(), 2u);
+  auto svg = f.svgs.get("p", 1);
+  ASSERT_TRUE(svg);
+  EXPECT_NE(svg->text->find("late-robot"), std::string::npos);
+  EXPECT_EQ(f.svgs.renders(), 2u);
 }

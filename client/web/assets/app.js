@@ -8,7 +8,7 @@ const $ = (sel) => document.querySelector(sel);
 const state = {
   fleet: null, requests: [], selected: null, detail: null,
   plans: new Map(),     // revision -> plan JSON of the selected request
-  svgs: new Map(),      // revision -> SVG text of the selected request
+  svgs: new Map(),      // revision -> {text, hash} of the selected request's SVGs
   shownRev: 0, pinnedRev: false, applied: new Map(), cancelAllowed: false,
 };
 
@@ -181,28 +181,49 @@ function scrollToCurrent() {
   }
 }
 
+// The plan hash the detail names for a revision ('' when not known yet).
+function revisionHash(rev) {
+  const r = state.detail && state.detail.revisions.find((x) => x.revision === rev);
+  return r ? r.hash : '';
+}
+
+// A revision republished with other content (e.g. its robots filled in once dispatched): the
+// held plan and picture are stale; the shown one is fetched and drawn again.
+function invalidate(rev, hash) {
+  const plan = state.plans.get(rev), svg = state.svgs.get(rev);
+  if ((!plan || plan.hash === hash) && (!svg || svg.hash === hash)) return;
+  state.plans.delete(rev);
+  state.svgs.delete(rev);
+  if (rev === state.shownRev) showRevision(rev);
+}
+
 async function showRevision(rev) {
   const id = state.selected;
   if (!id || !rev) return;
-  // The plan (for the highlights) and its SVG in parallel.
-  const wantPlan = !state.plans.has(rev), wantSvg = !state.svgs.has(rev);
+  // The plan (for the highlights) and its SVG in parallel; the SVG's URL names its content
+  // (&h=) when the detail has said which, so the browser may keep it.
+  const wantPlan = !state.plans.has(rev), wantSvg = !state.svgs.has(rev), h = revisionHash(rev);
   const [plan, svg] = await Promise.all([
     wantPlan ? getJson(`/api/plan?id=${q(id)}&rev=${rev}`).catch(() => null) : null,
-    wantSvg ? fetch(`/api/svg?id=${q(id)}&rev=${rev}`).then(async (r) => (r.ok ? r.text() : Promise.reject(await r.text())))
+    wantSvg ? fetch(`/api/svg?id=${q(id)}&rev=${rev}` + (h ? `&h=${h}` : ''))
+      .then(async (r) => (r.ok ? { text: await r.text(), hash: r.headers.get('X-Plan-Hash') || '' } : Promise.reject(await r.text())))
       .catch((e) => { $('#svg-box').textContent = `no SVG for revision ${rev}: ${e}`; return null; }) : null]);
+  if (id !== state.selected) return;
   if (plan) state.plans.set(rev, plan);
   if (svg) { state.svgs.set(rev, svg); performance.mark('kvp-svg-fetched'); }
-  if (id !== state.selected || !state.plans.has(rev) || !state.svgs.has(rev)) return;
-  if (state.shownRev !== rev || !$('#svg-box svg')) {
+  if (!state.plans.has(rev) || !state.svgs.has(rev)) return;
+  const box = $('#svg-box'), shown = state.svgs.get(rev);
+  if (state.shownRev !== rev || !box.querySelector('svg') || box.dataset.hash !== shown.hash) {
     // Parsed and highlighted off-document, then put in at once: one style and layout pass
     // for the whole plan rather than one for the SVG and another for its highlights.
     const t = document.createElement('template');
-    t.innerHTML = state.svgs.get(rev);
+    t.innerHTML = shown.text;
     state.shownRev = rev;
     state.applied = new Map();
     applyHighlights(t.content);
-    $('#svg-box').replaceChildren(t.content);
-    $('#svg-box').dataset.revision = rev;
+    box.replaceChildren(t.content);
+    box.dataset.revision = rev;
+    box.dataset.hash = shown.hash;
     performance.mark('kvp-svg-inserted');
     scrollToCurrent();
   } else {
@@ -276,6 +297,7 @@ async function loadDetail() {
     const d = await getJson(`/api/request?id=${q(id)}`);
     if (id !== state.selected) return;
     state.detail = d;
+    for (const r of d.revisions) invalidate(r.revision, r.hash);
     // Plans of the revisions the branches name (for the sensed formula of each branch node).
     for (const b of d.branches) {
       if (!state.plans.has(b.revision)) {
@@ -337,7 +359,10 @@ function connect() {
       if (x.kind === 'fleet') schedule('fleet');
       else {
         schedule('requests');
-        if (x.id === state.selected) schedule('detail');
+        if (x.id === state.selected) {
+          if (x.kind === 'plan') invalidate(x.revision, x.hash);
+          schedule('detail');
+        }
       }
     }
   });
