@@ -21,6 +21,7 @@ add_custom_command(
 add_library(kvp_web STATIC
   fleet_model.cc
   plan_hash.cc
+  progress.cc
   svg_cache.cc
   svg_ids.cc
   dds_monitor.cc

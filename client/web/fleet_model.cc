@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "client/render.h"
+#include "client/web/progress.h"
 #include "idl/msg/names.h"
 
 namespace kvp::client::web {
@@ -222,7 +223,12 @@ Json FleetModel::request_summary_locked(const std::string& id, const Request& r)
     const auto& s = *r.status;
     j["state"] = msg::to_string(s.state);
     j["revision"] = s.revision;
-    j["progress"] = s.progress;
+    // A finished request known only from its final status (a journal replayed after a
+    // restart, or kvp-web started after it ended) carries no progress: say what it implies.
+    const auto rev = r.revisions.find(s.revision);
+    const msg::Plan* plan = rev != r.revisions.end() ? rev->second.plan.get() : nullptr;
+    j["progress"] = implied_progress(s, plan);
+    j["reported_progress"] = s.progress;
     j["reason"] = s.reason;
     j["robot_id"] = s.robot_id;
     j["queue_position"] = s.queue_position;

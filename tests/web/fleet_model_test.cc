@@ -279,3 +279,76 @@ TEST(FleetModel, APlanChangeCarriesTheContentHash) {
     EXPECT_EQ(model.held_plan("h", 3).hash, h1);
   }
 }
+
+namespace {
+
+// Walks `plan` along first edges from the root: the node indices, root first.
+std::vector<size_t> first_edge_path(const msg::Plan& plan) {
+  std::vector<size_t> path = {0};
+  while (!plan.nodes[path.back()].edges.empty())
+    path.push_back(plan.nodes[path.back()].edges[0].child);
+  return path;
+}
+
+}  // namespace
+
+// A finished request known only from its final status (progress 0: the server replayed its
+// journal without the plan, or kvp-web came up after the end) shows the progress it implies.
+TEST(FleetModel, AFinalStatusWithoutProgressShowsWhatItImplies) {
+  std::mt19937 rng(2718);
+  for (int trial = 0; trial < 30; ++trial) {
+    FleetModel model;
+    const std::string id = "j/" + std::to_string(trial);
+    const auto plan = test::web::long_plan(rng, id, 1, 20 + rng() % 200);
+    const auto path = first_edge_path(plan);
+    std::vector<size_t> actions;
+    for (size_t i : path) {
+      if (plan.nodes[i].kind == msg::NodeKind::kAction) actions.push_back(i);
+    }
+    ASSERT_GE(actions.size(), 3u);
+    const size_t k = rng() % (actions.size() - 1);  // done steps; step k failed
+    auto st = test::web::status_of(id, 1, msg::RequestState::kFailed, 10);
+    for (size_t a = 0; a <= k; ++a) {
+      msg::ExecutedStep e;
+      e.revision = 1;
+      e.step_id = plan.nodes[actions[a]].step_id;
+      e.state = a < k ? msg::NodeState::kDone : msg::NodeState::kFailed;
+      st.executed.push_back(e);
+    }
+    ASSERT_EQ(st.progress, 0.0f);
+    const bool plan_held = trial % 3 != 0;
+    if (plan_held) model.on_plan(plan);
+    // Without the plan, the status's node list (when it carries one) says it.
+    size_t listed_done = 0;
+    if (!plan_held) {
+      for (size_t i = 0; i < plan.nodes.size(); ++i) {
+        const bool done = std::find(actions.begin(), actions.begin() + k, i) != actions.begin() + k;
+        st.nodes.push_back(
+            {plan.nodes[i].step_id, done ? msg::NodeState::kDone : msg::NodeState::kPending});
+        listed_done += done;
+      }
+    }
+    model.on_status(st);
+    const double expected =
+        plan_held ? static_cast<double>(k) / static_cast<double>(actions.size())  // left: k..end
+                  : static_cast<double>(listed_done) / static_cast<double>(plan.nodes.size());
+    const auto list = model.requests_json();
+    ASSERT_EQ(list.size(), 1u);
+    EXPECT_NEAR(list[0]["progress"].get<double>(), expected, 1e-6)
+        << "trial " << trial << ", " << k << " of " << actions.size() << " done";
+    EXPECT_NEAR((*model.request_json(id))["progress"].get<double>(), expected, 1e-6);
+
+    // The same request SUCCEEDED: 100 %, plan or not.
+    st.state = msg::RequestState::kSucceeded;
+    model.on_status(st);
+    EXPECT_EQ(model.requests_json()[0]["progress"].get<double>(), 1.0);
+    // A live request at 0 % is at 0 %; a reported progress is kept.
+    st.state = msg::RequestState::kExecuting;
+    model.on_status(st);
+    EXPECT_EQ(model.requests_json()[0]["progress"].get<double>(), 0.0);
+    st.state = msg::RequestState::kCanceled;
+    st.progress = 0.25f;
+    model.on_status(st);
+    EXPECT_NEAR(model.requests_json()[0]["progress"].get<double>(), 0.25, 1e-6);
+  }
+}
