@@ -1,5 +1,6 @@
 #include "client/web/http_server.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -51,6 +52,15 @@ size_t rss_bytes() {
   size_t pages = 0, resident = 0;
   statm >> pages >> resident;
   return resident * static_cast<size_t>(sysconf(_SC_PAGESIZE));
+}
+
+// glibc's view of the heap (mallinfo2): what the process allocated and holds, against RSS.
+Json heap_json() {
+  const auto m = mallinfo2();
+  return Json{{"in_use_bytes", m.uordblks + m.hblkhd},
+              {"free_bytes", m.fordblks},
+              {"mmapped_bytes", m.hblkhd},
+              {"arena_bytes", m.arena}};
 }
 
 Json changes_json(const Changes& c) {
@@ -122,7 +132,23 @@ Result<std::unique_ptr<HttpServer>> HttpServer::start(HttpOptions options, Fleet
   srv.Get("/api/svg", [p](const httplib::Request& req, httplib::Response& res) {
     auto rev = revision_param(req);
     if (!rev) return send_error(res, 400, "rev: a plan revision number");
-    auto svg = p->svgs->get(req.get_param_value("id"), *rev);
+    const std::string id = req.get_param_value("id");
+    if (req.get_param_value("force") != "1") {
+      const auto held = p->model->held_plan(id, *rev);
+      if (held.plan && held.plan->nodes.size() > p->options.svg_max_nodes) {
+        res.status = 413;
+        res.set_content(
+            Json{{"error", fmt::format("a plan of {} nodes is not drawn (over {}); "
+                                       "&force=1 draws it",
+                                       held.plan->nodes.size(), p->options.svg_max_nodes)},
+                 {"nodes", held.plan->nodes.size()},
+                 {"svg_max_nodes", p->options.svg_max_nodes}}
+                .dump(),
+            kJson);
+        return;
+      }
+    }
+    auto svg = p->svgs->get(id, *rev);
     if (!svg) {
       return send_error(res, svg.error().code == ErrorCode::kInvalidArgument ? 404 : 500,
                         svg.error().message);
@@ -142,7 +168,9 @@ Result<std::unique_ptr<HttpServer>> HttpServer::start(HttpOptions options, Fleet
                         {"plans", p->model->plan_count()},
                         {"svg_bytes", p->svgs->bytes()},
                         {"svg_renders", p->svgs->renders()},
+                        {"svg_max_nodes", p->options.svg_max_nodes},
                         {"rss_bytes", rss_bytes()},
+                        {"heap", heap_json()},
                         {"version", p->model->version()},
                         {"cancel_allowed", static_cast<bool>(p->options.cancel)}});
   });

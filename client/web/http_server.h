@@ -9,11 +9,13 @@
 //   GET /api/request?id=ID     FleetModel::request_json(), 404 when unknown
 //   GET /api/plan?id=ID&rev=N  FleetModel::plan_json(), 404 when not held
 //   GET /api/svg?id=ID&rev=N[&h=HASH]  the revision's current SVG (svg_cache.h), 404 / 500
-//                              (Graphviz); cacheable only when h is its plan's hash (X-Plan-Hash)
+//                              (Graphviz); cacheable only when h is its plan's hash (X-Plan-Hash);
+//                              413 above svg_max_nodes unless &force=1
 //   GET /api/events            SSE: "event: change" with {version, reset, changes: [...]}
 //                              (a plan change carries its hash: a new picture to fetch),
 //                              a ": keep-alive" comment after 2 s without changes
-//   GET /api/health            counters: requests, plans, SVG cache bytes, process RSS
+//   GET /api/health            counters: requests, plans, SVG cache bytes, process RSS, heap
+//                              (glibc mallinfo2: bytes in use, free in the arenas, mmapped)
 //   GET /scene.glb             the glTF given with --scene (404 without)
 //   POST /api/cancel?id=ID     only with a canceler (kvp-web --allow-cancel); 403 otherwise
 //
@@ -37,6 +39,10 @@ struct HttpOptions {
   int port = 8080;         // 0: any free port (port() tells which)
   int threads = 32;        // each open event stream holds one
   std::string scene_file;  // a .glb to serve at /scene.glb; empty: none
+  /// Plans of more nodes are not drawn unless asked with &force=1 (413 otherwise): Graphviz
+  /// takes tens of seconds on them and the browser freezes seconds parsing and laying out the
+  /// picture (tests/bench/README.md, "web"); the page says so and links the forced SVG.
+  size_t svg_max_nodes = 3000;
   /// Cancels a request (id, reason); empty: cancelling is refused (monitor rights only).
   std::function<Result<void>(const std::string&, const std::string&)> cancel;
 };

@@ -1,4 +1,5 @@
 // kvp-web: live plan monitoring in a browser (client/README.md, "kvp-web").
+#include <malloc.h>
 #include <signal.h>
 
 #include <cstdio>
@@ -22,6 +23,8 @@ int main(int argc, char** argv) {
   std::string dds_config, scene, log_level = "info";
   web::HttpOptions http;
   bool allow_cancel = false;
+  web::ModelLimits limits;
+  size_t svg_cache_mib = 64;
   app.add_option("--domain-id", domain_id, "DDS domain id (default $KVP_DOMAIN_ID, else 0)")
       ->check(CLI::Range(0, 230));
   app.add_option("--dds-config", dds_config,
@@ -35,6 +38,23 @@ int main(int argc, char** argv) {
   app.add_option("--scene", http.scene_file, "a glTF binary (.glb, as kvp-scene writes) to show");
   app.add_flag("--allow-cancel", allow_cancel,
                "let the page cancel requests (otherwise kvp-web writes nothing on DDS)");
+  // The memory bounds (client/README.md, "kvp-web"): what kvp-web holds at most, whatever runs.
+  app.add_option("--max-requests", limits.max_requests,
+                 "requests held (finished ones forgotten first, oldest first; default 1024)")
+      ->check(CLI::Range(1, 1 << 20));
+  app.add_option("--max-plans", limits.max_requests_with_plans,
+                 "requests whose plans are held (the newest; default 64)")
+      ->check(CLI::Range(1, 1 << 16));
+  app.add_option("--max-revisions", limits.max_revisions,
+                 "plan revisions held per request (the newest; default 16)")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--svg-cache-mib", svg_cache_mib,
+                 "MiB of rendered SVGs kept (least recently used out first; default 64)")
+      ->check(CLI::Range(1, 1 << 16));
+  app.add_option("--svg-max-nodes", http.svg_max_nodes,
+                 "plans of more nodes are not drawn in the page (it offers the SVG as a "
+                 "download instead; default 3000)")
+      ->check(CLI::Range(1, 1 << 20));
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   app.set_version_flag("--version", "kvp-web " KVP_VERSION);
   CLI11_PARSE(app, argc, argv);
@@ -47,13 +67,19 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  web::FleetModel model;
+  web::FleetModel model(limits);
   web::SvgCache svgs(
       [&model](const std::string& id, uint32_t rev) { return model.held_plan(id, rev); },
       64u << 20);
-  auto monitor = web::DdsMonitor::create(
-      {.domain_id = domain_id, .dds_config = dds_config}, model,
-      [&svgs](const std::string& id, uint32_t rev) { svgs.prefetch(id, rev); });
+  auto monitor =
+      web::DdsMonitor::create({.domain_id = domain_id, .dds_config = dds_config}, model,
+                              [&svgs, &model, &http](const std::string& id, uint32_t rev) {
+                                // Not the ones the page will not draw: they are rendered when
+                                // downloaded.
+                                const auto held = model.held_plan(id, rev);
+                                if (held.plan && held.plan->nodes.size() <= http.svg_max_nodes)
+                                  svgs.prefetch(id, rev);
+                              });
   if (!monitor) {
     fmt::print(stderr, "kvp-web: {}\n", monitor.error().message);
     return 7;
@@ -79,8 +105,12 @@ int main(int argc, char** argv) {
   fmt::print("kvp-web: http://{}:{}/ (DDS domain {}{})\n", http.host, (*server)->port(), domain_id,
              allow_cancel ? ", cancel allowed" : ", monitor only");
   std::fflush(stdout);
-  int sig = 0;
-  sigwait(&signals, &sig);
+  // Until a signal: every 10 s, give the heap's free memory back to the system. What the bounds
+  // evict (requests, plans, SVGs of a MiB each) is freed to glibc's arenas, which keep it
+  // (each HTTP and DDS thread has its own), so RSS stayed at its peak; malloc_trim returns the
+  // free pages (tests/bench/README.md, "web": the memory runs).
+  const timespec period{10, 0};
+  while (sigtimedwait(&signals, nullptr, &period) < 0) malloc_trim(0);
   (*server)->stop();
   return 0;
 }

@@ -173,10 +173,10 @@ def main():
         check("the final state shows SUCCEEDED", succeeds)
 
         def branches_are_the_truth():
-            until(lambda: len(driver.find_elements(By.CSS_SELECTOR, "#branches li")) == 3, 30,
+            until(lambda: len(driver.find_elements(By.CSS_SELECTOR, "#branches .row")) == 3, 30,
                   "three branches")
             got = {}
-            for li in driver.find_elements(By.CSS_SELECTOR, "#branches li"):
+            for li in driver.find_elements(By.CSS_SELECTOR, "#branches .row"):
                 c = re.search(r"\((c\d+)\)", li.get_attribute("data-sensed")).group(1)
                 got[c] = li.get_attribute("data-outcome") == "true"
                 # In the SVG: the taken edge out of this branch node leads to the transfer the

@@ -191,3 +191,29 @@ TEST(WebHttp, PrefetchRendersARepublishedRevision) {
   EXPECT_NE(svg->text->find("late-robot"), std::string::npos);
   EXPECT_EQ(f.svgs.renders(), 2u);
 }
+
+// A plan over svg_max_nodes is not drawn unless asked (&force=1): the page offers a download.
+TEST(WebHttp, APlanOverTheDrawingLimitIsDrawnOnlyWhenForced) {
+  client::web::HttpOptions o;
+  std::mt19937 rng(314);
+  o.svg_max_nodes = 40 + rng() % 40;
+  Fixture f(o);
+  ASSERT_TRUE(f.server);
+  auto small = test::web::random_plan(rng, "s", 1, o.svg_max_nodes - 10);
+  auto big = test::web::long_plan(rng, "b", 1, o.svg_max_nodes + 20);
+  ASSERT_LE(small.nodes.size(), o.svg_max_nodes);
+  ASSERT_GT(big.nodes.size(), o.svg_max_nodes);
+  f.model.on_plan(small);
+  f.model.on_plan(big);
+  auto c = f.http();
+  EXPECT_EQ(c.Get("/api/svg?id=s&rev=1")->status, 200);
+  auto refused = c.Get("/api/svg?id=b&rev=1");
+  ASSERT_EQ(refused->status, 413);
+  EXPECT_EQ(Json::parse(refused->body)["nodes"], big.nodes.size());
+  EXPECT_EQ(f.svgs.renders(), 1u);
+  auto forced = c.Get("/api/svg?id=b&rev=1&force=1");
+  ASSERT_EQ(forced->status, 200);
+  EXPECT_NE(forced->body.find(fmt::format("id=\"r1-s{}\"", big.nodes.back().step_id)),
+            std::string::npos);
+  EXPECT_EQ(Json::parse(c.Get("/api/health")->body)["svg_max_nodes"], o.svg_max_nodes);
+}

@@ -1,7 +1,16 @@
 // kvp-web's page: the fleet, the requests, one request's plan (an SVG per revision, rendered
 // once by the server) with the executed path and the current step highlighted by toggling CSS
-// classes on the SVG's element ids, and its step log. Long lists draw only their visible rows.
+// classes on the SVG's element ids, and its step log. Every list that grows with the fleet or
+// the plan (fleet, queues, requests, branches, step log) draws only its visible rows; a plan
+// over kvp-web's --svg-max-nodes is not drawn (the page offers its SVG as a download).
 'use strict';
+
+// Long tasks (> 50 ms on the main thread) since the page began, for tests/web/bench_web.py.
+window.kvpLongTasks = [];
+try {
+  new PerformanceObserver((l) => { for (const e of l.getEntries()) window.kvpLongTasks.push([e.startTime, e.duration]); })
+    .observe({ type: 'longtask', buffered: true });
+} catch (e) { /* not supported: no figure */ }
 
 const ROW = 20;  // px, the rows of the virtual lists (app.css)
 const $ = (sel) => document.querySelector(sel);
@@ -9,7 +18,7 @@ const state = {
   fleet: null, requests: [], selected: null, detail: null,
   plans: new Map(),     // revision -> plan JSON of the selected request
   svgs: new Map(),      // revision -> {text, hash} of the selected request's SVGs
-  shownRev: 0, pinnedRev: false, applied: new Map(), cancelAllowed: false,
+  shownRev: 0, pinnedRev: false, applied: new Map(), cancelAllowed: false, svgMaxNodes: 3000,
 };
 
 async function getJson(url) {
@@ -70,6 +79,23 @@ const requestList = new VirtualList($('#requests'), (r) => {
   return row;
 });
 
+// A plan's node by step id (built once per plan JSON).
+function nodeOf(plan, step) {
+  if (!plan) return null;
+  if (!plan.byStep) plan.byStep = new Map(plan.nodes.map((n) => [n.step_id, n]));
+  return plan.byStep.get(step) || null;
+}
+
+const branchList = new VirtualList($('#branches'), (b) => {
+  const node = nodeOf(state.plans.get(b.revision), b.step_id);
+  const sensed = node ? node.sensed || node.label : '';
+  const row = el('div', 'outcome-' + b.outcome, `r${b.revision}:${b.step_id} ${sensed} = ${b.outcome}`);
+  row.dataset.sensed = sensed; row.dataset.outcome = b.outcome; row.dataset.ref = `r${b.revision}:${b.step_id}`;
+  const s = branchList.sensedOf && branchList.sensedOf.get(sensed);
+  if (s) row.title = `sensed by r${s.revision}:${s.step_id} ${s.action} at ${fmtTime(s.end)}`;
+  return row;
+});
+
 const stepLog = new VirtualList($('#steplog'), (s, i) => {
   const row = el('div', s.state);
   row.dataset.ref = `r${s.revision}:${s.step_id}`;
@@ -82,6 +108,20 @@ const stepLog = new VirtualList($('#steplog'), (s, i) => {
   return row;
 });
 
+const fleetList = new VirtualList($('#fleet'), (a) => {
+  const row = el('div');
+  row.dataset.robot = a.robot_id; row.dataset.role = a.role;
+  const doing = a.request_id ? `${a.request_id} ${a.step} ${a.action}` : '';
+  for (const [text, cls] of [[a.robot_id, ''], [a.role, ''], [a.alive ? a.state : 'lost', a.alive ? 'alive' : 'dead'],
+    [doing, ''], [fmtTime(a.last_heartbeat), '']]) {
+    row.appendChild(el('span', cls, text));
+  }
+  row.title = doing;
+  return row;
+});
+const queueList = new VirtualList($('#queues'), (robot) => el('div', '', `${robot.robot_id} queue: ` +
+  robot.queue.map((x) => `${x.request_id}${x.queue_position ? ' #' + x.queue_position : ' (executing)'}`).join(', ')));
+
 function drawFleet() {
   const f = state.fleet;
   if (!f) return;
@@ -89,28 +129,10 @@ function drawFleet() {
   $('#server').textContent = active
     ? `server ${active.incarnation.slice(0, 8)} active (epoch ${active.epoch}); ${f.servers.filter((s) => s.alive).length} live`
     : 'no active server';
-  const body = $('#fleet tbody');
-  body.replaceChildren();
-  $('#queues').replaceChildren();
-  for (const robot of f.robots) {
-    for (const a of robot.agents) {
-      const tr = el('tr');
-      tr.dataset.robot = a.robot_id; tr.dataset.role = a.role;
-      tr.appendChild(el('td', '', a.robot_id));
-      tr.appendChild(el('td', '', a.role));
-      tr.appendChild(el('td', a.alive ? 'alive' : 'dead', a.alive ? a.state : 'lost'));
-      const doing = a.request_id ? `${a.request_id} ${a.step} ${a.action}` : '';
-      const td = el('td', '', doing);
-      td.title = doing;
-      tr.appendChild(td);
-      tr.appendChild(el('td', '', fmtTime(a.last_heartbeat)));
-      body.appendChild(tr);
-    }
-    if (robot.queue.length) {
-      $('#queues').appendChild(el('div', '', `${robot.robot_id} queue: ` +
-        robot.queue.map((x) => `${x.request_id}${x.queue_position ? ' #' + x.queue_position : ' (executing)'}`).join(', ')));
-    }
-  }
+  fleetList.set(f.robots.flatMap((r) => r.agents));
+  const queues = f.robots.filter((r) => r.queue.length);
+  $('#queues').hidden = !queues.length;
+  queueList.set(queues);
 }
 
 function drawRequests() {
@@ -200,6 +222,8 @@ function invalidate(rev, hash) {
 async function showRevision(rev) {
   const id = state.selected;
   if (!id || !rev) return;
+  const info = state.detail && state.detail.revisions.find((x) => x.revision === rev);
+  if (info && info.nodes > state.svgMaxNodes) return showTooLarge(rev, info);
   // The plan (for the highlights) and its SVG in parallel; the SVG's URL names its content
   // (&h=) when the detail has said which, so the browser may keep it.
   const wantPlan = !state.plans.has(rev), wantSvg = !state.svgs.has(rev), h = revisionHash(rev);
@@ -238,6 +262,31 @@ async function showRevision(rev) {
   }
 }
 
+// A plan too large to draw: parsing and laying out its SVG would hold the page for seconds
+// (tests/bench/README.md, "web"). The step log and the branches still follow the execution.
+function showTooLarge(rev, info) {
+  const box = $('#svg-box');
+  if (state.shownRev !== rev || !box.querySelector('.too-large')) {
+    const p = el('div', 'too-large', `Plan too large to draw here: revision ${rev}, ${info.nodes} steps ` +
+      `(over kvp-web --svg-max-nodes ${state.svgMaxNodes}). The step log and the branches follow its execution. `);
+    const a = el('a', '', 'Download the SVG');
+    a.href = `/api/svg?id=${q(state.selected)}&rev=${rev}&force=1`;
+    a.download = `${state.selected.replace(/[^A-Za-z0-9._-]/g, '_')}-r${rev}.svg`;
+    p.appendChild(a);
+    p.appendChild(document.createTextNode(' (Graphviz renders it first: it may take a minute).'));
+    box.replaceChildren(p);
+    box.dataset.revision = rev;
+    box.dataset.hash = '';
+    state.shownRev = rev;
+    state.applied = new Map();
+  }
+  drawRevisionTabs();
+  if (!performance.getEntriesByName('kvp-plan-shown').length) {
+    performance.mark('kvp-plan-shown');
+    requestAnimationFrame(() => setTimeout(() => performance.mark('kvp-plan-painted')));
+  }
+}
+
 function drawRevisionTabs() {
   const d = state.detail, box = $('#revisions');
   box.replaceChildren(el('span', '', 'revisions: '));
@@ -267,20 +316,11 @@ function drawDetail() {
   const running = d.executed.filter((e) => e.state === 'active');
   $('#current-step').textContent = running.length
     ? running.map((e) => `r${e.revision}:${e.step_id} ${[e.action, ...e.arguments].join(' ')}`).join('; ') : 'none';
-  const ul = $('#branches');
-  ul.replaceChildren();
   const sensedOf = new Map();
   for (const e of d.executed) if (e.sensed && e.outcome !== null) sensedOf.set(e.sensed, e);
-  for (const b of d.branches) {
-    const plan = state.plans.get(b.revision);
-    const node = plan && plan.nodes.find((n) => n.step_id === b.step_id);
-    const sensed = node ? node.sensed || node.label : '';
-    const li = el('li', 'outcome-' + b.outcome, `r${b.revision}:${b.step_id} ${sensed} = ${b.outcome}`);
-    li.dataset.sensed = sensed; li.dataset.outcome = b.outcome; li.dataset.ref = `r${b.revision}:${b.step_id}`;
-    const s = sensedOf.get(sensed);
-    if (s) li.title = `sensed by r${s.revision}:${s.step_id} ${s.action} at ${fmtTime(s.end)}`;
-    ul.appendChild(li);
-  }
+  branchList.sensedOf = sensedOf;
+  $('#branch-count').textContent = `(${d.branches.length})`;
+  branchList.set(d.branches);
   $('#step-count').textContent = `(${d.executed.length})`;
   const atEnd = stepLog.box.scrollTop + stepLog.box.clientHeight >= stepLog.items.length * ROW - ROW;
   stepLog.set(d.executed);
@@ -452,7 +492,11 @@ function drawTopView(canvas, buf) {
 }
 
 (async function main() {
-  try { state.cancelAllowed = (await getJson('/api/health')).cancel_allowed; } catch (e) { /* keep false */ }
+  try {
+    const h = await getJson('/api/health');
+    state.cancelAllowed = h.cancel_allowed;
+    if (h.svg_max_nodes) state.svgMaxNodes = h.svg_max_nodes;
+  } catch (e) { /* keep the defaults */ }
   if (location.hash.length > 1) state.selected = decodeURIComponent(location.hash.slice(1));
   await Promise.all([loadFleet(), loadRequests()]);
   if (state.selected) select(state.selected);
