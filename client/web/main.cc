@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   web::FleetModel model(limits);
   web::SvgCache svgs(
       [&model](const std::string& id, uint32_t rev) { return model.held_plan(id, rev); },
-      64u << 20);
+      svg_cache_mib << 20);
   auto monitor =
       web::DdsMonitor::create({.domain_id = domain_id, .dds_config = dds_config}, model,
                               [&svgs, &model, &http](const std::string& id, uint32_t rev) {
