@@ -19,6 +19,8 @@ const state = {
   plans: new Map(),     // revision -> plan JSON of the selected request
   svgs: new Map(),      // revision -> {text, hash} of the selected request's SVGs
   shownRev: 0, pinnedRev: false, applied: new Map(), cancelAllowed: false, svgMaxNodes: 3000,
+  showing: null,        // {key, done}: the revision being fetched and drawn
+  healthLoaded: null,   // the promise of /api/health (cancel right, --svg-max-nodes)
 };
 
 async function getJson(url) {
@@ -216,12 +218,24 @@ function invalidate(rev, hash) {
   if ((!plan || plan.hash === hash) && (!svg || svg.hash === hash)) return;
   state.plans.delete(rev);
   state.svgs.delete(rev);
+  if (state.showing && state.showing.key === `${state.selected}\n${rev}`) state.showing = null;  // fetches the old one
   if (rev === state.shownRev) showRevision(rev);
 }
 
-async function showRevision(rev) {
+// One fetch and drawing per revision at a time: the detail, a change event and a revision tab
+// may all ask for it while its SVG is on the way.
+function showRevision(rev) {
+  const key = `${state.selected}\n${rev}`;
+  if (state.showing && state.showing.key === key) return state.showing.done;
+  const done = showRevisionNow(rev).finally(() => { if (state.showing && state.showing.done === done) state.showing = null; });
+  state.showing = { key, done };
+  return done;
+}
+
+async function showRevisionNow(rev) {
   const id = state.selected;
   if (!id || !rev) return;
+  await state.healthLoaded;  // --svg-max-nodes
   const info = state.detail && state.detail.revisions.find((x) => x.revision === rev);
   if (info && info.nodes > state.svgMaxNodes) return showTooLarge(rev, info);
   // The plan (for the highlights) and its SVG in parallel; the SVG's URL names its content
@@ -233,7 +247,10 @@ async function showRevision(rev) {
       .then(async (r) => (r.ok ? { text: await r.text(), hash: r.headers.get('X-Plan-Hash') || '' } : Promise.reject(await r.text())))
       .catch((e) => { $('#svg-box').textContent = `no SVG for revision ${rev}: ${e}`; return null; }) : null]);
   if (id !== state.selected) return;
-  if (plan) state.plans.set(rev, plan);
+  if (plan) {
+    state.plans.set(rev, plan);
+    if (state.detail) branchList.set(state.detail.branches);  // their sensed formulas
+  }
   if (svg) { state.svgs.set(rev, svg); performance.mark('kvp-svg-fetched'); }
   if (!state.plans.has(rev) || !state.svgs.has(rev)) return;
   const box = $('#svg-box'), shown = state.svgs.get(rev);
@@ -333,20 +350,20 @@ function drawDetail() {
 async function loadDetail() {
   const id = state.selected;
   if (!id) return;
-  try {
-    const d = await getJson(`/api/request?id=${q(id)}`);
-    if (id !== state.selected) return;
-    state.detail = d;
-    for (const r of d.revisions) invalidate(r.revision, r.hash);
-    // Plans of the revisions the branches name (for the sensed formula of each branch node).
-    for (const b of d.branches) {
-      if (!state.plans.has(b.revision)) {
-        try { state.plans.set(b.revision, await getJson(`/api/plan?id=${q(id)}&rev=${b.revision}`)); } catch (e) { /* not held */ }
-      }
-    }
-    if (!state.shownRev && d.revision) await showRevision(d.revision);
-    drawDetail();
-  } catch (e) { /* not known (yet) */ }
+  let d;
+  try { d = await getJson(`/api/request?id=${q(id)}`); } catch (e) { return; /* not known (yet) */ }
+  if (id !== state.selected) return;
+  state.detail = d;
+  for (const r of d.revisions) invalidate(r.revision, r.hash);
+  // Drawn at once: the shown revision's plan and SVG are fetched by showRevision (from
+  // drawDetail), in parallel with the plans of other revisions the branches name (for the
+  // sensed formula of each branch row), which redraw the branch rows when they come.
+  drawDetail();
+  const want = [...new Set(d.branches.map((b) => b.revision))].filter((r) => r !== d.revision && !state.plans.has(r));
+  if (!want.length) return;
+  await Promise.all(want.map((r) => getJson(`/api/plan?id=${q(id)}&rev=${r}`)
+    .then((plan) => { if (id === state.selected) state.plans.set(r, plan); }).catch(() => { /* not held */ })));
+  if (id === state.selected && state.detail) branchList.set(state.detail.branches);
 }
 
 function select(id) {
@@ -492,14 +509,14 @@ function drawTopView(canvas, buf) {
 }
 
 (async function main() {
-  try {
-    const h = await getJson('/api/health');
+  // Everything at once: the request named in the URL need not wait for the lists.
+  state.healthLoaded = getJson('/api/health').then((h) => {
     state.cancelAllowed = h.cancel_allowed;
     if (h.svg_max_nodes) state.svgMaxNodes = h.svg_max_nodes;
-  } catch (e) { /* keep the defaults */ }
-  if (location.hash.length > 1) state.selected = decodeURIComponent(location.hash.slice(1));
+    drawDetail();
+  }).catch(() => { /* keep the defaults */ });
+  if (location.hash.length > 1) select(decodeURIComponent(location.hash.slice(1)));
   await Promise.all([loadFleet(), loadRequests()]);
-  if (state.selected) select(state.selected);
   // ?snapshot: no live stream, so that a headless browser's --virtual-time-budget ends (the
   // demo's screenshot); the page then shows the state at load time.
   if (!new URLSearchParams(location.search).has('snapshot')) connect();
