@@ -32,7 +32,43 @@ std::string compact_svg(const std::string& svg) {
     plain += '-';
     at = hit + 5;
   }
-  return plain;
+  return inherit_text_style(plain);
+}
+
+namespace {
+
+// `text` without every occurrence of `cut`.
+std::string erase_all(const std::string& text, const std::string& cut) {
+  std::string out;
+  out.reserve(text.size());
+  for (size_t at = 0;;) {
+    const size_t hit = text.find(cut, at);
+    out.append(text, at, hit == std::string::npos ? std::string::npos : hit - at);
+    if (hit == std::string::npos) return out;
+    at = hit + cut.size();
+  }
+}
+
+}  // namespace
+
+std::string inherit_text_style(const std::string& svg) {
+  // The font every label has: the first <text>'s (render_dot sets one for the graph).
+  const size_t text = svg.find("<text ");
+  const size_t root = svg.find("<svg ");
+  if (text == std::string::npos || root == std::string::npos || root > text) return svg;
+  const std::string key = " font-family=\"";
+  const size_t f = svg.find(key, text);
+  const size_t close = svg.find('>', text);
+  if (f == std::string::npos || f > close) return svg;
+  const size_t end = svg.find('"', f + key.size());
+  const std::string family = svg.substr(f + key.size(), end - f - key.size());
+  if (family.find_first_of(";<>&") != std::string::npos) return svg;
+  std::string out = erase_all(svg, key + family + "\"");
+  out = erase_all(out, " text-anchor=\"middle\"");
+  // Inherited by every element; an element's own attribute (another font or anchor) still wins.
+  const size_t at = out.find("<svg ") + 5;
+  out.insert(at, "style=\"font-family:" + family + ";text-anchor:middle\" ");
+  return out;
 }
 
 }  // namespace kvp::client::web

@@ -13,7 +13,14 @@ namespace kvp::client::web {
 
 /// Graphviz's SVG without its XML comments and <title> elements (a comment and a title per node
 /// and edge, naming DOT ids the page never shows): about a quarter fewer DOM nodes for the
-/// browser to parse and style on a plan of thousands of steps); "&#45;" written as '-'.
+/// browser to parse and style on a plan of thousands of steps); "&#45;" written as '-'; then
+/// inherit_text_style.
 std::string compact_svg(const std::string& svg);
+
+/// The font family of the first <text> and text-anchor="middle" set once on the <svg> root
+/// (an inline style, so the SVG stays right on its own, e.g. downloaded) instead of on every
+/// <text>: Graphviz repeats both on each of the two labels of every node, 12 % of a
+/// 2000-step plan's SVG (tests/bench/README.md, "web").
+std::string inherit_text_style(const std::string& svg);
 
 }  // namespace kvp::client::web

@@ -73,3 +73,32 @@ TEST(SvgIds, CompactingDropsCommentsAndTitlesAndKeepsEveryIdAndShape) {
     }
   }
 }
+
+// The labels' font and anchor move to the root once; every <text> that had them inherits
+// them, any other font or anchor stays on its element.
+TEST(SvgIds, TextStyleIsInheritedFromTheRoot) {
+  std::mt19937 rng(1812);
+  for (int round = 0; round < 6; ++round) {
+    const auto plan = test::web::random_plan(rng, "t", 1, 10 + rng() % 150);
+    auto svg = client::render_svg(plan);
+    ASSERT_TRUE(svg) << svg.error().message;
+    const auto out = client::web::compact_svg(*svg);
+    const size_t texts = count(*svg, "<text");
+    ASSERT_GT(texts, plan.nodes.size());
+    EXPECT_EQ(count(out, "<text"), texts);
+    EXPECT_EQ(count(out, "text-anchor=\"middle\""), 0u);
+    EXPECT_EQ(count(out, "<svg style=\"font-family:"), 1u);
+    EXPECT_EQ(count(out, ";text-anchor:middle\""), 1u);
+    // Whatever anchors or fonts differed are still there, each as often.
+    EXPECT_EQ(count(out, "text-anchor=\"start\""), count(*svg, "text-anchor=\"start\""));
+    EXPECT_EQ(count(out, "text-anchor=\"end\""), count(*svg, "text-anchor=\"end\""));
+    EXPECT_EQ(count(out, "font-family="), count(*svg, "font-family=") - texts);
+    // A mutation of one label's font (a seeded random one, not the first) survives.
+    std::string odd = *svg;
+    size_t at = odd.find("<text");
+    for (size_t k = 1 + rng() % (texts - 1); k > 0; --k) at = odd.find("<text", at + 1);
+    const size_t f = odd.find("font-family=\"", at);
+    odd.insert(f + 13, "Courier,");
+    EXPECT_EQ(count(client::web::compact_svg(odd), "font-family=\"Courier,"), 1u);
+  }
+}

@@ -179,6 +179,7 @@ function highlights(rev) {
 // Toggles only the classes that changed since the last call: cheap on a 2000-step plan.
 // `root`: the document, or the fragment of an SVG not yet put in.
 function applyHighlights(root = document) {
+  if (root === document && !document.querySelector('#svg-box svg')) return;  // none drawn (too large)
   const next = highlights(state.shownRev);
   for (const [id, set] of state.applied) {
     const e = root.getElementById(id);
