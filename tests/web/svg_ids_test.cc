@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include <fmt/format.h>
@@ -67,10 +68,12 @@ TEST(SvgIds, CompactingDropsCommentsAndTitlesAndKeepsEveryIdAndShape) {
     EXPECT_EQ(count(small, "<!--"), 0u);
     EXPECT_EQ(count(small, "<title>"), 0u);
     EXPECT_LT(small.size(), full.size());
-    for (const char* kept : {"kvp-node", "kvp-edge", "<text", "<ellipse", "<polygon", "<path",
-                             "</g>", "<svg", "</svg>"}) {
+    for (const char* kept :
+         {"kvp-node", "kvp-edge", "<text", "<ellipse", "<polygon", "</g>", "<svg", "</svg>"}) {
       EXPECT_EQ(count(small, kept), count(full, kept)) << kept;
     }
+    // Every shape is kept: a node's rounded box as a rect (rounded_boxes_as_rects).
+    EXPECT_EQ(count(small, "<path") + count(small, "<rect"), count(full, "<path"));
   }
 }
 
@@ -100,5 +103,87 @@ TEST(SvgIds, TextStyleIsInheritedFromTheRoot) {
     const size_t f = odd.find("font-family=\"", at);
     odd.insert(f + 13, "Courier,");
     EXPECT_EQ(count(client::web::compact_svg(odd), "font-family=\"Courier,"), 1u);
+  }
+}
+
+namespace {
+
+// The bounds of every point of a path's d.
+std::array<double, 4> bounds_of(const std::string& d) {
+  std::array<double, 4> b = {1e300, -1e300, 1e300, -1e300};
+  std::vector<double> v;
+  std::string num;
+  for (char c : d + " ") {
+    if ((c >= '0' && c <= '9') || c == '.' || c == '-' || c == 'e') {
+      num += c;
+    } else if (!num.empty()) {
+      v.push_back(std::stod(num));
+      num.clear();
+    }
+  }
+  for (size_t i = 0; i + 1 < v.size(); i += 2) {
+    b = {std::min(b[0], v[i]), std::max(b[1], v[i]), std::min(b[2], v[i + 1]),
+         std::max(b[3], v[i + 1])};
+  }
+  return b;
+}
+
+std::string attr(const std::string& tag, const std::string& name) {
+  const size_t a = tag.find(" " + name + "=\"");
+  if (a == std::string::npos) return "";
+  const size_t s = a + name.size() + 3;
+  return tag.substr(s, tag.find('"', s) - s);
+}
+
+}  // namespace
+
+// Each node's rounded box path becomes a rect with the path's bounds and attributes; edges'
+// paths stay paths.
+TEST(SvgIds, RoundedBoxesBecomeRectsOfTheSameBounds) {
+  std::mt19937 rng(1813);
+  for (int round = 0; round < 6; ++round) {
+    const auto plan = test::web::random_plan(rng, "q", 2, 10 + rng() % 150);
+    auto rendered = client::render_svg(plan);
+    ASSERT_TRUE(rendered) << rendered.error().message;
+    std::string plain = *rendered;  // Graphviz writes '-' as "&#45;", in classes too
+    for (size_t at = plain.find("&#45;"); at != std::string::npos; at = plain.find("&#45;", at)) {
+      plain.replace(at, 5, "-");
+    }
+    const std::string* svg = &plain;
+    // Before: the node paths in order, with their fill and bounds.
+    std::vector<std::pair<std::string, std::array<double, 4>>> boxes;
+    size_t edge_paths = 0;
+    for (size_t g = svg->find("<g id="); g != std::string::npos; g = svg->find("<g id=", g + 1)) {
+      const size_t end = svg->find("</g>", g);
+      const bool node = svg->compare(svg->find("class=", g), 20, "class=\"node kvp-node") == 0;
+      const bool edge = svg->compare(svg->find("class=", g), 20, "class=\"edge kvp-edge") == 0;
+      for (size_t p = svg->find("<path ", g); p != std::string::npos && p < end;
+           p = svg->find("<path ", p + 1)) {
+        const std::string tag = svg->substr(p, svg->find("/>", p) - p);
+        if (node)
+          boxes.emplace_back(attr(tag, "fill"), bounds_of(attr(tag, "d")));
+        else if (edge)
+          ++edge_paths;
+      }
+    }
+    ASSERT_FALSE(boxes.empty());
+    const auto out = client::web::compact_svg(*svg);
+    EXPECT_EQ(count(out, "<path "), edge_paths);
+    size_t i = 0;
+    for (size_t r = out.find("<rect "); r != std::string::npos;
+         r = out.find("<rect ", r + 1), ++i) {
+      ASSERT_LT(i, boxes.size());
+      const std::string tag = out.substr(r, out.find("/>", r) - r);
+      const auto& [fill, b] = boxes[i];
+      EXPECT_EQ(attr(tag, "fill"), fill);
+      EXPECT_NEAR(std::stod(attr(tag, "x")), b[0], 1e-6);
+      EXPECT_NEAR(std::stod(attr(tag, "width")), b[1] - b[0], 1e-6);
+      EXPECT_NEAR(std::stod(attr(tag, "y")), b[2], 1e-6);
+      EXPECT_NEAR(std::stod(attr(tag, "height")), b[3] - b[2], 1e-6);
+      const double rx = std::stod(attr(tag, "rx"));
+      EXPECT_GT(rx, 0);
+      EXPECT_LE(2 * rx, b[1] - b[0]);
+    }
+    EXPECT_EQ(i, boxes.size());
   }
 }
