@@ -60,6 +60,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(log_level));
 
+  // Two malloc arenas, not one per thread that allocates (the DDS thread, the SVG thread, up to
+  // --threads HTTP threads): what the bounds evict is reused instead of left free in an arena
+  // no thread comes back to (10 minutes of churn: RSS 4 MiB lower and its drift after the
+  // bounds filled 2.9 MiB, not 4.3; tests/bench/README.md, "web"). kvp-web's threads mostly
+  // wait; they hardly contend for the allocator.
+  mallopt(M_ARENA_MAX, 2);
+
   // Signals are taken by sigwait below: block them before any thread starts.
   sigset_t signals;
   sigemptyset(&signals);
