@@ -8,12 +8,15 @@ agents work, the branch taken after each `lift` is the one the simulator's truth
 (deploy/scenarios/force_sensing.yaml) dictates, in the branch list and as the taken edge of the
 plan SVG, and the final state is SUCCEEDED; then a second request canceled with `kvp cancel`
 shows CANCELED in the page within 1 s of `kvp cancel` returning (it returns once the server
-reports CANCELED). Every wait is on a condition with a generous time-out, never a fixed sleep.
+reports CANCELED); then a third request naming no robot, whose revision the server republishes
+once it has dispatched lwr1, ends up drawn with lwr1 on every action node and the page holding
+the revision's current content hash, and SUCCEEDS. Every wait is on a condition with a generous time-out, never a fixed sleep.
 
 Usage: browser_test.py --build BUILD_DIR --deploy DEPLOY_DIR [--domain N] [--speed S]
 Prints "N passed, N failed" and exits non-zero on a failure.
 """
 import argparse
+import json
 import os
 import re
 import signal
@@ -22,6 +25,7 @@ import sys
 import tempfile
 import threading
 import time
+import urllib.request
 
 from selenium import webdriver
 from selenium.common.exceptions import WebDriverException
@@ -217,6 +221,39 @@ def main():
             print(f"   CANCELED in the page {latency * 1000:.0f} ms after kvp cancel returned")
             assert latency <= 1.0, f"CANCELED shown {latency:.2f} s after kvp cancel returned"
         check("a kvp cancel shows CANCELED within 1 s", cancel_within_1s)
+
+        def dispatched_plan_is_redrawn():
+            # No robot named: the server plans, dispatches lwr1 and republishes the revision
+            # with the robot filled in (same revision number). The picture must end up with
+            # lwr1 on every action node and the revision's current hash. (In the runs so far
+            # the page's first fetch came after the republish, so this passes with the
+            # re-rendering disabled too; the unit tests WebHttp.ARevisionRepublished... and
+            # PrefetchRendersARepublishedRevision are the ones that fail on stale keying.)
+            sim.stop()
+            procs.append(Proc(sim_argv, f"{logs}/sim-3.log"))
+            run3 = Proc(kvp + ["execute", "-d", "force_sensing", "-p", problem,
+                               "--request-id", "web-3"], f"{logs}/execute-3.log")
+            procs.append(run3)
+            row = '#requests .row[data-id="web-3"]'
+            until(lambda: driver.find_elements(By.CSS_SELECTOR, row), 90, "web-3 listed")
+            driver.find_element(By.CSS_SELECTOR, row).click()
+            until(lambda: text("detail-id") == "web-3", 30, "web-3 selected")
+
+            def redrawn():
+                got = driver.execute_script(
+                    "const box = document.querySelector('#svg-box');"
+                    "const labels = [...box.querySelectorAll('.kvp-node.kvp-action')].map(n => n.textContent);"
+                    "return [box.dataset.hash || '', labels];")
+                hash_, labels = got
+                if not labels or not all("lwr1/" in lab for lab in labels):
+                    return False
+                d = json.load(urllib.request.urlopen(url + "api/request?id=web-3", timeout=30))
+                want = [r["hash"] for r in d["revisions"] if r["revision"] == d["revision"]]
+                return want and hash_ == want[0]
+            until(redrawn, 120, "web-3's picture with lwr1 on every action and the current hash")
+            until(lambda: text("detail-state") == "SUCCEEDED", 180, "web-3 SUCCEEDED")
+        check("a request naming no robot is drawn with the robot dispatch chose",
+              dispatched_plan_is_redrawn)
     except Exception as e:  # noqa: BLE001
         results.append(("setup", e))
         print(f"[ FAIL ] setup: {e}", flush=True)
