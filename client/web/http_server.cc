@@ -1,5 +1,6 @@
 #include "client/web/http_server.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -53,12 +54,24 @@ size_t rss_bytes() {
   return resident * static_cast<size_t>(sysconf(_SC_PAGESIZE));
 }
 
+// glibc's view of the heap (mallinfo2): what the process allocated and holds, against RSS.
+Json heap_json() {
+  const auto m = mallinfo2();
+  return Json{{"in_use_bytes", m.uordblks + m.hblkhd},
+              {"free_bytes", m.fordblks},
+              {"mmapped_bytes", m.hblkhd},
+              {"arena_bytes", m.arena}};
+}
+
 Json changes_json(const Changes& c) {
   Json list = Json::array();
   for (const auto& x : c.changes) {
     Json j = {{"kind", x.kind}};
     if (!x.id.empty()) j["id"] = x.id;
-    if (x.kind == "plan") j["revision"] = x.revision;
+    if (x.kind == "plan") {
+      j["revision"] = x.revision;
+      j["hash"] = fmt::format("{:016x}", x.hash);
+    }
     list.push_back(std::move(j));
   }
   return Json{{"version", c.version}, {"reset", c.reset}, {"changes", std::move(list)}};
@@ -119,21 +132,45 @@ Result<std::unique_ptr<HttpServer>> HttpServer::start(HttpOptions options, Fleet
   srv.Get("/api/svg", [p](const httplib::Request& req, httplib::Response& res) {
     auto rev = revision_param(req);
     if (!rev) return send_error(res, 400, "rev: a plan revision number");
-    auto svg = p->svgs->get(req.get_param_value("id"), *rev);
+    const std::string id = req.get_param_value("id");
+    if (req.get_param_value("force") != "1") {
+      const auto held = p->model->held_plan(id, *rev);
+      if (held.plan && held.plan->nodes.size() > p->options.svg_max_nodes) {
+        res.status = 413;
+        res.set_content(
+            Json{{"error", fmt::format("a plan of {} nodes is not drawn (over {}); "
+                                       "&force=1 draws it",
+                                       held.plan->nodes.size(), p->options.svg_max_nodes)},
+                 {"nodes", held.plan->nodes.size()},
+                 {"svg_max_nodes", p->options.svg_max_nodes}}
+                .dump(),
+            kJson);
+        return;
+      }
+    }
+    auto svg = p->svgs->get(id, *rev);
     if (!svg) {
       return send_error(res, svg.error().code == ErrorCode::kInvalidArgument ? 404 : 500,
                         svg.error().message);
     }
-    // A revision never changes: the browser may keep it.
-    res.set_header("Cache-Control", "private, max-age=3600");
-    res.set_content(**svg, kSvg);
+    // The page asks for a content (&h=, the plan's hash from /api/plan or /api/request): that
+    // URL always names the same picture, so the browser may keep it. Without h, or when the
+    // revision has been republished with other content since, it is not to be kept.
+    const std::string hash = fmt::format("{:016x}", svg->hash);
+    res.set_header("Cache-Control", req.has_param("h") && req.get_param_value("h") == hash
+                                        ? "private, max-age=3600"
+                                        : "no-store");
+    res.set_header("X-Plan-Hash", hash);
+    res.set_content(*svg->text, kSvg);
   });
   srv.Get("/api/health", [p](const httplib::Request&, httplib::Response& res) {
     send_json(res, Json{{"requests", p->model->request_count()},
                         {"plans", p->model->plan_count()},
                         {"svg_bytes", p->svgs->bytes()},
                         {"svg_renders", p->svgs->renders()},
+                        {"svg_max_nodes", p->options.svg_max_nodes},
                         {"rss_bytes", rss_bytes()},
+                        {"heap", heap_json()},
                         {"version", p->model->version()},
                         {"cancel_allowed", static_cast<bool>(p->options.cancel)}});
   });

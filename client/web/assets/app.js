@@ -1,15 +1,26 @@
 // kvp-web's page: the fleet, the requests, one request's plan (an SVG per revision, rendered
 // once by the server) with the executed path and the current step highlighted by toggling CSS
-// classes on the SVG's element ids, and its step log. Long lists draw only their visible rows.
+// classes on the SVG's element ids, and its step log. Every list that grows with the fleet or
+// the plan (fleet, queues, requests, branches, step log) draws only its visible rows; a plan
+// over kvp-web's --svg-max-nodes is not drawn (the page offers its SVG as a download).
 'use strict';
+
+// Long tasks (> 50 ms on the main thread) since the page began, for tests/web/bench_web.py.
+window.kvpLongTasks = [];
+try {
+  new PerformanceObserver((l) => { for (const e of l.getEntries()) window.kvpLongTasks.push([e.startTime, e.duration]); })
+    .observe({ type: 'longtask', buffered: true });
+} catch (e) { /* not supported: no figure */ }
 
 const ROW = 20;  // px, the rows of the virtual lists (app.css)
 const $ = (sel) => document.querySelector(sel);
 const state = {
   fleet: null, requests: [], selected: null, detail: null,
   plans: new Map(),     // revision -> plan JSON of the selected request
-  svgs: new Map(),      // revision -> SVG text of the selected request
-  shownRev: 0, pinnedRev: false, applied: new Map(), cancelAllowed: false,
+  svgs: new Map(),      // revision -> {text, hash} of the selected request's SVGs
+  shownRev: 0, pinnedRev: false, applied: new Map(), cancelAllowed: false, svgMaxNodes: 3000,
+  showing: null,        // {key, done}: the revision being fetched and drawn
+  healthLoaded: null,   // the promise of /api/health (cancel right, --svg-max-nodes)
 };
 
 async function getJson(url) {
@@ -70,6 +81,23 @@ const requestList = new VirtualList($('#requests'), (r) => {
   return row;
 });
 
+// A plan's node by step id (built once per plan JSON).
+function nodeOf(plan, step) {
+  if (!plan) return null;
+  if (!plan.byStep) plan.byStep = new Map(plan.nodes.map((n) => [n.step_id, n]));
+  return plan.byStep.get(step) || null;
+}
+
+const branchList = new VirtualList($('#branches'), (b) => {
+  const node = nodeOf(state.plans.get(b.revision), b.step_id);
+  const sensed = node ? node.sensed || node.label : '';
+  const row = el('div', 'outcome-' + b.outcome, `r${b.revision}:${b.step_id} ${sensed} = ${b.outcome}`);
+  row.dataset.sensed = sensed; row.dataset.outcome = b.outcome; row.dataset.ref = `r${b.revision}:${b.step_id}`;
+  const s = branchList.sensedOf && branchList.sensedOf.get(sensed);
+  if (s) row.title = `sensed by r${s.revision}:${s.step_id} ${s.action} at ${fmtTime(s.end)}`;
+  return row;
+});
+
 const stepLog = new VirtualList($('#steplog'), (s, i) => {
   const row = el('div', s.state);
   row.dataset.ref = `r${s.revision}:${s.step_id}`;
@@ -82,6 +110,20 @@ const stepLog = new VirtualList($('#steplog'), (s, i) => {
   return row;
 });
 
+const fleetList = new VirtualList($('#fleet'), (a) => {
+  const row = el('div');
+  row.dataset.robot = a.robot_id; row.dataset.role = a.role;
+  const doing = a.request_id ? `${a.request_id} ${a.step} ${a.action}` : '';
+  for (const [text, cls] of [[a.robot_id, ''], [a.role, ''], [a.alive ? a.state : 'lost', a.alive ? 'alive' : 'dead'],
+    [doing, ''], [fmtTime(a.last_heartbeat), '']]) {
+    row.appendChild(el('span', cls, text));
+  }
+  row.title = doing;
+  return row;
+});
+const queueList = new VirtualList($('#queues'), (robot) => el('div', '', `${robot.robot_id} queue: ` +
+  robot.queue.map((x) => `${x.request_id}${x.queue_position ? ' #' + x.queue_position : ' (executing)'}`).join(', ')));
+
 function drawFleet() {
   const f = state.fleet;
   if (!f) return;
@@ -89,28 +131,10 @@ function drawFleet() {
   $('#server').textContent = active
     ? `server ${active.incarnation.slice(0, 8)} active (epoch ${active.epoch}); ${f.servers.filter((s) => s.alive).length} live`
     : 'no active server';
-  const body = $('#fleet tbody');
-  body.replaceChildren();
-  $('#queues').replaceChildren();
-  for (const robot of f.robots) {
-    for (const a of robot.agents) {
-      const tr = el('tr');
-      tr.dataset.robot = a.robot_id; tr.dataset.role = a.role;
-      tr.appendChild(el('td', '', a.robot_id));
-      tr.appendChild(el('td', '', a.role));
-      tr.appendChild(el('td', a.alive ? 'alive' : 'dead', a.alive ? a.state : 'lost'));
-      const doing = a.request_id ? `${a.request_id} ${a.step} ${a.action}` : '';
-      const td = el('td', '', doing);
-      td.title = doing;
-      tr.appendChild(td);
-      tr.appendChild(el('td', '', fmtTime(a.last_heartbeat)));
-      body.appendChild(tr);
-    }
-    if (robot.queue.length) {
-      $('#queues').appendChild(el('div', '', `${robot.robot_id} queue: ` +
-        robot.queue.map((x) => `${x.request_id}${x.queue_position ? ' #' + x.queue_position : ' (executing)'}`).join(', ')));
-    }
-  }
+  fleetList.set(f.robots.flatMap((r) => r.agents));
+  const queues = f.robots.filter((r) => r.queue.length);
+  $('#queues').hidden = !queues.length;
+  queueList.set(queues);
 }
 
 function drawRequests() {
@@ -155,6 +179,7 @@ function highlights(rev) {
 // Toggles only the classes that changed since the last call: cheap on a 2000-step plan.
 // `root`: the document, or the fragment of an SVG not yet put in.
 function applyHighlights(root = document) {
+  if (root === document && !document.querySelector('#svg-box svg')) return;  // none drawn (too large)
   const next = highlights(state.shownRev);
   for (const [id, set] of state.applied) {
     const e = root.getElementById(id);
@@ -181,28 +206,66 @@ function scrollToCurrent() {
   }
 }
 
-async function showRevision(rev) {
+// The plan hash the detail names for a revision ('' when not known yet).
+function revisionHash(rev) {
+  const r = state.detail && state.detail.revisions.find((x) => x.revision === rev);
+  return r ? r.hash : '';
+}
+
+// A revision republished with other content (e.g. its robots filled in once dispatched): the
+// held plan and picture are stale; the shown one is fetched and drawn again.
+function invalidate(rev, hash) {
+  const plan = state.plans.get(rev), svg = state.svgs.get(rev);
+  if ((!plan || plan.hash === hash) && (!svg || svg.hash === hash)) return;
+  state.plans.delete(rev);
+  state.svgs.delete(rev);
+  if (state.showing && state.showing.key === `${state.selected}\n${rev}`) state.showing = null;  // fetches the old one
+  if (rev === state.shownRev) showRevision(rev);
+}
+
+// One fetch and drawing per revision at a time: the detail, a change event and a revision tab
+// may all ask for it while its SVG is on the way.
+function showRevision(rev) {
+  const key = `${state.selected}\n${rev}`;
+  if (state.showing && state.showing.key === key) return state.showing.done;
+  const done = showRevisionNow(rev).finally(() => { if (state.showing && state.showing.done === done) state.showing = null; });
+  state.showing = { key, done };
+  return done;
+}
+
+async function showRevisionNow(rev) {
   const id = state.selected;
   if (!id || !rev) return;
-  // The plan (for the highlights) and its SVG in parallel.
-  const wantPlan = !state.plans.has(rev), wantSvg = !state.svgs.has(rev);
+  await state.healthLoaded;  // --svg-max-nodes
+  const info = state.detail && state.detail.revisions.find((x) => x.revision === rev);
+  if (info && info.nodes > state.svgMaxNodes) return showTooLarge(rev, info);
+  // The plan (for the highlights) and its SVG in parallel; the SVG's URL names its content
+  // (&h=) when the detail has said which, so the browser may keep it.
+  const wantPlan = !state.plans.has(rev), wantSvg = !state.svgs.has(rev), h = revisionHash(rev);
   const [plan, svg] = await Promise.all([
     wantPlan ? getJson(`/api/plan?id=${q(id)}&rev=${rev}`).catch(() => null) : null,
-    wantSvg ? fetch(`/api/svg?id=${q(id)}&rev=${rev}`).then(async (r) => (r.ok ? r.text() : Promise.reject(await r.text())))
+    wantSvg ? fetch(`/api/svg?id=${q(id)}&rev=${rev}` + (h ? `&h=${h}` : ''))
+      .then(async (r) => (r.ok ? { text: await r.text(), hash: r.headers.get('X-Plan-Hash') || '' } : Promise.reject(await r.text())))
       .catch((e) => { $('#svg-box').textContent = `no SVG for revision ${rev}: ${e}`; return null; }) : null]);
-  if (plan) state.plans.set(rev, plan);
+  if (id !== state.selected) return;
+  if (plan) {
+    state.plans.set(rev, plan);
+    if (state.detail) branchList.set(state.detail.branches);  // their sensed formulas
+  }
   if (svg) { state.svgs.set(rev, svg); performance.mark('kvp-svg-fetched'); }
-  if (id !== state.selected || !state.plans.has(rev) || !state.svgs.has(rev)) return;
-  if (state.shownRev !== rev || !$('#svg-box svg')) {
+  if (!state.plans.has(rev) || !state.svgs.has(rev)) return;
+  const box = $('#svg-box'), shown = state.svgs.get(rev);
+  if (state.shownRev !== rev || !box.querySelector('svg') || box.dataset.hash !== shown.hash) {
     // Parsed and highlighted off-document, then put in at once: one style and layout pass
     // for the whole plan rather than one for the SVG and another for its highlights.
     const t = document.createElement('template');
-    t.innerHTML = state.svgs.get(rev);
+    t.innerHTML = shown.text;
     state.shownRev = rev;
     state.applied = new Map();
     applyHighlights(t.content);
-    $('#svg-box').replaceChildren(t.content);
-    $('#svg-box').dataset.revision = rev;
+    box.replaceChildren(t.content);
+    box.dataset.revision = rev;
+    box.dataset.hash = shown.hash;
     performance.mark('kvp-svg-inserted');
     scrollToCurrent();
   } else {
@@ -211,6 +274,31 @@ async function showRevision(rev) {
   drawRevisionTabs();
   // For the benchmark (tests/web/bench_web.py): when the first plan was on screen, highlighted,
   // and when the frame showing it had been laid out and painted.
+  if (!performance.getEntriesByName('kvp-plan-shown').length) {
+    performance.mark('kvp-plan-shown');
+    requestAnimationFrame(() => setTimeout(() => performance.mark('kvp-plan-painted')));
+  }
+}
+
+// A plan too large to draw: parsing and laying out its SVG would hold the page for seconds
+// (tests/bench/README.md, "web"). The step log and the branches still follow the execution.
+function showTooLarge(rev, info) {
+  const box = $('#svg-box');
+  if (state.shownRev !== rev || !box.querySelector('.too-large')) {
+    const p = el('div', 'too-large', `Plan too large to draw here: revision ${rev}, ${info.nodes} steps ` +
+      `(over kvp-web --svg-max-nodes ${state.svgMaxNodes}). The step log and the branches follow its execution. `);
+    const a = el('a', '', 'Download the SVG');
+    a.href = `/api/svg?id=${q(state.selected)}&rev=${rev}&force=1`;
+    a.download = `${state.selected.replace(/[^A-Za-z0-9._-]/g, '_')}-r${rev}.svg`;
+    p.appendChild(a);
+    p.appendChild(document.createTextNode(' (Graphviz renders it first: it may take a minute).'));
+    box.replaceChildren(p);
+    box.dataset.revision = rev;
+    box.dataset.hash = '';
+    state.shownRev = rev;
+    state.applied = new Map();
+  }
+  drawRevisionTabs();
   if (!performance.getEntriesByName('kvp-plan-shown').length) {
     performance.mark('kvp-plan-shown');
     requestAnimationFrame(() => setTimeout(() => performance.mark('kvp-plan-painted')));
@@ -246,20 +334,11 @@ function drawDetail() {
   const running = d.executed.filter((e) => e.state === 'active');
   $('#current-step').textContent = running.length
     ? running.map((e) => `r${e.revision}:${e.step_id} ${[e.action, ...e.arguments].join(' ')}`).join('; ') : 'none';
-  const ul = $('#branches');
-  ul.replaceChildren();
   const sensedOf = new Map();
   for (const e of d.executed) if (e.sensed && e.outcome !== null) sensedOf.set(e.sensed, e);
-  for (const b of d.branches) {
-    const plan = state.plans.get(b.revision);
-    const node = plan && plan.nodes.find((n) => n.step_id === b.step_id);
-    const sensed = node ? node.sensed || node.label : '';
-    const li = el('li', 'outcome-' + b.outcome, `r${b.revision}:${b.step_id} ${sensed} = ${b.outcome}`);
-    li.dataset.sensed = sensed; li.dataset.outcome = b.outcome; li.dataset.ref = `r${b.revision}:${b.step_id}`;
-    const s = sensedOf.get(sensed);
-    if (s) li.title = `sensed by r${s.revision}:${s.step_id} ${s.action} at ${fmtTime(s.end)}`;
-    ul.appendChild(li);
-  }
+  branchList.sensedOf = sensedOf;
+  $('#branch-count').textContent = `(${d.branches.length})`;
+  branchList.set(d.branches);
   $('#step-count').textContent = `(${d.executed.length})`;
   const atEnd = stepLog.box.scrollTop + stepLog.box.clientHeight >= stepLog.items.length * ROW - ROW;
   stepLog.set(d.executed);
@@ -272,19 +351,20 @@ function drawDetail() {
 async function loadDetail() {
   const id = state.selected;
   if (!id) return;
-  try {
-    const d = await getJson(`/api/request?id=${q(id)}`);
-    if (id !== state.selected) return;
-    state.detail = d;
-    // Plans of the revisions the branches name (for the sensed formula of each branch node).
-    for (const b of d.branches) {
-      if (!state.plans.has(b.revision)) {
-        try { state.plans.set(b.revision, await getJson(`/api/plan?id=${q(id)}&rev=${b.revision}`)); } catch (e) { /* not held */ }
-      }
-    }
-    if (!state.shownRev && d.revision) await showRevision(d.revision);
-    drawDetail();
-  } catch (e) { /* not known (yet) */ }
+  let d;
+  try { d = await getJson(`/api/request?id=${q(id)}`); } catch (e) { return; /* not known (yet) */ }
+  if (id !== state.selected) return;
+  state.detail = d;
+  for (const r of d.revisions) invalidate(r.revision, r.hash);
+  // Drawn at once: the shown revision's plan and SVG are fetched by showRevision (from
+  // drawDetail), in parallel with the plans of other revisions the branches name (for the
+  // sensed formula of each branch row), which redraw the branch rows when they come.
+  drawDetail();
+  const want = [...new Set(d.branches.map((b) => b.revision))].filter((r) => r !== d.revision && !state.plans.has(r));
+  if (!want.length) return;
+  await Promise.all(want.map((r) => getJson(`/api/plan?id=${q(id)}&rev=${r}`)
+    .then((plan) => { if (id === state.selected) state.plans.set(r, plan); }).catch(() => { /* not held */ })));
+  if (id === state.selected && state.detail) branchList.set(state.detail.branches);
 }
 
 function select(id) {
@@ -337,7 +417,10 @@ function connect() {
       if (x.kind === 'fleet') schedule('fleet');
       else {
         schedule('requests');
-        if (x.id === state.selected) schedule('detail');
+        if (x.id === state.selected) {
+          if (x.kind === 'plan') invalidate(x.revision, x.hash);
+          schedule('detail');
+        }
       }
     }
   });
@@ -427,10 +510,14 @@ function drawTopView(canvas, buf) {
 }
 
 (async function main() {
-  try { state.cancelAllowed = (await getJson('/api/health')).cancel_allowed; } catch (e) { /* keep false */ }
-  if (location.hash.length > 1) state.selected = decodeURIComponent(location.hash.slice(1));
+  // Everything at once: the request named in the URL need not wait for the lists.
+  state.healthLoaded = getJson('/api/health').then((h) => {
+    state.cancelAllowed = h.cancel_allowed;
+    if (h.svg_max_nodes) state.svgMaxNodes = h.svg_max_nodes;
+    drawDetail();
+  }).catch(() => { /* keep the defaults */ });
+  if (location.hash.length > 1) select(decodeURIComponent(location.hash.slice(1)));
   await Promise.all([loadFleet(), loadRequests()]);
-  if (state.selected) select(state.selected);
   // ?snapshot: no live stream, so that a headless browser's --virtual-time-budget ends (the
   // demo's screenshot); the page then shows the state at load time.
   if (!new URLSearchParams(location.search).has('snapshot')) connect();
