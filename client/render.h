@@ -64,7 +64,9 @@ Result<msg::Plan> plan_from_json(const nlohmann::json& json);
 ///   }
 /// DOT node names are indices into plan.nodes. Every label starts with the step's reference
 /// "r<revision>:<step_id>" (what errors and logs name); actions show robot/role on the second
-/// line and sensing steps what they sense. The `id` attributes become the SVG element ids
+/// line and sensing steps what they sense (plans of more than 500 nodes: all on one line,
+/// "r1:14  lift c3 source  (lwr1/force_sensor)  senses isSpillable(c3)", which halves the text
+/// a browser lays out). The `id` attributes become the SVG element ids
 /// (r<rev>-s<step>, r<rev>-e<from>-<to>, "-2", "-3"... for parallel edges) and `class` their
 /// classes, so a page can restyle a step without laying the graph out again. Straight runs of
 /// more than 6 steps are folded into rows of 4 (read left to right, then down).

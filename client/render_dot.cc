@@ -78,7 +78,12 @@ std::optional<std::pair<std::string, std::string>> state_style(const msg::PlanNo
   return std::nullopt;
 }
 
-std::string label_of(const msg::PlanNode& n, uint32_t revision, const Execution& e) {
+// Plans with more nodes than this get one line per label (robot/role and what a step senses
+// after the action): a browser lays out every line as its own text element, and for a
+// 2000-step plan that text layout was most of kvp-web's page load (tests/bench/README.md, web).
+constexpr size_t kOneLineLabelsAbove = 500;
+
+std::string label_of(const msg::PlanNode& n, uint32_t revision, const Execution& e, bool one_line) {
   const std::string ref = schema::step_ref(revision, n.step_id);
   if (n.kind == msg::NodeKind::kGoal) return fmt::format("{}  Goal!", ref);
   if (is_branching(n)) return fmt::format("{}  {}?", ref, node_label(n));
@@ -91,10 +96,12 @@ std::string label_of(const msg::PlanNode& n, uint32_t revision, const Execution&
     robot = it->second->robot_id;
   }
   const std::string role = n.role == msg::Role::kNone ? "" : std::string(to_string(n.role));
+  const std::string line_break = one_line ? "  " : "\n";
   if (!robot.empty() || !role.empty()) {
-    label += "\n" + robot + (robot.empty() || role.empty() ? "" : "/") + role;
+    const std::string who = robot + (robot.empty() || role.empty() ? "" : "/") + role;
+    label += line_break + (one_line ? "(" + who + ")" : who);
   }
-  if (!n.sensed.empty()) label += "\nsenses " + n.sensed;
+  if (!n.sensed.empty()) label += line_break + "senses " + n.sensed;
   return label;
 }
 
@@ -203,7 +210,8 @@ std::string render_dot(const msg::Plan& plan, const msg::ExecutionStatus* status
   for (size_t i = 0; i < plan.nodes.size(); ++i) {
     const auto& n = plan.nodes[i];
     std::string cls = fmt::format("kvp-node kvp-{}", node_kind_name(n));
-    std::string attrs = fmt::format("label={}", quoted(label_of(n, rev, e)));
+    std::string attrs = fmt::format(
+        "label={}", quoted(label_of(n, rev, e, plan.nodes.size() > kOneLineLabelsAbove)));
     if (n.kind == msg::NodeKind::kGoal) attrs += ", shape=ellipse, peripheries=2";
     if (is_branching(n)) attrs += ", shape=diamond, style=filled";
     if (n.kind == msg::NodeKind::kAction && !n.sensed.empty()) {

@@ -194,6 +194,40 @@ TEST(RenderDot, RandomPlansHaveUniqueIdsAndFoldedRuns) {
   }
 }
 
+// A large plan's labels are one line each (what a browser lays out is halved), with the same
+// content; a plan of up to 500 nodes keeps robot/role and what it senses on lines of their own.
+TEST(RenderDot, LargePlansHaveOneLineLabelsWithTheSameContent) {
+  std::mt19937 rng(23);
+  for (const size_t n : {size_t{40}, size_t{500}, size_t{501}, size_t{2000}}) {
+    msg::Plan p;
+    p.request_id = "big";
+    p.revision = 1;
+    for (size_t i = 0; i < n; ++i) {
+      const auto step = static_cast<uint32_t>(100 + i);
+      if (i + 1 == n) {
+        p.nodes.push_back(test::goal(step));
+        continue;
+      }
+      auto a = test::action(step, "move", {fmt::format("c{}", rng() % 50)},
+                            {{{}, static_cast<uint32_t>(i + 1)}});
+      a.robot_id = "r1";
+      a.role = msg::Role::kArm;
+      if (rng() % 4 == 0) a.sensed = fmt::format("isSpillable(c{})", i);
+      p.nodes.push_back(a);
+    }
+    const auto dot = render_dot(p);
+    for (size_t i = 0; i + 1 < n; ++i) {
+      const auto node = dot_node(dot, i);
+      ASSERT_FALSE(node.empty()) << i;
+      EXPECT_EQ(node.find("\\n") != std::string::npos, n <= 500) << node;
+      EXPECT_NE(node.find(n <= 500 ? "\\nr1/arm" : "  (r1/arm)"), std::string::npos) << node;
+      if (!p.nodes[i].sensed.empty()) {
+        EXPECT_NE(node.find("senses " + p.nodes[i].sensed), std::string::npos) << node;
+      }
+    }
+  }
+}
+
 TEST(RenderImage, ALongStraightPlanIsNotAStrip) {
   msg::Plan p;
   p.request_id = "long";
