@@ -25,6 +25,7 @@ add_library(kvp_idl STATIC
   dds/waitset.cc
   msg/convert.cc
   msg/names.cc
+  msg/plan_depth.cc
   msg/validate.cc
   msg/time.cc)
 # The generated C sources compile into kvp_idl, their headers are public. The sources are taken

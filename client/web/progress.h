@@ -6,7 +6,7 @@
 //
 //   SUCCEEDED                -> 1 (every step of the path it took is done)
 //   other terminal states    -> done steps / (done steps + steps left from where it stopped),
-//                               the engine's own measure (server/engine, remaining_depth), when
+//                               the engine's own measure (idl/msg/plan_depth.h), when
 //                               the plan of the status's revision is held; else the plan nodes
 //                               the status lists as done over those it lists; else 0
 //   a reported progress > 0, or a live request: the reported progress

@@ -76,10 +76,6 @@ std::string inherit_text_style(const std::string& svg) {
   return out;
 }
 
-}  // namespace kvp::client::web
-
-namespace kvp::client::web {
-
 namespace {
 
 // The <rect> a rounded box path of Graphviz stands for (its `d` only M and C commands, every

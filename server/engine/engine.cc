@@ -10,6 +10,7 @@
 
 #include "idl/msg/incarnation.h"
 #include "idl/msg/names.h"
+#include "idl/msg/plan_depth.h"
 #include "idl/msg/time.h"
 #include "idl/msg/validate.h"
 
@@ -68,18 +69,6 @@ std::string outcome_text(const msg::Outcome& o) {
       return "'" + o.value + "'";
   }
   return "?";
-}
-
-// Longest number of action nodes from `node` to a leaf.
-int remaining_depth(const msg::Plan& plan, uint32_t node) {
-  std::vector<int> depth(plan.nodes.size(), 0);
-  for (size_t i = plan.nodes.size(); i-- > node;) {
-    const auto& n = plan.nodes[i];
-    int best = 0;
-    for (const auto& e : n.edges) best = std::max(best, depth[e.child]);
-    depth[i] = best + (n.kind == msg::NodeKind::kAction ? 1 : 0);
-  }
-  return depth[node];
 }
 
 }  // namespace
@@ -244,7 +233,7 @@ void Engine::publish(Record& r) {
     } else {
       s.in_flight = {};
     }
-    const int left = r.node ? remaining_depth(*r.plan, *r.node) : 0;
+    const int left = r.node ? msg::remaining_depth(*r.plan, *r.node) : 0;
     const int total = r.done_steps + left;
     s.progress = msg::is_terminal(s.state) && s.state == msg::RequestState::kSucceeded
                      ? 1.0f

@@ -6,7 +6,7 @@ set(kvp_idl_test_defs
   KVP_IDL_PEER="$<TARGET_FILE:kvp_idl_peer>"
   KVP_LOOPBACK_XML="${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 
-add_executable(kvp_idl_unit_tests unit_test.cc)
+add_executable(kvp_idl_unit_tests unit_test.cc plan_depth_test.cc)
 target_link_libraries(kvp_idl_unit_tests PRIVATE kvp_idl kvp_test_support GTest::gtest_main)
 target_compile_definitions(kvp_idl_unit_tests PRIVATE ${kvp_idl_test_defs})
 kvp_warnings(kvp_idl_unit_tests)
