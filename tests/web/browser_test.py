@@ -86,6 +86,15 @@ def until(pred, timeout, what, poll=0.02):
         time.sleep(poll)
 
 
+def click_until_shown(driver, row_selector, shown, timeout, what):
+    """Clicks the row until `shown()`: the page's windowed lists redraw their rows, so a row
+    found a moment ago may be gone (stale) when clicked; it is looked up again each time."""
+    def attempt():
+        driver.find_element(By.CSS_SELECTOR, row_selector).click()
+        return shown()
+    until(attempt, timeout, what, poll=0.1)
+
+
 def truth(scenario):
     """container -> spillable, from the simulator's scenario (its hidden facts)."""
     out = {}
@@ -154,6 +163,10 @@ def main():
         procs.append(run)
         text = lambda i: driver.find_element(By.ID, i).text  # noqa: E731
 
+        def select_request(rid):
+            click_until_shown(driver, f'#requests .row[data-id="{rid}"]',
+                              lambda: text("detail-id") == rid, 120, f"{rid} listed and selected")
+
         def lists_request():
             until(lambda: driver.find_elements(By.CSS_SELECTOR, '#requests .row[data-id="web-1"]'),
                   90, "web-1 in the request list")
@@ -207,9 +220,7 @@ def main():
             run2 = Proc(kvp + ["execute", "-d", "force_sensing", "-p", problem, "-r", "lwr1",
                                "--request-id", "web-2"], f"{logs}/execute-2.log")
             procs.append(run2)
-            row = '#requests .row[data-id="web-2"]'
-            until(lambda: driver.find_elements(By.CSS_SELECTOR, row), 90, "web-2 listed")
-            driver.find_element(By.CSS_SELECTOR, row).click()
+            select_request("web-2")
             until(lambda: text("detail-id") == "web-2" and text("current-step") != "none", 90,
                   f"web-2 executing a step (shows {text('detail-state')})")
             c = subprocess.run(kvp + ["cancel", "web-2"], capture_output=True, text=True,
@@ -234,10 +245,7 @@ def main():
             run3 = Proc(kvp + ["execute", "-d", "force_sensing", "-p", problem,
                                "--request-id", "web-3"], f"{logs}/execute-3.log")
             procs.append(run3)
-            row = '#requests .row[data-id="web-3"]'
-            until(lambda: driver.find_elements(By.CSS_SELECTOR, row), 90, "web-3 listed")
-            driver.find_element(By.CSS_SELECTOR, row).click()
-            until(lambda: text("detail-id") == "web-3", 30, "web-3 selected")
+            select_request("web-3")
 
             def redrawn():
                 got = driver.execute_script(
