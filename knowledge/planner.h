@@ -44,7 +44,11 @@ struct PlannerOptions {
   bool goal_agenda = true;          ///< order goals by landmarks (off: one search for all)
   bool hill_climbing = true;        ///< enforced hill-climbing with helpful actions first
   bool eliminate_redundant = true;  ///< greedy action elimination on linear segments
-  bool reuse_subplans = true;       ///< reuse solved sub-plans across branches
+  /// Window shortcuts after elimination (knowledge/plan_shortcut.h): a stretch of at most this
+  /// many steps between branches is replaced by a shorter reordering of its actions reaching
+  /// the same knowledge state. 0 or 1: off.
+  int shortcut_window = 6;
+  bool reuse_subplans = true;  ///< reuse solved sub-plans across branches
   /// Plateau-escaping macros (Coles & Smith's Marvin): an action sequence that got hill-climbing
   /// off a plateau is generalised over its objects and tried again, instantiated from the
   /// helpful actions, before the breadth-first search of later plateaus

@@ -1,6 +1,7 @@
 // Planner: AND-OR search over branch outcomes, greedy action elimination, plan-tree compaction.
 #include <string>
 
+#include "knowledge/plan_shortcut.h"
 #include "knowledge/planner_internal.h"
 
 namespace kvp::knowledge::planner_internal {
@@ -65,6 +66,7 @@ std::optional<int> Planner::solve(const KnowledgeState& s, int tier, int depth) 
     }
     if (path.reuse >= 0) ++stats_.reused;
     if (opt_.eliminate_redundant) eliminate(s, path);
+    if (opt_.shortcut_window > 1) shortcut(s, path);
     auto node = build(s, path, depth);
     if (node || limit_hit_) return node;
     // A branch outcome turned out unsolvable (now in dead_): search again around it.
@@ -120,6 +122,31 @@ void Planner::eliminate(const KnowledgeState& s, Path& path) {
       ++i;
     }
   }
+}
+
+// Window shortcuts (knowledge/plan_shortcut.h) on every run of actions between branch moves;
+// the state at the end of each run is unchanged, so the branches after it are too.
+void Planner::shortcut(const KnowledgeState& s, Path& path) {
+  KnowledgeState cur = s;
+  std::vector<Move> out;
+  for (size_t k = 0; k < path.moves.size();) {
+    if (path.moves[k].action < 0) {
+      cur = do_move(cur, path.moves[k]);
+      out.push_back(path.moves[k++]);
+      continue;
+    }
+    const KnowledgeState run_start = cur;
+    const int tier = path.moves[k].tier;
+    std::vector<ActionId> run;
+    for (; k < path.moves.size() && path.moves[k].action >= 0; ++k) {
+      run.push_back(path.moves[k].action);
+      cur = do_move(cur, path.moves[k]);
+    }
+    run = shortcut_windows(task_, run_start, std::move(run), &cache_, opt_.shortcut_window,
+                           [this] { return out_of_limits(); });
+    for (ActionId a : run) out.push_back(Move{a, -1, false, tier});
+  }
+  path.moves = std::move(out);
 }
 
 std::optional<int> Planner::build(const KnowledgeState& s, const Path& path, int depth) {

@@ -151,6 +151,7 @@ class Planner {
   bool move_ok(const KnowledgeState& s, const Move& m);
   KnowledgeState do_move(const KnowledgeState& s, const Move& m);
   void eliminate(const KnowledgeState& s, Path& path);
+  void shortcut(const KnowledgeState& s, Path& path);
   std::optional<int> build(const KnowledgeState& s, const Path& path, int depth);
   void compact();
 

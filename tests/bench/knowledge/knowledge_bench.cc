@@ -1,6 +1,9 @@
 // Knowledge-level planner benchmark: the stacking family (MOBILE MANIPULATION, n = 1..30) and
 // FORCE SENSING (n = 1..20), with the symbolic oracle. Prints two tables (tests/bench/README.md).
 // Usage: kvp_knowledge_bench [--max-stacking N] [--max-force N] [--validate-force-up-to N]
+//          [--structural-ties 1] [--print-stacking N]
+// --structural-ties 1 plans with PlannerOptions::structural_ties; --print-stacking N prints the
+// plan of stacking-N (diagnosis of plan lengths).
 #include <fmt/format.h>
 
 #include <chrono>
@@ -27,7 +30,8 @@ int count_named(const Task& task, const PlanTree& plan, const char* name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int max_stacking = 30, max_force = 20, validate_force = 20;
+  int max_stacking = 30, max_force = 20, validate_force = 20, print_stacking = 0;
+  PlannerOptions options;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--max-stacking"))
       max_stacking = std::atoi(argv[i + 1]);
@@ -35,6 +39,10 @@ int main(int argc, char** argv) {
       max_force = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--validate-force-up-to"))
       validate_force = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--structural-ties"))
+      options.structural_ties = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--print-stacking"))
+      print_stacking = std::atoi(argv[i + 1]);
   }
   const std::string dir = KVP_DOMAINS_DIR;
   int failures = 0;
@@ -51,7 +59,7 @@ int main(int argc, char** argv) {
     }
     SymbolicOracle oracle(c->oracle);
     std::clock_t c0 = std::clock();
-    PlanResult r = plan(c->task, oracle);
+    PlanResult r = plan(c->task, oracle, options);
     double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     bool valid = false;
     int picks = -1;
@@ -61,6 +69,7 @@ int main(int argc, char** argv) {
       picks = count_named(c->task, r.plan, "pickUp");
     }
     if (!valid || picks != 2 * n - 1) ++failures;
+    if (n == print_stacking) fmt::print("{}", to_text(c->task, r.plan));
     fmt::print("{:>3} {:>10.4f} {:>8.4f} {:>9} {:>10} {:>6} {:>8} {:>6} {:>11} {:>8} {:>6}\n", n,
                r.stats.search_time_s, cpu, r.stats.expanded, r.stats.generated, r.stats.plan_steps,
                picks, 2 * n - 1, r.stats.peak_memory_bytes, c->task.actions().size(),
@@ -80,7 +89,7 @@ int main(int argc, char** argv) {
     }
     SymbolicOracle oracle(c->oracle);
     std::clock_t c0 = std::clock();
-    PlanResult r = plan(c->task, oracle);
+    PlanResult r = plan(c->task, oracle, options);
     double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     std::string valid = r.status == PlanStatus::kSolved ? "-" : std::string(to_string(r.status));
     double validate_s = -1;
