@@ -59,10 +59,10 @@ struct PlannerOptions {
   /// is then the same for any renaming of the objects and any order of the problem's lines.
   /// Together with goal_role_ties (the roles first, these ranks within a role) the search is
   /// exactly the same under renaming and about as fast as by ids (random stacks n = 30: 0.1 s);
-  /// alone, in hash order, it was far slower (generate.py stacking 100: 45 s). Off by default:
-  /// it changes plans elsewhere (Table 1 n = 6, 7, 10: one step longer; tests/bench/README.md,
-  /// knowledge section, "Issue 15, fourth pass").
-  bool structural_ties = false;
+  /// alone, in hash order, it was far slower (generate.py stacking 100: 45 s). On since issue
+  /// 15's fifth pass: the steps it added to Table 1 (n = 6, 7, 10: one each, a detour to
+  /// perceive a second block) are removed by the window shortcuts (shortcut_window).
+  bool structural_ties = true;
   /// Order equally good actions by the roles of their arguments (goal objects first, objects
   /// the initial fluents mention last; knowledge/role_ranks.h), then by id or, with
   /// structural_ties, by structural rank: the order of the problem's lines then no longer

@@ -101,6 +101,30 @@ TEST(StackingScale, StructuralTiesMakeTheSearchIndependentOfNamesAndLines) {
       }
 }
 
+// With the planner's default options the search on seeded random stacks is the same for any
+// renaming and reordering: same expansions, evaluations, steps and pick-ups. (With ids within
+// a role, structural_ties off, the same permutations took up to 1.58x the expansions.)
+TEST(StackingScale, DefaultOptionsSearchRandomStacksTheSameUnderRenaming) {
+  std::mt19937_64 rng(20261217);
+  const PlannerOptions defaults;
+  for (int n : {8, 12, 16})
+    for (uint64_t seed : {1, 2, 3, 4}) {
+      auto inst = bench::make_family("random", n, seed);
+      Outcome base = solve(bench::problem_text(inst), defaults.macros, defaults.structural_ties,
+                           defaults.goal_role_ties);
+      ASSERT_EQ(base.status, PlanStatus::kSolved) << "n=" << n << " seed=" << seed;
+      Outcome p = solve(permuted_text(inst, rng), defaults.macros, defaults.structural_ties,
+                        defaults.goal_role_ties);
+      SCOPED_TRACE(
+          fmt::format("n={} seed={}: {} against {} expanded", n, seed, p.expanded, base.expanded));
+      ASSERT_EQ(p.status, PlanStatus::kSolved);
+      EXPECT_EQ(p.expanded, base.expanded);
+      EXPECT_EQ(p.evaluated, base.evaluated);
+      EXPECT_EQ(p.steps, base.steps);
+      EXPECT_EQ(p.pickups, base.pickups);
+    }
+}
+
 // With the default tie order (goal roles, then ids) a renamed and reordered random stack is
 // searched about as the original: at most 1.5x its expansions (plus a few for tiny searches)
 // and about as many pick-ups. With ids alone the permuted searches took 4-9x the expansions

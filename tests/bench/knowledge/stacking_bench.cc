@@ -5,12 +5,13 @@
 //
 // Usage: kvp_stacking_bench [--families seed,reverse,transfer,transfer-reversed,random]
 //          [--sizes 4,6,8,10,20,30] [--seeds K] [--time-limit S] [--permute] [--exact-up-to N]
-//          [--no-macros] [--structural-ties] [--no-role-ties]
+//          [--no-macros] [--structural-ties | --id-ties] [--no-role-ties] [--shortcut-window W]
 // --no-macros plans without the plateau-escaping macros (PlannerOptions::macros), the planner
 // before issue 15's third pass, for before/after rows from one binary. --structural-ties
 // breaks the search's ties by structural ranks (PlannerOptions::structural_ties); --no-role-ties
 // turns off the goal-role tie order (PlannerOptions::goal_role_ties), the planner before issue
-// 15's fourth pass.
+// 15's fourth pass; --id-ties the order by ids within a role; --shortcut-window 0 plans without
+// the window shortcuts (PlannerOptions::shortcut_window, issue 15's fifth pass).
 // Exit status 1 when a plan fails validation or an optimum formula disagrees with exhaustive
 // search.
 #include <fmt/format.h>
@@ -61,7 +62,8 @@ struct Run {
 };
 
 bool g_macros = true;
-bool g_structural_ties = false;
+bool g_structural_ties = PlannerOptions{}.structural_ties;
+int g_shortcut_window = PlannerOptions{}.shortcut_window;
 bool g_role_ties = true;
 
 Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
@@ -81,6 +83,7 @@ Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   opt.time_limit_s = time_limit;
   opt.macros = g_macros;
   opt.structural_ties = g_structural_ties;
+  opt.shortcut_window = g_shortcut_window;
   opt.goal_role_ties = g_role_ties;
   PlanResult r = plan(c->task, oracle, opt);
   out.status = r.status;
@@ -127,6 +130,10 @@ int main(int argc, char** argv) {
       g_macros = false;
     else if (!std::strcmp(argv[i], "--structural-ties"))
       g_structural_ties = true;
+    else if (!std::strcmp(argv[i], "--id-ties"))
+      g_structural_ties = false;
+    else if (!std::strcmp(argv[i], "--shortcut-window"))
+      g_shortcut_window = std::atoi(next().c_str());
     else if (!std::strcmp(argv[i], "--no-role-ties"))
       g_role_ties = false;
   }

@@ -5,7 +5,7 @@
 // With no options the oracle's and the layout's defaults (the default world, arm motions planned
 // and swept-checked); the options below only vary them:
 //   kvp_table1_bench [--min 1] [--max 12] [--time-limit 300] [--table-top 0.10] [--ik-seeds 4]
-//   [--standoff 0.5] [--table-depth 0.4] [--no-plan-motions] [--validate]
+//   [--standoff 0.5] [--table-depth 0.4] [--no-plan-motions] [--validate] [--shortcut-window W]
 //                    [--only isVisible|isReachableLocation|isFreeVolume]  (diagnosis)
 #include <algorithm>
 #include <chrono>
@@ -72,7 +72,8 @@ int main(int argc, char** argv) {
   bool validate = false;
   bool macros = true;     // --no-macros: the planner without plateau-escaping macros (before)
   bool role_ties = true;  // --no-role-ties: ties by ids only (before issue 15's fourth pass)
-  bool structural = k::PlannerOptions{}.structural_ties;  // --structural-ties / --id-ties
+  bool structural = k::PlannerOptions{}.structural_ties;      // --structural-ties / --id-ties
+  int shortcut_window = k::PlannerOptions{}.shortcut_window;  // --shortcut-window W (0: off)
   std::string only;  // diagnosis: geometry for this extern only
   c::WorldLayoutOptions layout;
   c::GeometricOracleOptions oracle_options;
@@ -108,10 +109,13 @@ int main(int argc, char** argv) {
       structural = true;
     } else if (a == "--id-ties") {
       structural = false;
+    } else if (a == "--shortcut-window" && i + 1 < argc) {
+      shortcut_window = std::atoi(argv[++i]);
     } else {
       std::fprintf(stderr,
                    "usage: kvp_table1_bench [--min N] [--max N] [--time-limit S] [--validate] "
-                   "[--no-macros] [--no-role-ties] [--structural-ties | --id-ties]\n");
+                   "[--no-macros] [--no-role-ties] [--structural-ties | --id-ties] "
+                   "[--shortcut-window W]\n");
       return 2;
     }
   }
@@ -158,6 +162,7 @@ int main(int argc, char** argv) {
     options.macros = macros;
     options.goal_role_ties = role_ties;
     options.structural_ties = structural;
+    options.shortcut_window = shortcut_window;
     OnlyOracle only_oracle(oracle, only);
     auto result = only.empty() ? k::plan(compiled->task, oracle, options)
                                : k::plan(compiled->task, only_oracle, options);
