@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <sstream>
 #include <string>
@@ -53,6 +54,7 @@ double max_rss_mb() {
 struct Run {
   PlanStatus status = PlanStatus::kUnsolvable;
   double search_s = 0;
+  double cpu_s = 0;  // thread CPU time of plan(): steadier than search_s on a loaded box
   size_t memory = 0;
   long expanded = 0, evaluated = 0;
   int tiers = 0;
@@ -85,7 +87,12 @@ Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   opt.structural_ties = g_structural_ties;
   opt.shortcut_window = g_shortcut_window;
   opt.goal_role_ties = g_role_ties;
+  timespec c0{}, c1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
   PlanResult r = plan(c->task, oracle, opt);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+  out.cpu_s = static_cast<double>(c1.tv_sec - c0.tv_sec) +
+              1e-9 * static_cast<double>(c1.tv_nsec - c0.tv_nsec);
   out.status = r.status;
   out.search_s = r.stats.search_time_s;
   out.memory = r.stats.peak_memory_bytes;
@@ -147,7 +154,8 @@ int main(int argc, char** argv) {
       "family", "n", "seed", "tiers", "search_s", "expanded", "evaluated", "memory_B", "rss_MB",
       "pickups", "optimum", "ratio", "valid", "status");
   if (permute)
-    fmt::print(" {:>9} {:>9} {:>7} {:>6} {:>6}", "perm_s", "perm_exp", "perm_pu", "t_x", "exp_x");
+    fmt::print(" {:>9} {:>9} {:>7} {:>6} {:>6} {:>6}", "perm_s", "perm_exp", "perm_pu", "t_x",
+               "exp_x", "cpu_x");
   fmt::print("\n");
   for (const auto& fam : families)
     for (int n : sizes)
@@ -192,10 +200,12 @@ int main(int argc, char** argv) {
           for (int i = 0; i < n; ++i) names.push_back(fmt::format("b{}", perm[i]));
           Run q = run(*domain, kvp::bench::problem_text(inst, names, rng() | 1), time_limit);
           if (q.status == PlanStatus::kSolved && !q.valid) ++invalid;
-          // exp_x: the expansions' ratio, which the box's load does not blur.
-          fmt::print(" {:>9.4f} {:>9} {:>7} {:>6.2f} {:>6.2f}", q.search_s, q.expanded, q.pickups,
-                     r.search_s > 0 ? q.search_s / r.search_s : 0.0,
-                     r.expanded > 0 ? static_cast<double>(q.expanded) / r.expanded : 0.0);
+          // exp_x: the expansions' ratio, which the box's load does not blur; cpu_x: the
+          // ratio of plan()'s thread CPU times, which it blurs less than t_x (wall clock).
+          fmt::print(" {:>9.4f} {:>9} {:>7} {:>6.2f} {:>6.2f} {:>6.2f}", q.search_s, q.expanded,
+                     q.pickups, r.search_s > 0 ? q.search_s / r.search_s : 0.0,
+                     r.expanded > 0 ? static_cast<double>(q.expanded) / r.expanded : 0.0,
+                     r.cpu_s > 0 ? q.cpu_s / r.cpu_s : 0.0);
         }
         fmt::print("\n");
         if (!r.error.empty()) fmt::print("  {}\n", r.error);
