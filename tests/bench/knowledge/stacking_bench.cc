@@ -5,12 +5,13 @@
 //
 // Usage: kvp_stacking_bench [--families seed,reverse,transfer,transfer-reversed,random]
 //          [--sizes 4,6,8,10,20,30] [--seeds K] [--time-limit S] [--permute] [--exact-up-to N]
-//          [--no-macros] [--structural-ties] [--no-role-ties]
+//          [--no-macros] [--structural-ties | --id-ties] [--no-role-ties] [--shortcut-window W]
 // --no-macros plans without the plateau-escaping macros (PlannerOptions::macros), the planner
 // before issue 15's third pass, for before/after rows from one binary. --structural-ties
 // breaks the search's ties by structural ranks (PlannerOptions::structural_ties); --no-role-ties
 // turns off the goal-role tie order (PlannerOptions::goal_role_ties), the planner before issue
-// 15's fourth pass.
+// 15's fourth pass; --id-ties the order by ids within a role; --shortcut-window 0 plans without
+// the window shortcuts (PlannerOptions::shortcut_window, issue 15's fifth pass).
 // Exit status 1 when a plan fails validation or an optimum formula disagrees with exhaustive
 // search.
 #include <fmt/format.h>
@@ -19,6 +20,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <sstream>
 #include <string>
@@ -52,6 +54,7 @@ double max_rss_mb() {
 struct Run {
   PlanStatus status = PlanStatus::kUnsolvable;
   double search_s = 0;
+  double cpu_s = 0;  // thread CPU time of plan(): steadier than search_s on a loaded box
   size_t memory = 0;
   long expanded = 0, evaluated = 0;
   int tiers = 0;
@@ -61,7 +64,8 @@ struct Run {
 };
 
 bool g_macros = true;
-bool g_structural_ties = false;
+bool g_structural_ties = PlannerOptions{}.structural_ties;
+int g_shortcut_window = PlannerOptions{}.shortcut_window;
 bool g_role_ties = true;
 
 Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
@@ -81,8 +85,14 @@ Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   opt.time_limit_s = time_limit;
   opt.macros = g_macros;
   opt.structural_ties = g_structural_ties;
+  opt.shortcut_window = g_shortcut_window;
   opt.goal_role_ties = g_role_ties;
+  timespec c0{}, c1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
   PlanResult r = plan(c->task, oracle, opt);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+  out.cpu_s = static_cast<double>(c1.tv_sec - c0.tv_sec) +
+              1e-9 * static_cast<double>(c1.tv_nsec - c0.tv_nsec);
   out.status = r.status;
   out.search_s = r.stats.search_time_s;
   out.memory = r.stats.peak_memory_bytes;
@@ -127,6 +137,10 @@ int main(int argc, char** argv) {
       g_macros = false;
     else if (!std::strcmp(argv[i], "--structural-ties"))
       g_structural_ties = true;
+    else if (!std::strcmp(argv[i], "--id-ties"))
+      g_structural_ties = false;
+    else if (!std::strcmp(argv[i], "--shortcut-window"))
+      g_shortcut_window = std::atoi(next().c_str());
     else if (!std::strcmp(argv[i], "--no-role-ties"))
       g_role_ties = false;
   }
@@ -140,7 +154,8 @@ int main(int argc, char** argv) {
       "family", "n", "seed", "tiers", "search_s", "expanded", "evaluated", "memory_B", "rss_MB",
       "pickups", "optimum", "ratio", "valid", "status");
   if (permute)
-    fmt::print(" {:>9} {:>9} {:>7} {:>6} {:>6}", "perm_s", "perm_exp", "perm_pu", "t_x", "exp_x");
+    fmt::print(" {:>9} {:>9} {:>7} {:>6} {:>6} {:>6}", "perm_s", "perm_exp", "perm_pu", "t_x",
+               "exp_x", "cpu_x");
   fmt::print("\n");
   for (const auto& fam : families)
     for (int n : sizes)
@@ -185,10 +200,12 @@ int main(int argc, char** argv) {
           for (int i = 0; i < n; ++i) names.push_back(fmt::format("b{}", perm[i]));
           Run q = run(*domain, kvp::bench::problem_text(inst, names, rng() | 1), time_limit);
           if (q.status == PlanStatus::kSolved && !q.valid) ++invalid;
-          // exp_x: the expansions' ratio, which the box's load does not blur.
-          fmt::print(" {:>9.4f} {:>9} {:>7} {:>6.2f} {:>6.2f}", q.search_s, q.expanded, q.pickups,
-                     r.search_s > 0 ? q.search_s / r.search_s : 0.0,
-                     r.expanded > 0 ? static_cast<double>(q.expanded) / r.expanded : 0.0);
+          // exp_x: the expansions' ratio, which the box's load does not blur; cpu_x: the
+          // ratio of plan()'s thread CPU times, which it blurs less than t_x (wall clock).
+          fmt::print(" {:>9.4f} {:>9} {:>7} {:>6.2f} {:>6.2f} {:>6.2f}", q.search_s, q.expanded,
+                     q.pickups, r.search_s > 0 ? q.search_s / r.search_s : 0.0,
+                     r.expanded > 0 ? static_cast<double>(q.expanded) / r.expanded : 0.0,
+                     r.cpu_s > 0 ? q.cpu_s / r.cpu_s : 0.0);
         }
         fmt::print("\n");
         if (!r.error.empty()) fmt::print("  {}\n", r.error);
