@@ -42,6 +42,9 @@ PlanResult Planner::run() {
     return result;
   }
   setup(*init);
+  // Known contradictory (an :init the translation already rejects) only through an
+  // approximation; the ex-falso rule has then declared the goal, as a step of it would.
+  close(*init);
   // A goal query that no state can satisfy (e.g. decided false while grounding, or a value
   // no effect produces) needs no search.
   for (size_t g = 0; g < task_.goal().size(); ++g)
@@ -152,6 +155,13 @@ void Planner::setup(const KnowledgeState& init) {
     if (any)
       for (auto [a, pos] : set.literals) relevant_[a] = 1;
   }
+  is_automatic_.assign(task_.actions().size(), 0);
+  automatic_.clear();
+  for (ActionId a = 0; a < static_cast<ActionId>(task_.actions().size()); ++a)
+    if (task_.actions()[a].automatic) {
+      is_automatic_[a] = 1;
+      automatic_.push_back(a);
+    }
   action_order_.resize(task_.actions().size());
   std::iota(action_order_.begin(), action_order_.end(), 0);
   atom_order_.resize(task_.num_atoms());
@@ -167,7 +177,10 @@ void Planner::setup(const KnowledgeState& init) {
               [&](AtomId a, AtomId b) { return ranks_.atom[a] < ranks_.atom[b]; });
   }
   if (opt_.macros) index_schemas();
-  reuse_ok_ = opt_.reuse_subplans && (opt_.reuse_with_kx || task_.kx_sets().empty());
+  // The reuse conditions regress through a step's own effects only, not through the
+  // automatic actions that close() applies after it: no reuse with them.
+  reuse_ok_ =
+      opt_.reuse_subplans && (opt_.reuse_with_kx || task_.kx_sets().empty()) && automatic_.empty();
   kx_components();
   // The reuse argument takes every state to be closed under Kx inference (true of every
   // state apply() and branch() produce); a start state given from outside may not be.

@@ -88,8 +88,8 @@ bool Planner::move_ok(const KnowledgeState& s, const Move& m) {
 }
 
 KnowledgeState Planner::do_move(const KnowledgeState& s, const Move& m) {
-  if (m.action >= 0) return apply(task_, m.action, s, &cache_);
-  auto n = branch(task_, s, m.atom, m.outcome);
+  if (m.action >= 0) return step(m.action, s);
+  auto n = outcome(s, m.atom, m.outcome);
   return n ? std::move(*n) : s;
 }
 
@@ -142,7 +142,7 @@ std::optional<int> Planner::build(const KnowledgeState& s, const Path& path, int
     }
     // A branch whose chosen continuation works without the observation is not needed.
     if (reusable(node, st[i])) continue;
-    auto other = branch(task_, st[i], m.atom, !m.outcome);
+    auto other = outcome(st[i], m.atom, !m.outcome);
     int other_node = -1;
     if (other) {
       auto o = solve(*other, m.tier, depth + 1);

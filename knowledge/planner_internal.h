@@ -115,6 +115,15 @@ class Planner {
                                     const KnowledgeState* st_t, const KnowledgeState* st_f);
   int find_reuse(const KnowledgeState& s);
 
+  // ---- automatic actions (GroundAction::automatic), planner_search.cc ----------------
+  // Applies the applicable automatic actions to a fixpoint; false when one of them was a
+  // contradiction (automatic and out of the relaxation: an ex-falso declaration).
+  bool close(KnowledgeState& s);
+  // apply() and branch() followed by close(); an outcome whose knowledge is contradictory
+  // cannot happen (nullopt, as branch() says of an outcome that contradicts a Kx set).
+  KnowledgeState step(ActionId a, const KnowledgeState& s);
+  std::optional<KnowledgeState> outcome(const KnowledgeState& s, AtomId p, bool v);
+
   // ---- successors and linear search (planner_search.cc) ------------------------------
   bool branch_allowed(const KnowledgeState& s, AtomId p, bool v);
   template <typename F>
@@ -178,9 +187,11 @@ class Planner {
   int goal_node_ = -1;
   std::vector<Macro> macros_;
   TieRanks ranks_;  // empty unless PlannerOptions::structural_ties or goal_role_ties
-  std::vector<ActionId> action_order_;                                   // actions by rank (or id)
-  std::vector<AtomId> atom_order_;                                       // atoms by rank (or id)
-  std::vector<int> schema_of_;                                           // per action
+  std::vector<ActionId> action_order_;  // actions by rank (or id)
+  std::vector<ActionId> automatic_;     // GroundAction::automatic, by id
+  std::vector<char> is_automatic_;      // per action
+  std::vector<AtomId> atom_order_;      // atoms by rank (or id)
+  std::vector<int> schema_of_;          // per action
   std::vector<std::vector<std::vector<std::vector<ActionId>>>> by_arg_;  // [schema][pos][object]
   std::vector<std::vector<ActionId>> of_schema_;                         // per schema
   std::unordered_set<KnowledgeState, StateHash> dead_;

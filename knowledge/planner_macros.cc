@@ -60,7 +60,7 @@ void Planner::learn_macro(const KnowledgeState& from, const std::vector<Move>& m
     KnowledgeState cur = from;
     for (ActionId a : cand) {
       if (!applicable(task_, a, cur, &cache_)) return false;
-      cur = apply(task_, a, cur, &cache_);
+      cur = step(a, cur);
     }
     if (tier_goal(cur, tier)) return true;
     return ff_.evaluate(cur, tier_facts_[tier], nullptr) < h;
@@ -197,7 +197,7 @@ std::optional<std::vector<Move>> Planner::try_macros(const KnowledgeState& s, in
             applies = false;
             break;
           }
-          cur = apply(task_, a, cur, &cache_);
+          cur = step(a, cur);
         }
         if (!applies || cur == s || (!dead_.empty() && dead_.count(cur))) continue;
         ++stats_.generated;

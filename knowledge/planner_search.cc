@@ -8,26 +8,66 @@
 
 namespace kvp::knowledge::planner_internal {
 
+// ---- automatic actions --------------------------------------------------------------
+
+bool Planner::close(KnowledgeState& s) {
+  if (automatic_.empty()) return true;
+  // Rules only add knowledge, so passes until none changes the state reach the fixpoint.
+  for (bool fired = true; fired;) {
+    fired = false;
+    for (ActionId a : automatic_) {
+      const GroundAction& act = task_.actions()[a];
+      if (act.in_relaxation) {
+        // Cheap test first: a rule whose conclusions are all known changes nothing.
+        bool known = true;
+        for (const Effect& e : act.effects)
+          known = known && ((e.kind == EffectKind::kAddKf && s.kf(e.id) == Truth::kTrue) ||
+                            (e.kind == EffectKind::kAddKfNot && s.kf(e.id) == Truth::kFalse));
+        if (known) continue;
+      }
+      if (!applicable(task_, a, s, &cache_)) continue;
+      s = apply(task_, a, s, &cache_);
+      if (!act.in_relaxation) return false;
+      fired = true;
+    }
+  }
+  return true;
+}
+
+KnowledgeState Planner::step(ActionId a, const KnowledgeState& s) {
+  KnowledgeState n = apply(task_, a, s, &cache_);
+  // A contradiction after an action (only under an approximated translation) keeps the goal
+  // the ex-falso rule declared, as when the rule was a step.
+  close(n);
+  return n;
+}
+
+std::optional<KnowledgeState> Planner::outcome(const KnowledgeState& s, AtomId p, bool v) {
+  auto n = branch(task_, s, p, v);
+  if (n && !close(*n)) return std::nullopt;
+  return n;
+}
+
 // ---- successors ---------------------------------------------------------------------
 
 bool Planner::branch_allowed(const KnowledgeState& s, AtomId p, bool v) {
   if (!relevant_[p] || !can_branch(s, p)) return false;
   if (dead_.empty()) return true;
-  auto other = branch(task_, s, p, !v);
+  auto other = outcome(s, p, !v);
   return !other || !dead_.count(*other);
 }
 
 template <typename F>
 void Planner::successors(const KnowledgeState& s, const FFHeuristic::Helpful* only, F&& f) {
   auto try_action = [&](ActionId a) {
-    if (!applicable(task_, a, s, &cache_)) return;
-    KnowledgeState n = apply(task_, a, s, &cache_);
+    if (is_automatic_[a] || !applicable(task_, a, s, &cache_)) return;
+    KnowledgeState n = step(a, s);
     f(Move{a, -1, false, 0}, std::move(n));
   };
   auto try_branch = [&](AtomId p) {
     for (bool v : {true, false}) {
       if (!branch_allowed(s, p, v)) continue;
-      auto n = branch(task_, s, p, v);
+      auto n = outcome(s, p, v);
       if (n) f(Move{-1, p, v, 0}, std::move(*n));
     }
   };

@@ -87,6 +87,7 @@ RelaxedTask::RelaxedTask(const Task& task) : task_(task) {
   for (AtomId a : task.initial().kw) branchable[a] = 1;
   for (ActionId id = 0; id < static_cast<ActionId>(task.actions().size()); ++id) {
     const auto& a = task.actions()[id];
+    if (!a.in_relaxation) continue;
     Op op;
     op.action = id;
     op.cost = a.cost;

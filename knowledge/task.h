@@ -163,6 +163,16 @@ struct GroundAction {
   std::vector<Effect> effects;  ///< unconditional
   std::vector<ConditionalEffect> conditional;
   int cost = 1;
+  /// False: left out of the delete relaxation (FF heuristic, helpful actions). For actions
+  /// that are sound only where the knowledge is contradictory (the PDDL front end's ex-falso
+  /// declarations): the relaxation reaches every sensed literal both ways, so they would be
+  /// the cheapest relaxed route to any goal and flatten the heuristic.
+  bool in_relaxation = true;
+  /// True: an inference rule, not a step. The planner applies every such action that is
+  /// applicable after each step and branch, to a fixpoint, and never searches it as a step
+  /// (the PDDL front end's unit propagation of static clauses; an automatic action that is
+  /// also out of the relaxation marks the knowledge contradictory: that outcome cannot happen).
+  bool automatic = false;
 };
 
 /// Exclusive-or knowledge: exactly one of the literals holds (atom, positive?).

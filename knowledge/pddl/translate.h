@@ -71,6 +71,15 @@ struct TranslateOptions {
   /// goal known" (such knowledge describes no world state, so the branch that led to it never
   /// happens and needs no plan). Off: the planner plans for those impossible outcomes too.
   bool ex_falso = true;
+  /// Whether the ex-falso actions are part of the planner's delete relaxation
+  /// (knowledge::GroundAction::in_relaxation). Off (the default): the relaxation, which reaches
+  /// both outcomes of every sensing, would otherwise reach the goal by a contradiction next to
+  /// any sensing action, and the heuristic would say nothing about the real goal.
+  bool ex_falso_in_heuristic = false;
+  /// The inference actions of kept constraints (unit propagation, ex falso) are automatic
+  /// (knowledge::GroundAction::automatic): the planner closes every state under them instead
+  /// of searching them as steps (cost 0 in the relaxation). Off: steps of cost 1, as before.
+  bool inference_as_closure = true;
   /// Conditions whose disjunctive normal form has more terms than this are rejected.
   std::size_t max_dnf_terms = 64;
 };

@@ -104,6 +104,11 @@ void Translator::exactly_one_sets() {
 // knowledge state; it changes no world atom, so a plan step of it is knowledge-only (left out
 // of PDDL plans, Translation::kNoSource). Sound; as complete as unit propagation.
 void Translator::propagation_actions() {
+  auto mark_inference = [&](kn::GroundAction& a) {
+    if (!options_.inference_as_closure) return;
+    a.automatic = true;
+    a.cost = 0;  // free in the relaxation too: the planner applies it without a step
+  };
   std::size_t made = 0;
   // Ex falso: knowledge under which a kept constraint is false describes no world state (the
   // inferred literals are entailed by :init and the observations), so the branch that led
@@ -126,6 +131,8 @@ void Translator::propagation_actions() {
     a.name = std::move(name);
     a.pre = std::move(pre);
     a.effects = goal_effects;
+    a.in_relaxation = options_.ex_falso_in_heuristic;
+    mark_inference(a);
     b_.add_action(std::move(a));
     out_.source_action.push_back(Translation::kNoSource);
     ++contradictions;
@@ -173,6 +180,7 @@ void Translator::propagation_actions() {
                                     atom_[static_cast<std::size_t>(c[k].atom)], kn::kNoObject});
       const kn::AtomId at = atom_[static_cast<std::size_t>(c[k].atom)];
       a.effects.push_back(c[k].positive ? kn::Effect::add_kf(at) : kn::Effect::add_kf_not(at));
+      mark_inference(a);
       b_.add_action(std::move(a));
       out_.source_action.push_back(Translation::kNoSource);
       ++made;
@@ -214,6 +222,7 @@ void Translator::propagation_actions() {
       for (kn::GroundAction* a : {&most, &least}) {
         if (a == &most && most.effects.empty()) continue;
         if (a == &least && sensed_[static_cast<std::size_t>(set[i].atom)]) continue;
+        mark_inference(*a);
         b_.add_action(std::move(*a));
         out_.source_action.push_back(Translation::kNoSource);
         ++made_exactly_one;

@@ -6,6 +6,7 @@ add_executable(kvp_pddl_tests
   errors_test.cc
   gpt_form_test.cc
   grounder_test.cc
+  inference_closure_test.cc
   no_overclaim_test.cc
   initial_states_test.cc
   parser_test.cc

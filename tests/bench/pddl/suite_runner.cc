@@ -7,9 +7,11 @@
 // Usage: kvp_pddl_suite_runner [--time-limit S=10] [--suite DIR] [--family F]...
 //                              [--memory-limit MB=0 (none)]
 //                              [--static-oneofs-as-constraints | --oneofs-as-constraints]
-//                              [--no-ex-falso]
-// The last ones select TranslateOptions::exactly_one (default Kx sets) and switch off
-// TranslateOptions::ex_falso, for comparisons.
+//                              [--no-ex-falso] [--ex-falso-in-heuristic]
+//                              [--inference-as-steps]
+// The last ones select TranslateOptions::exactly_one (default Kx sets), switch off
+// TranslateOptions::ex_falso and TranslateOptions::inference_as_closure, and switch on
+// TranslateOptions::ex_falso_in_heuristic, for comparisons.
 // Exit status: 0 when no plan failed validation, 1 otherwise, 77 when the suite is absent.
 #include <fmt/core.h>
 #include <poll.h>
@@ -57,6 +59,8 @@ std::string one_line(std::string s, std::size_t max = 120) {
 
 // Child side: solve, write one tab-separated record to `fd`.
 bool g_ex_falso = true;
+bool g_ex_falso_in_heuristic = false;
+bool g_inference_as_closure = true;
 kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
     kvp::pddl::TranslateOptions::ExactlyOne::kKx;
 
@@ -84,6 +88,8 @@ void write_record(int fd, std::string record) {
   opt.memory_limit_mb = memory_mb > 0 ? static_cast<std::size_t>(memory_mb) : 0;
   opt.translate.exactly_one = g_exactly_one;
   opt.translate.ex_falso = g_ex_falso;
+  opt.translate.ex_falso_in_heuristic = g_ex_falso_in_heuristic;
+  opt.translate.inference_as_closure = g_inference_as_closure;
   // As kvp-plan: when solve_pddl cannot return 0.3 s after a limit (releasing a large search
   // space, a phase that cannot be interrupted), the child reports the limit and exits.
   opt.on_unresponsive = [fd](const std::string& reason, std::size_t) {
@@ -219,6 +225,10 @@ int main(int argc, char** argv) {
       only.insert(argv[++i]);
     } else if (a == "--no-ex-falso") {
       g_ex_falso = false;
+    } else if (a == "--inference-as-steps") {
+      g_inference_as_closure = false;
+    } else if (a == "--ex-falso-in-heuristic") {
+      g_ex_falso_in_heuristic = true;
     } else if (a == "--static-oneofs-as-constraints") {
       g_exactly_one = kvp::pddl::TranslateOptions::ExactlyOne::kStaticAsConstraints;
     } else if (a == "--oneofs-as-constraints") {
@@ -229,7 +239,7 @@ int main(int argc, char** argv) {
       fmt::print(stderr,
                  "usage: kvp_pddl_suite_runner [--time-limit S] [--suite DIR] [--family F]... "
                  "[--memory-limit MB] [--static-oneofs-as-constraints | --oneofs-as-constraints] "
-                 "[--no-ex-falso]\n");
+                 "[--no-ex-falso] [--ex-falso-in-heuristic] [--inference-as-steps]\n");
       return 2;
     }
   }
