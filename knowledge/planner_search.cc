@@ -10,6 +10,34 @@ namespace kvp::knowledge::planner_internal {
 
 // ---- automatic actions --------------------------------------------------------------
 
+namespace {
+
+// A fast first test of a rule's precondition: false as soon as a K / !K literal fails. Other
+// kinds of conditions are left to applicable().
+bool literal_pre_holds(const std::vector<Condition>& pre, const KnowledgeState& s) {
+  for (const Condition& c : pre) {
+    switch (c.kind) {
+      case CondKind::kK:
+        if (s.kf(c.id) != Truth::kTrue) return false;
+        break;
+      case CondKind::kKNot:
+        if (s.kf(c.id) != Truth::kFalse) return false;
+        break;
+      case CondKind::kNotK:
+        if (s.kf(c.id) == Truth::kTrue) return false;
+        break;
+      case CondKind::kNotKNot:
+        if (s.kf(c.id) == Truth::kFalse) return false;
+        break;
+      default:
+        break;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 bool Planner::close(KnowledgeState& s) {
   if (automatic_.empty()) return true;
   // Rules only add knowledge, so passes until none changes the state reach the fixpoint.
@@ -17,6 +45,7 @@ bool Planner::close(KnowledgeState& s) {
     fired = false;
     for (ActionId a : automatic_) {
       const GroundAction& act = task_.actions()[a];
+      if (!literal_pre_holds(act.pre, s)) continue;
       if (act.in_relaxation) {
         // Cheap test first: a rule whose conclusions are all known changes nothing.
         bool known = true;

@@ -13,7 +13,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: kvp-pddl-solve DOMAIN.pddl PROBLEM.pddl [--time-limit S] [--memory-limit MB] "
-    "[--json | --dot]\n";
+    "[--json | --dot] [--inference-as-steps] [--ex-falso-in-heuristic]\n";
 
 }  // namespace
 
@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
         return 2;
       }
       options.memory_limit_mb = static_cast<std::size_t>(mb);
+    } else if (a == "--inference-as-steps") {  // TranslateOptions, for comparisons
+      options.translate.inference_as_closure = false;
+    } else if (a == "--ex-falso-in-heuristic") {
+      options.translate.ex_falso_in_heuristic = true;
     } else if (a == "--json" || a == "--dot") {
       format = a.substr(2);
     } else if (!a.empty() && a[0] == '-') {
