@@ -66,7 +66,9 @@ std::optional<int> Planner::solve(const KnowledgeState& s, int tier, int depth) 
     }
     if (path.reuse >= 0) ++stats_.reused;
     if (opt_.eliminate_redundant) eliminate(s, path);
-    if (opt_.shortcut_window > 1) shortcut(s, path);
+    // Not with automatic actions: shortcut_windows replays a run with apply() alone, so its
+    // states would lack what close() adds after every step.
+    if (opt_.shortcut_window > 1 && automatic_.empty()) shortcut(s, path);
     auto node = build(s, path, depth);
     if (node || limit_hit_) return node;
     // A branch outcome turned out unsolvable (now in dead_): search again around it.
