@@ -155,13 +155,9 @@ void Planner::setup(const KnowledgeState& init) {
     if (any)
       for (auto [a, pos] : set.literals) relevant_[a] = 1;
   }
-  is_automatic_.assign(task_.actions().size(), 0);
   automatic_.clear();
   for (ActionId a = 0; a < static_cast<ActionId>(task_.actions().size()); ++a)
-    if (task_.actions()[a].automatic) {
-      is_automatic_[a] = 1;
-      automatic_.push_back(a);
-    }
+    if (task_.actions()[a].automatic) automatic_.push_back(a);
   action_order_.resize(task_.actions().size());
   std::iota(action_order_.begin(), action_order_.end(), 0);
   atom_order_.resize(task_.num_atoms());

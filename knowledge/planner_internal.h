@@ -190,7 +190,6 @@ class Planner {
   TieRanks ranks_;  // empty unless PlannerOptions::structural_ties or goal_role_ties
   std::vector<ActionId> action_order_;  // actions by rank (or id)
   std::vector<ActionId> automatic_;     // GroundAction::automatic, by id
-  std::vector<char> is_automatic_;      // per action
   std::vector<AtomId> atom_order_;      // atoms by rank (or id)
   std::vector<int> schema_of_;          // per action
   std::vector<std::vector<std::vector<std::vector<ActionId>>>> by_arg_;  // [schema][pos][object]

@@ -89,7 +89,7 @@ bool Planner::branch_allowed(const KnowledgeState& s, AtomId p, bool v) {
 template <typename F>
 void Planner::successors(const KnowledgeState& s, const FFHeuristic::Helpful* only, F&& f) {
   auto try_action = [&](ActionId a) {
-    if (is_automatic_[a] || !applicable(task_, a, s, &cache_)) return;
+    if (task_.actions()[a].automatic || !applicable(task_, a, s, &cache_)) return;
     KnowledgeState n = step(a, s);
     f(Move{a, -1, false, 0}, std::move(n));
   };
