@@ -115,6 +115,9 @@ struct Engine::Record {
   bool acked = false;
   std::optional<TimePoint> idle_since;  // the agent reports not running our acked step
   bool querying = false;                // asking the agent for the step's result
+  // The step's agent was lost (liveliness, heartbeats): it may only be unreachable (a stalled
+  // server or network) and still run the step, so the step waits for it (lost_agent_wait).
+  std::optional<TimePoint> agent_lost_at;
   TimePoint queried_at{};
   // Replanning waits until then (back-off), then starts; the failure that caused it.
   std::optional<TimePoint> replan_at;
@@ -586,6 +589,7 @@ void Engine::dispatch(Record& r, uint32_t node, TimePoint now) {
   r.resends = 0;
   r.acked = false;
   r.querying = false;
+  r.agent_lost_at.reset();
   r.idle_since.reset();
   const auto* agent = agents_.find(r.robot, n.role);
   r.agent_incarnation = agent ? agent->last.agent_incarnation : 0;
@@ -661,6 +665,11 @@ void Engine::on_step_result(const msg::StepResult& result, TimePoint now) {
   }
   Record& r = *rp;
   if (result.robot_id != r.robot || result.role != r.plan->nodes[*r.node].role) return;
+  if (r.agent_lost_at) {  // it answers: reachable after all
+    r.agent_lost_at.reset();
+    spdlog::info("request {}: agent {} is back (it answered)", r.request.request_id,
+                 agent_name(result.robot_id, result.role));
+  }
   if (r.probing) {
     r.probing = false;
     const bool this_step = result.request_id == r.request.request_id &&
@@ -761,6 +770,7 @@ void Engine::step_failed(Record& r, const std::string& why, bool can_replan, Tim
   }
   r.node.reset();
   r.querying = false;
+  r.agent_lost_at.reset();
   r.adopted_step = false;
   r.replan_after_step = false;
   spdlog::info("request {}: {}", r.request.request_id, reason);
@@ -839,6 +849,14 @@ void Engine::on_agent_status(const msg::AgentStatus& status, TimePoint now) {
       restarted.push_back(&r);
       continue;
     }
+    if (r.agent_lost_at) {
+      // The same agent run is back: ask what became of the step (it answers from its ledger;
+      // a command it never received is then sent again under the same id, never a new one).
+      r.agent_lost_at.reset();
+      spdlog::info("request {}: agent {} is back", r.request.request_id,
+                   agent_name(status.robot_id, status.role));
+      query_result(r, now);
+    }
     const bool ours = status.current_incarnation == r.command_incarnation &&
                       status.current_command_id == r.command_id;
     const bool ended_ours =
@@ -879,16 +897,41 @@ void Engine::on_agent_lost(const std::string& robot, msg::Role role, TimePoint n
   for (Record* r : affected) {
     if (r->canceling) {
       finish(*r, msg::RequestState::kCanceled, r->status.reason + " (agent lost while stopping)");
-    } else {
-      // Replanning for the same robot cannot help while its agent is gone; another robot may.
-      robot_holder_.erase(robot);
-      r->robot.clear();
-      step_failed(*r,
-                  fmt::format("agent {} lost during step {}", agent_name(robot, role),
-                              r->plan->nodes[*r->node].step_id),
-                  r->request.robot_ids.empty(), now);
+    } else if (!r->agent_lost_at) {
+      r->agent_lost_at = now;
+      spdlog::info("request {}: agent {} lost during step {}; waiting {:.1f} s for it to return",
+                   r->request.request_id, agent_name(robot, role), r->plan->nodes[*r->node].step_id,
+                   config_.lost_agent_wait);
     }
   }
+}
+
+void Engine::give_up_lost_step(Record& r, TimePoint now) {
+  const std::string robot = r.robot;
+  const std::string why =
+      fmt::format("agent {} lost during step {}", agent_name(robot, r.plan->nodes[*r.node].role),
+                  r.plan->nodes[*r.node].step_id);
+  // Another robot may take the request over only when nothing of it can have happened on this
+  // one: the executed history is replayed onto the new robot's plan, and what this robot did
+  // (an object lifted into its hand) is not the new robot's. A step the agent acknowledged
+  // may be running still, with nobody to stop it.
+  const bool ran_here =
+      r.acked || std::any_of(r.executed.begin(), r.executed.end(), [&](const auto& e) {
+        return e.robot_id == robot && e.state == msg::NodeState::kDone;
+      });
+  if (!r.request.robot_ids.empty() || ran_here) {
+    step_failed(
+        r,
+        r.request.robot_ids.empty()
+            ? why + fmt::format("; not moved to another robot: steps of it ran on {}", robot)
+            : why,
+        false, now);
+    return;
+  }
+  // Replanning for the same robot cannot help while its agent is gone; another robot may.
+  robot_holder_.erase(robot);
+  r.robot.clear();
+  step_failed(r, why, true, now);
 }
 
 void Engine::on_tick(TimePoint now) {
@@ -910,6 +953,12 @@ void Engine::on_tick(TimePoint now) {
       if (now - r.cancel_started > std::chrono::duration<double>(config_.stop_timeout)) {
         finish(r, msg::RequestState::kCanceled,
                r.status.reason + " (the agent did not confirm the stop in time)");
+      }
+      continue;
+    }
+    if (r.agent_lost_at) {
+      if (now - *r.agent_lost_at > std::chrono::duration<double>(config_.lost_agent_wait)) {
+        give_up_lost_step(r, now);
       }
       continue;
     }

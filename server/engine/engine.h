@@ -51,6 +51,8 @@ struct EngineConfig {
                                    ///< server asks it for the step's result
   double stop_timeout = 3.0;       ///< s to wait for an agent to confirm a stop
   double robot_wait = 5.0;         ///< s to wait for a requested robot's agents to appear
+  double lost_agent_wait = 1.0;    ///< s a step whose agent was lost waits for it to come back
+                                   ///< (then the server asks what became of the step)
   double replan_backoff = 0.5;     ///< s before the first replanning, doubled for each next one
   uint32_t default_max_replans = 3;
   size_t finished_kept = 1000;  ///< finished requests remembered (duplicate detection)
@@ -141,6 +143,8 @@ class Engine {
   /// An adopted step the agent reports it never ran: send it again under this run's id.
   void resume_unrun_step(Record& r, const std::string& why, TimePoint now);
   void replan_or_fail(Record& r, const std::string& reason, TimePoint now);
+  /// The agent of `r`'s step was lost and has not come back within lost_agent_wait.
+  void give_up_lost_step(Record& r, TimePoint now);
   /// Remembers a finished request's status, the last `finished_kept` of them.
   void keep_finished(const msg::ExecutionStatus& status, uint64_t fingerprint);
   void start_planning(Record& r, TimePoint now);

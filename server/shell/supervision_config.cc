@@ -28,7 +28,7 @@ std::expected<void, std::string> parse_supervision(const YAML::Node& node, const
       {"robot_wait", &config.robot_wait},         {"agent_stale_after", &config.agent_stale_after},
       {"ack_timeout", &config.ack_timeout},       {"query_period", &config.query_period},
       {"idle_grace", &config.idle_grace},         {"stop_timeout", &config.stop_timeout},
-      {"replan_backoff", &config.replan_backoff},
+      {"replan_backoff", &config.replan_backoff}, {"lost_agent_wait", &config.lost_agent_wait},
   };
   for (const auto& kv : node) {
     const auto key = kv.first.as<std::string>("");

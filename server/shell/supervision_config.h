@@ -4,6 +4,7 @@
 //   supervision:
 //     robot_wait: 5          # s a request waits for its robot's agents to be discovered
 //     agent_stale_after: 2   # s without a heartbeat before an agent counts as lost
+//     lost_agent_wait: 1     # s a step whose agent was lost waits for the agent to return
 //     ack_timeout: 1         # s without STEP_ACCEPTED before a command is re-sent
 //     max_resends: 5         # re-sends before the server asks whether the command arrived
 //     query_period: 1        # s between queries for a result not yet received
@@ -27,8 +28,8 @@ namespace kvp::server {
 
 /// The keys the section accepts, for error messages.
 inline constexpr const char* kSupervisionKeys =
-    "robot_wait, agent_stale_after, ack_timeout, max_resends, query_period, idle_grace, "
-    "stop_timeout, replan_backoff";
+    "robot_wait, agent_stale_after, lost_agent_wait, ack_timeout, max_resends, query_period, "
+    "idle_grace, stop_timeout, replan_backoff";
 
 /// Reads `node` into `config`; an error names the file, line and column and the key.
 std::expected<void, std::string> parse_supervision(const YAML::Node& node, const std::string& path,

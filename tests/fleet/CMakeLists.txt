@@ -21,7 +21,7 @@ add_dependencies(kvp_robot_fleet kvp-server kvp-sim kvp-agent kvp)
 kvp_warnings(kvp_robot_fleet)
 
 # The multi-role agent and dispatch with queues: a few processes, well under 30 s.
-add_executable(kvp_fleet_tests fleet_dispatch_test.cc agent_roles_test.cc)
+add_executable(kvp_fleet_tests fleet_dispatch_test.cc agent_roles_test.cc server_stall_test.cc)
 target_link_libraries(kvp_fleet_tests PRIVATE kvp_robot_fleet GTest::gtest_main)
 kvp_warnings(kvp_fleet_tests)
 kvp_discover_tests(kvp_fleet_tests LABELS integration fleet TIMEOUT 300)

@@ -315,8 +315,68 @@ TEST_F(EngineTest, LostAgentFailsTheRequestOfItsRobot) {
   engine->on_plan(line_plan(out.jobs[0], 2), now);
   engine->on_step_result(result_of(out.commands.back(), msg::StepState::kRunning), now);
   engine->on_agent_lost("r1", msg::Role::kArm, now);
+  // It may be unreachable only: the step waits for it, then the request fails.
+  EXPECT_FALSE(msg::is_terminal(out.last_state()));
+  advance(std::chrono::milliseconds(static_cast<int>(config.lost_agent_wait * 1000) + 50));
   EXPECT_EQ(out.last_state(), msg::RequestState::kFailed);
   EXPECT_NE(out.statuses.back().reason.find("lost"), std::string::npos);
+  EXPECT_EQ(out.terminal_count("q"), 1);
+}
+
+TEST_F(EngineTest, AnAgentBackAfterALossIsAskedAboutItsStepAndTheRequestGoesOn) {
+  beat();
+  engine->on_request(request("q", true), now);
+  engine->on_plan(line_plan(out.jobs[0], 2), now);
+  const auto step = out.commands.back();
+  engine->on_step_result(result_of(step, msg::StepState::kRunning), now);
+  engine->on_agent_lost("r1", msg::Role::kArm, now);  // e.g. this server stalled a moment
+  advance(100ms);
+  beat();  // the same agent run
+  ASSERT_EQ(out.commands.back().kind, msg::CommandKind::kQuery);
+  EXPECT_EQ(out.commands.back().command_id, step.command_id);
+  engine->on_step_result(result_of(step, msg::StepState::kSucceeded), now);
+  EXPECT_EQ(out.commands.back().action, "a1");
+  EXPECT_EQ(out.commands.back().robot_id, "r1");
+  EXPECT_EQ(out.jobs.size(), 1u) << "no replanning";
+  advance(std::chrono::milliseconds(static_cast<int>(config.lost_agent_wait * 1000) + 50));
+  EXPECT_FALSE(msg::is_terminal(out.last_state()));
+  complete();
+  EXPECT_EQ(out.last_state(), msg::RequestState::kSucceeded);
+}
+
+TEST_F(EngineTest, ARequestWhoseRobotRanStepsIsNotMovedToAnotherRobotWhenItsAgentIsLost) {
+  engine = std::make_unique<Engine>(out, config, std::vector<std::string>{"r1", "r2"});
+  beat("r1");
+  beat("r2");
+  engine->on_request(request("q", true, {}), now);
+  engine->on_plan(line_plan(out.jobs[0], 2), now);
+  const std::string robot = out.commands.back().robot_id;
+  complete();  // a0 ran on `robot` (it may have lifted something into its hand)
+  engine->on_step_result(result_of(out.commands.back(), msg::StepState::kRunning), now);
+  const size_t sent = out.commands.size();
+  engine->on_agent_lost(robot, msg::Role::kArm, now);
+  advance(std::chrono::milliseconds(static_cast<int>(config.lost_agent_wait * 1000) + 50));
+  EXPECT_EQ(out.last_state(), msg::RequestState::kFailed);
+  EXPECT_NE(out.statuses.back().reason.find("not moved to another robot"), std::string::npos)
+      << out.statuses.back().reason;
+  EXPECT_EQ(out.jobs.size(), 1u);
+  EXPECT_EQ(out.commands.size(), sent) << "nothing sent to the other robot";
+}
+
+TEST_F(EngineTest, AFirstStepNeverAcknowledgedMovesToAnotherRobotWhenItsAgentIsLost) {
+  engine = std::make_unique<Engine>(out, config, std::vector<std::string>{"r1", "r2"});
+  beat("r1");
+  beat("r2");
+  engine->on_request(request("q", true, {}), now);
+  engine->on_plan(line_plan(out.jobs[0], 1), now);
+  const std::string robot = out.commands.back().robot_id;
+  engine->on_agent_lost(robot, msg::Role::kArm, now);
+  advance(std::chrono::milliseconds(static_cast<int>(config.lost_agent_wait * 1000) + 50));
+  ASSERT_EQ(out.jobs.size(), 2u) << "replanned for another robot";
+  engine->on_plan(line_plan(out.jobs[1], 1), now);
+  EXPECT_NE(out.commands.back().robot_id, robot);
+  complete();
+  EXPECT_EQ(out.last_state(), msg::RequestState::kSucceeded);
 }
 
 TEST_F(EngineTest, SilentAgentIsDetectedByMissingHeartbeats) {
@@ -324,7 +384,8 @@ TEST_F(EngineTest, SilentAgentIsDetectedByMissingHeartbeats) {
   engine->on_request(request("q", true), now);
   engine->on_plan(line_plan(out.jobs[0], 2), now);
   engine->on_step_result(result_of(out.commands.back(), msg::StepState::kRunning), now);
-  for (int i = 0; i < 25 && !msg::is_terminal(out.last_state()); ++i) advance(100ms);
+  // agent_stale_after, then lost_agent_wait.
+  for (int i = 0; i < 40 && !msg::is_terminal(out.last_state()); ++i) advance(100ms);
   EXPECT_EQ(out.last_state(), msg::RequestState::kFailed);
 }
 

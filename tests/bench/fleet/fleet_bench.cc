@@ -16,10 +16,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <numeric>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <tuple>
 #include <vector>
@@ -67,6 +69,40 @@ Spread spread(std::vector<long> v) {
 
 double mib(long kib) { return kib / 1024.0; }
 
+// Lines of `text` holding `a` and then `b`.
+size_t count_lines(const std::string& text, const std::string& a, const std::string& b) {
+  size_t n = 0, at = 0;
+  while (at < text.size()) {
+    size_t end = text.find('\n', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view line(text.data() + at, end - at);
+    const size_t i = line.find(a);
+    n += i != std::string_view::npos && line.find(b, i + a.size()) != std::string_view::npos;
+    at = end + 1;
+  }
+  return n;
+}
+
+// A failed request is rare and its cause is in the logs the fleet deletes on exit: the servers'
+// output and every agent's execution log (the steps it started, in order).
+void keep_failure_logs(test::RobotFleet& fleet, const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  for (size_t i = 0; i < 2; ++i) {
+    if (auto* server = fleet.server(i)) {
+      test::write_file(fs::path(dir) / fmt::format("server{}.log", i + 1), server->output());
+    }
+  }
+  for (const auto& entry : fs::directory_iterator(fleet.dir(), ec)) {
+    if (entry.path().extension() == ".jsonl") {
+      fs::copy_file(entry.path(), fs::path(dir) / entry.path().filename(),
+                    fs::copy_options::overwrite_existing, ec);
+    }
+  }
+  std::fprintf(stderr, "failure: servers' and agents' logs kept in %s\n", dir.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,6 +113,7 @@ int main(int argc, char** argv) {
   int timeout_s = 1800;
   int stall_s = 120;
   std::string stall_dump = "fleet-bench-stall.log";
+  std::string failure_dir = "fleet-bench-failure";
   app.add_option("--robots", robots, "robots (one agent process each)")->capture_default_str();
   app.add_option("--requests", requests, "execute requests")->capture_default_str();
   app.add_option("--containers", containers,
@@ -89,6 +126,10 @@ int main(int argc, char** argv) {
                  "servers' logs written to --stall-dump")
       ->capture_default_str();
   app.add_option("--stall-dump", stall_dump, "file for the servers' logs of a stalled run")
+      ->capture_default_str();
+  app.add_option("--failure-dir", failure_dir,
+                 "directory for the servers' logs and the agents' execution logs when a request "
+                 "fails")
       ->capture_default_str();
   app.add_option("--max-participant-index", max_index,
                  "Discovery/MaxAutoParticipantIndex for every process (0: the default, 119)");
@@ -187,7 +228,10 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(20ms);
     }
     // A wave's failures leave containers where the next wave does not expect them.
-    if (states[msg::RequestState::kSucceeded] != ended) break;
+    if (states[msg::RequestState::kSucceeded] != ended) {
+      keep_failure_logs(fleet, failure_dir);
+      break;
+    }
   }
   const double run_s = std::chrono::duration<double>(Clock::now() - t0).count();
   const auto rss_end = rss_now(fleet);
@@ -221,6 +265,15 @@ int main(int argc, char** argv) {
       std::count_if(across.begin(), across.end(), [](const auto& e) { return e.second > 1; });
   fmt::print("| (request, revision, step) started more than once, any server run | {} |\n",
              across_twice);
+  // False losses (a stalled server sees every lease expire at once) and how they ended.
+  size_t lost = 0, back = 0;
+  for (size_t i = 0; i < 2; ++i) {
+    if (auto* server = fleet.server(i)) {
+      lost += count_lines(server->output(), ": agent ", " lost during step ");
+      back += count_lines(server->output(), ": agent ", " is back");
+    }
+  }
+  fmt::print("| agents lost during a step / back within lost_agent_wait | {} / {} |\n", lost, back);
   fmt::print("| wall time, first request sent to last ended | {:.1f} s |\n", run_s);
   fmt::print("| requests/s | {:.2f} |\n", ended / run_s);
   fmt::print("| robots used / requests per robot (min/median/max) | {} / {}/{}/{} |\n",
