@@ -8,7 +8,8 @@
 
 namespace kvp::knowledge {
 
-std::vector<std::vector<int>> goal_agenda(const RelaxedTask& r, const KnowledgeState& init) {
+std::vector<std::vector<int>> goal_agenda(const RelaxedTask& r, const KnowledgeState& init,
+                                          bool latest) {
   const auto& goals = r.goal_facts();
   const int ng = static_cast<int>(goals.size());
   if (ng == 0) return {{}};
@@ -164,6 +165,22 @@ std::vector<std::vector<int>> goal_agenda(const RelaxedTask& r, const KnowledgeS
     int last = 0;
     for (int j = 0; j < ng; ++j)
       if (goals[j] >= 0) last = std::max(last, tier[j]);
+    // Latest tiers: a goal waits until a goal that must follow it is next; one that nothing
+    // must follow waits for the last tier (goals[j] < 0 are there anyway).
+    if (!changed && latest) {
+      std::vector<int> late(ng, last);
+      bool moved = true;
+      for (int round = 0; moved && round <= ng; ++round) {
+        moved = false;
+        for (int j = 0; j < ng; ++j)
+          for (int i : before[j])
+            if (late[j] - 1 < late[i]) {
+              late[i] = late[j] - 1;
+              moved = true;
+            }
+      }
+      tier = late;
+    }
     for (int j = 0; j < ng; ++j)
       if (goals[j] < 0) tier[j] = last;
     std::vector<std::vector<int>> out(last + 1);

@@ -19,6 +19,17 @@ namespace kvp::knowledge {
 /// The necessary (landmark) orders are merged with goal-consistent preferences (achievers
 /// that would rest on something the goal must change are set aside) when the union is
 /// acyclic. With no ordering found the result is one tier with every goal.
-std::vector<std::vector<int>> goal_agenda(const RelaxedTask& relaxed, const KnowledgeState& init);
+///
+/// `latest` places each goal in the latest tier its orders allow (as late as possible: one
+/// tier before the earliest goal that must follow it, the last tier if none must) instead of
+/// the earliest (as soon as possible: one tier after the latest goal that must precede it).
+/// The number of tiers and every order are the same; only unconstrained goals move. Why it
+/// matters (tests/bench/README.md, "Issue 15, sixth pass"): in a stack rearrangement, a
+/// block whose goal place lies under another stack was a first-tier goal, so the first search
+/// dug that stack out completely and parked every block of it; placed late, the stack it must
+/// carry is built first, most blocks go straight to their goal, and the random stacks n = 12
+/// seed 4 take 18 pick-ups (the optimum) instead of 23.
+std::vector<std::vector<int>> goal_agenda(const RelaxedTask& relaxed, const KnowledgeState& init,
+                                          bool latest = false);
 
 }  // namespace kvp::knowledge

@@ -110,7 +110,7 @@ std::optional<KnowledgeState> Planner::consistent_initial_state() {
 
 void Planner::setup(const KnowledgeState& init) {
   if (opt_.goal_agenda) {
-    tiers_ = goal_agenda(relaxed_, init);
+    tiers_ = goal_agenda(relaxed_, init, opt_.latest_goal_tiers);
   } else {
     std::vector<int> all;
     for (int i = 0; i < static_cast<int>(task_.goal().size()); ++i) all.push_back(i);

@@ -41,7 +41,10 @@ struct PlannerOptions {
   /// Plan from this state instead of the task's initial state (not owned; must outlive plan()).
   /// The server uses it to replan from the knowledge reached during execution.
   const KnowledgeState* start = nullptr;
-  bool goal_agenda = true;          ///< order goals by landmarks (off: one search for all)
+  bool goal_agenda = true;  ///< order goals by landmarks (off: one search for all)
+  /// Each goal in the latest tier its orders allow rather than the earliest (goal_agenda.h):
+  /// a goal nothing must follow no longer forces the first searches to clear its place.
+  bool latest_goal_tiers = true;
   bool hill_climbing = true;        ///< enforced hill-climbing with helpful actions first
   bool eliminate_redundant = true;  ///< greedy action elimination on linear segments
   /// Window shortcuts after elimination (knowledge/plan_shortcut.h): a stretch of at most this

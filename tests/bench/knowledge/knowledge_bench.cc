@@ -1,8 +1,9 @@
 // Knowledge-level planner benchmark: the stacking family (MOBILE MANIPULATION, n = 1..30) and
 // FORCE SENSING (n = 1..20), with the symbolic oracle. Prints two tables (tests/bench/README.md).
 // Usage: kvp_knowledge_bench [--max-stacking N] [--max-force N] [--validate-force-up-to N]
-//          [--structural-ties 1] [--print-stacking N]
-// --structural-ties 1 plans with PlannerOptions::structural_ties; --print-stacking N prints the
+//          [--structural-ties 1] [--latest-goal-tiers 0] [--print-stacking N]
+// --structural-ties 1 plans with PlannerOptions::structural_ties, --latest-goal-tiers 0 without
+// PlannerOptions::latest_goal_tiers (before issue 15's sixth pass); --print-stacking N prints the
 // plan of stacking-N (diagnosis of plan lengths).
 #include <fmt/format.h>
 
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
       validate_force = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--structural-ties"))
       options.structural_ties = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--latest-goal-tiers"))
+      options.latest_goal_tiers = std::atoi(argv[i + 1]) != 0;
     else if (!std::strcmp(argv[i], "--print-stacking"))
       print_stacking = std::atoi(argv[i + 1]);
   }

@@ -6,12 +6,16 @@
 // Usage: kvp_stacking_bench [--families seed,reverse,transfer,transfer-reversed,random]
 //          [--sizes 4,6,8,10,20,30] [--seeds K] [--time-limit S] [--permute] [--exact-up-to N]
 //          [--no-macros] [--structural-ties | --id-ties] [--no-role-ties] [--shortcut-window W]
+//          [--earliest-goal-tiers] [--print-plans]
 // --no-macros plans without the plateau-escaping macros (PlannerOptions::macros), the planner
 // before issue 15's third pass, for before/after rows from one binary. --structural-ties
 // breaks the search's ties by structural ranks (PlannerOptions::structural_ties); --no-role-ties
 // turns off the goal-role tie order (PlannerOptions::goal_role_ties), the planner before issue
 // 15's fourth pass; --id-ties the order by ids within a role; --shortcut-window 0 plans without
-// the window shortcuts (PlannerOptions::shortcut_window, issue 15's fifth pass).
+// the window shortcuts (PlannerOptions::shortcut_window, issue 15's fifth pass);
+// --earliest-goal-tiers puts each goal in its earliest agenda tier (PlannerOptions::
+// latest_goal_tiers off, the planner before issue 15's sixth pass); --print-plans prints every
+// solved plan before its row.
 // Exit status 1 when a plan fails validation or an optimum formula disagrees with exhaustive
 // search.
 #include <fmt/format.h>
@@ -67,6 +71,8 @@ bool g_macros = true;
 bool g_structural_ties = PlannerOptions{}.structural_ties;
 int g_shortcut_window = PlannerOptions{}.shortcut_window;
 bool g_role_ties = true;
+bool g_latest_tiers = PlannerOptions{}.latest_goal_tiers;
+bool g_print_plans = false;
 
 Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   Run out;
@@ -87,6 +93,7 @@ Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
   opt.structural_ties = g_structural_ties;
   opt.shortcut_window = g_shortcut_window;
   opt.goal_role_ties = g_role_ties;
+  opt.latest_goal_tiers = g_latest_tiers;
   timespec c0{}, c1{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
   PlanResult r = plan(c->task, oracle, opt);
@@ -143,6 +150,10 @@ int main(int argc, char** argv) {
       g_shortcut_window = std::atoi(next().c_str());
     else if (!std::strcmp(argv[i], "--no-role-ties"))
       g_role_ties = false;
+    else if (!std::strcmp(argv[i], "--earliest-goal-tiers"))
+      g_latest_tiers = false;
+    else if (!std::strcmp(argv[i], "--print-plans"))
+      g_print_plans = true;
   }
   auto dt = read_text_file(std::string(KVP_DOMAINS_DIR) + "/mobile_manipulation.kvp");
   if (!dt) return 2;

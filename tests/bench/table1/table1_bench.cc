@@ -6,6 +6,7 @@
 // and swept-checked); the options below only vary them:
 //   kvp_table1_bench [--min 1] [--max 12] [--time-limit 300] [--table-top 0.10] [--ik-seeds 4]
 //   [--standoff 0.5] [--table-depth 0.4] [--no-plan-motions] [--validate] [--shortcut-window W]
+//   [--earliest-goal-tiers]
 //                    [--only isVisible|isReachableLocation|isFreeVolume]  (diagnosis)
 #include <algorithm>
 #include <chrono>
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
   bool role_ties = true;  // --no-role-ties: ties by ids only (before issue 15's fourth pass)
   bool structural = k::PlannerOptions{}.structural_ties;      // --structural-ties / --id-ties
   int shortcut_window = k::PlannerOptions{}.shortcut_window;  // --shortcut-window W (0: off)
+  bool latest_tiers = k::PlannerOptions{}.latest_goal_tiers;  // --earliest-goal-tiers: off
   std::string only;  // diagnosis: geometry for this extern only
   c::WorldLayoutOptions layout;
   c::GeometricOracleOptions oracle_options;
@@ -111,11 +113,13 @@ int main(int argc, char** argv) {
       structural = false;
     } else if (a == "--shortcut-window" && i + 1 < argc) {
       shortcut_window = std::atoi(argv[++i]);
+    } else if (a == "--earliest-goal-tiers") {
+      latest_tiers = false;
     } else {
       std::fprintf(stderr,
                    "usage: kvp_table1_bench [--min N] [--max N] [--time-limit S] [--validate] "
                    "[--no-macros] [--no-role-ties] [--structural-ties | --id-ties] "
-                   "[--shortcut-window W]\n");
+                   "[--shortcut-window W] [--earliest-goal-tiers]\n");
       return 2;
     }
   }
@@ -163,6 +167,7 @@ int main(int argc, char** argv) {
     options.goal_role_ties = role_ties;
     options.structural_ties = structural;
     options.shortcut_window = shortcut_window;
+    options.latest_goal_tiers = latest_tiers;
     OnlyOracle only_oracle(oracle, only);
     auto result = only.empty() ? k::plan(compiled->task, oracle, options)
                                : k::plan(compiled->task, only_oracle, options);
