@@ -12,6 +12,7 @@ add_executable(kvp_knowledge_tests
   stacking_scale_test.cc
   role_ranks_test.cc
   plan_shortcut_test.cc
+  goal_agenda_test.cc
   ${PROJECT_SOURCE_DIR}/tests/bench/knowledge/stacking_families.cc
 )
 # stacking_random_test.cc uses the benchmark's stack generator and exhaustive optimum.

@@ -62,9 +62,11 @@ void expect_near_optimal(const bench::StackingInstance& inst, uint64_t seed) {
   }
 }
 
+// With the earliest goal tiers (PlannerOptions::latest_goal_tiers off) four of these 70 were
+// over 1.25x (n = 7 seed 1: 13 pick-ups, optimum 9; n = 12 seed 4: 23, optimum 18).
 TEST(StackingRandom, SeededRandomStacksWithinQuarterOfOptimum) {
-  for (int n = 8; n <= 12; ++n)
-    for (uint64_t seed = 1; seed <= 3; ++seed)
+  for (int n = 6; n <= 12; ++n)
+    for (uint64_t seed = 1; seed <= 10; ++seed)
       expect_near_optimal(bench::make_family("random", n, seed), seed);
 }
 
