@@ -110,6 +110,7 @@ Run run(const ast::Domain& domain, const std::string& text, double time_limit) {
     SymbolicOracle check(c->oracle);
     out.valid = validate(c->task, r.plan, check).ok;
     out.pickups = 0;
+    if (g_print_plans) fmt::print("{}\n", to_text(c->task, r.plan));
     for (const auto& node : r.plan.nodes())
       if (node.kind == PlanNode::Kind::kStep && c->task.actions()[node.action].name == "pickUp")
         ++out.pickups;
