@@ -167,10 +167,16 @@ std::vector<std::vector<int>> goal_agenda(const RelaxedTask& r, const KnowledgeS
       if (goals[j] >= 0) last = std::max(last, tier[j]);
     // Latest tiers: a goal waits until a goal that must follow it is next; one that nothing
     // must follow waits for the last tier (goals[j] < 0 are there anyway).
+    // Except that a goal one of whose achievers also achieves a goal of an earlier tier stays
+    // with that goal (not before its own earliest tier; both false now): putting a held
+    // container on its target also empties the hand, and a first tier of "hand empty" alone
+    // would put it down anywhere and grasp it again (tests/server/core_test.cc,
+    // ReplansFromTheExecutedHistory). A goal true now (the empty hand before a stacking task)
+    // pulls nothing: every placement achieves it.
     if (!changed && latest) {
       std::vector<int> late(ng, last);
       bool moved = true;
-      for (int round = 0; moved && round <= ng; ++round) {
+      for (int round = 0; moved && round <= 2 * ng; ++round) {
         moved = false;
         for (int j = 0; j < ng; ++j)
           for (int i : before[j])
@@ -178,6 +184,23 @@ std::vector<std::vector<int>> goal_agenda(const RelaxedTask& r, const KnowledgeS
               late[i] = late[j] - 1;
               moved = true;
             }
+        if (moved) continue;
+        for (int j = 0; j < ng; ++j) {
+          if (goals[j] < 0 || initially[goals[j]]) continue;
+          for (int o : r.achievers()[goals[j]]) {
+            if (!op_ok[o]) continue;
+            for (int h = 0; h < ng; ++h) {
+              if (h == j || goals[h] < 0 || initially[goals[h]] || late[h] >= late[j]) continue;
+              const auto& add = ops[o].add;
+              if (std::find(add.begin(), add.end(), goals[h]) == add.end()) continue;
+              const int t = std::max(tier[j], late[h]);
+              if (t < late[j]) {
+                late[j] = t;
+                moved = true;
+              }
+            }
+          }
+        }
       }
       tier = late;
     }
