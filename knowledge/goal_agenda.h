@@ -23,7 +23,10 @@ namespace kvp::knowledge {
 /// `latest` places each goal in the latest tier its orders allow (as late as possible: one
 /// tier before the earliest goal that must follow it, the last tier if none must) instead of
 /// the earliest (as soon as possible: one tier after the latest goal that must precede it).
-/// The number of tiers and every order are the same; only unconstrained goals move. Why it
+/// The number of tiers and every order are the same; only goals with slack move. Exception: a
+/// goal one of whose relaxed achievers also achieves a goal of an earlier tier (neither true in
+/// `init`) stays with that goal, so a held object is put in place together with emptying the
+/// hand rather than set down anywhere first. Why it
 /// matters (tests/bench/README.md, "Issue 15, sixth pass"): in a stack rearrangement, a
 /// block whose goal place lies under another stack was a first-tier goal, so the first search
 /// dug that stack out completely and parked every block of it; placed late, the stack it must

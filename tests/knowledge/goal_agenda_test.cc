@@ -59,5 +59,29 @@ TEST(GoalAgenda, LatestTiersPutTheTopOfEveryGoalStackLast) {
   EXPECT_GT(moved, 0);  // the two orders differ somewhere, else this tests nothing
 }
 
+// FORCE SENSING replanned with c1 already in the hand: the empty hand must come before c2's
+// placement, and putting c1 on the target achieves both c1's goal and the empty hand, so c1's
+// goal stays in the empty hand's tier instead of waiting for the last one (a first tier of the
+// empty hand alone puts c1 down anywhere and grasps it again).
+TEST(GoalAgenda, LatestTiersKeepAGoalWithTheEarlierGoalItsAchieverAlsoReaches) {
+  auto c = testing::compile_deploy("force_sensing.kvp", "problems/force-02.kvp");
+  const Task& task = c.task;
+  ActionId grasp = -1;
+  for (ActionId a = 0; a < static_cast<ActionId>(task.actions().size()); ++a)
+    if (task.action_name(a) == "grasp(c1, source)") grasp = a;
+  ASSERT_GE(grasp, 0);
+  SymbolicOracle oracle(c.oracle);
+  ExternCache ext(task, oracle);
+  ASSERT_TRUE(applicable(task, grasp, task.initial_state(), &ext));
+  const KnowledgeState holding = apply(task, grasp, task.initial_state(), &ext);
+  RelaxedTask relaxed(task);
+  const auto late = goal_agenda(relaxed, holding, true);
+  ASSERT_EQ(task.goal().size(), 3u);  // on(c1, target), on(c2, target), handEmpty
+  ASSERT_GE(late.size(), 2u);
+  const auto t = tier_of(late, 3);
+  EXPECT_LT(t[2], t[1]);  // the empty hand before c2 is grasped and placed
+  EXPECT_EQ(t[0], t[2]);  // c1 placed with it
+}
+
 }  // namespace
 }  // namespace kvp::knowledge
