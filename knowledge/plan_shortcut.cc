@@ -26,7 +26,7 @@ struct Found {
 // The best shortcut of a stretch starting at i, over the actions of [i, hi).
 Found search(const Task& task, const std::vector<KnowledgeState>& st,
              const std::vector<ActionId>& actions, size_t i, size_t hi, ExternEvaluator* ext,
-             std::vector<Node>& nodes, ShortcutStats& stats) {
+             const StepFunction& step, std::vector<Node>& nodes, ShortcutStats& stats) {
   std::unordered_map<KnowledgeState, int, StateHash> target;  // state -> the latest j
   for (size_t j = i + 1; j <= hi; ++j) target[st[j]] = static_cast<int>(j);
   std::vector<ActionId> cand;
@@ -48,7 +48,7 @@ Found search(const Task& task, const std::vector<KnowledgeState>& st,
     for (ActionId a : cand) {
       if (!applicable(task, a, nodes[q].state, ext)) continue;
       ++stats.applications;
-      KnowledgeState next = apply(task, a, nodes[q].state, ext);
+      KnowledgeState next = step(a, nodes[q].state);
       if (seen.count(next)) continue;
       seen.emplace(next, static_cast<int>(nodes.size()));
       nodes.push_back({std::move(next), static_cast<int>(q), a, d + 1});
@@ -62,18 +62,21 @@ Found search(const Task& task, const std::vector<KnowledgeState>& st,
 std::vector<ActionId> shortcut_windows(const Task& task, const KnowledgeState& start,
                                        std::vector<ActionId> actions, ExternEvaluator* ext,
                                        int window, const std::function<bool()>& stop,
-                                       ShortcutStats* stats) {
+                                       ShortcutStats* stats, const StepFunction& step_fn) {
   ShortcutStats local;
   ShortcutStats& s = stats ? *stats : local;
   if (window < 2) return actions;
+  const StepFunction step = step_fn ? step_fn : [&](ActionId a, const KnowledgeState& from) {
+    return apply(task, a, from, ext);
+  };
   std::vector<KnowledgeState> st{start};
-  for (ActionId a : actions) st.push_back(apply(task, a, st.back(), ext));
+  for (ActionId a : actions) st.push_back(step(a, st.back()));
   std::vector<Node> nodes;
   size_t i = 0;
   while (i < actions.size()) {
     if (stop && stop()) break;
     const size_t hi = std::min(actions.size(), i + static_cast<size_t>(window));
-    Found f = search(task, st, actions, i, hi, ext, nodes, s);
+    Found f = search(task, st, actions, i, hi, ext, step, nodes, s);
     if (f.saving <= 0) {
       ++i;
       continue;
@@ -84,8 +87,7 @@ std::vector<ActionId> shortcut_windows(const Task& task, const KnowledgeState& s
     actions.erase(actions.begin() + static_cast<long>(i), actions.begin() + f.end);
     actions.insert(actions.begin() + static_cast<long>(i), repl.begin(), repl.end());
     st.resize(i + 1);
-    for (size_t k = i; k < actions.size(); ++k)
-      st.push_back(apply(task, actions[k], st.back(), ext));
+    for (size_t k = i; k < actions.size(); ++k) st.push_back(step(actions[k], st.back()));
     ++s.shortcuts;
     s.steps_saved += f.saving;
   }

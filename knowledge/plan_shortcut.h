@@ -35,12 +35,19 @@ struct ShortcutStats {
   long applications = 0;  ///< actions applied by the searches
 };
 
+/// The state a step leads to; the planner's includes the closure under automatic actions
+/// (GroundAction::automatic), which apply() alone leaves out. Called only for applicable
+/// actions.
+using StepFunction = std::function<KnowledgeState(ActionId, const KnowledgeState&)>;
+
 /// `actions` must be applicable in sequence from `start`; the result is too, is no longer, and
 /// ends in the same state. `window` (>= 2) bounds the stretch length; `stop` (may be empty) is
-/// polled once per position and ends the pass early with what was found so far.
+/// polled once per position and ends the pass early with what was found so far. `step` (empty:
+/// apply()) replays every action, so "the same state" is the state under that semantics.
 std::vector<ActionId> shortcut_windows(const Task& task, const KnowledgeState& start,
                                        std::vector<ActionId> actions, ExternEvaluator* ext,
                                        int window, const std::function<bool()>& stop,
-                                       ShortcutStats* stats = nullptr);
+                                       ShortcutStats* stats = nullptr,
+                                       const StepFunction& step = {});
 
 }  // namespace kvp::knowledge

@@ -46,8 +46,8 @@ struct PlannerOptions {
   bool eliminate_redundant = true;  ///< greedy action elimination on linear segments
   /// Window shortcuts after elimination (knowledge/plan_shortcut.h): a stretch of at most this
   /// many steps between branches is replaced by a shorter reordering of its actions reaching
-  /// the same knowledge state. 0 or 1: off; off too in a task with automatic actions
-  /// (GroundAction::automatic), whose closure the pass does not replay.
+  /// the same knowledge state (replayed with the closure under automatic actions,
+  /// GroundAction::automatic, as the search does). 0 or 1: off.
   int shortcut_window = 6;
   bool reuse_subplans = true;  ///< reuse solved sub-plans across branches
   /// Plateau-escaping macros (Coles & Smith's Marvin): an action sequence that got hill-climbing

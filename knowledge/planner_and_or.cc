@@ -66,9 +66,7 @@ std::optional<int> Planner::solve(const KnowledgeState& s, int tier, int depth) 
     }
     if (path.reuse >= 0) ++stats_.reused;
     if (opt_.eliminate_redundant) eliminate(s, path);
-    // Not with automatic actions: shortcut_windows replays a run with apply() alone, so its
-    // states would lack what close() adds after every step.
-    if (opt_.shortcut_window > 1 && automatic_.empty()) shortcut(s, path);
+    if (opt_.shortcut_window > 1) shortcut(s, path);
     auto node = build(s, path, depth);
     if (node || limit_hit_) return node;
     // A branch outcome turned out unsolvable (now in dead_): search again around it.
@@ -144,8 +142,12 @@ void Planner::shortcut(const KnowledgeState& s, Path& path) {
       run.push_back(path.moves[k].action);
       cur = do_move(cur, path.moves[k]);
     }
-    run = shortcut_windows(task_, run_start, std::move(run), &cache_, opt_.shortcut_window,
-                           [this] { return out_of_limits(); });
+    // Replayed through step(): with automatic actions, the states compared include what
+    // close() adds after every step, as in the plan's execution.
+    run = shortcut_windows(
+        task_, run_start, std::move(run), &cache_, opt_.shortcut_window,
+        [this] { return out_of_limits(); }, nullptr,
+        [this](ActionId a, const KnowledgeState& from) { return step(a, from); });
     for (ActionId a : run) out.push_back(Move{a, -1, false, tier});
   }
   path.moves = std::move(out);
