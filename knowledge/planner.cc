@@ -43,8 +43,9 @@ PlanResult Planner::run() {
   }
   setup(*init);
   // Known contradictory (an :init the translation already rejects) only through an
-  // approximation; the ex-falso rule has then declared the goal, as a step of it would.
-  close(*init);
+  // approximation; the ex-falso rule has then declared the goal, as a step of it would. The
+  // reuse argument (planner_reuse.cc) takes every state to be a closed, possible one.
+  if (!close(*init)) reuse_ok_ = false;
   // A goal query that no state can satisfy (e.g. decided false while grounding, or a value
   // no effect produces) needs no search.
   for (size_t g = 0; g < task_.goal().size(); ++g)
@@ -158,6 +159,27 @@ void Planner::setup(const KnowledgeState& init) {
   automatic_.clear();
   for (ActionId a = 0; a < static_cast<ActionId>(task_.actions().size()); ++a)
     if (task_.actions()[a].automatic) automatic_.push_back(a);
+  closure_writes_.assign(task_.num_atoms(), 0);
+  for (ActionId a : automatic_)
+    for (const Effect& e : task_.actions()[a].effects)
+      if (e.on_atom()) closure_writes_[e.id] = 1;
+  if (!automatic_.empty() && opt_.monotone_knowledge) {
+    // Only Kx inference and the automatic rules (sound inference both) change the Kf of an
+    // atom no step's effect names.
+    std::vector<char> monotone(task_.num_atoms(), 1);
+    auto unmark = [&](const std::vector<Effect>& effects) {
+      for (const Effect& e : effects)
+        if (e.kind == EffectKind::kAddKf || e.kind == EffectKind::kAddKfNot ||
+            e.kind == EffectKind::kDelKf || e.kind == EffectKind::kDelKfNot)
+          monotone[e.id] = 0;
+    };
+    for (const auto& a : task_.actions()) {
+      if (a.automatic) continue;
+      unmark(a.effects);
+      for (const auto& ce : a.conditional) unmark(ce.effects);
+    }
+    ff_.set_monotone_atoms(std::move(monotone));
+  }
   action_order_.resize(task_.actions().size());
   std::iota(action_order_.begin(), action_order_.end(), 0);
   atom_order_.resize(task_.num_atoms());
@@ -173,11 +195,9 @@ void Planner::setup(const KnowledgeState& init) {
               [&](AtomId a, AtomId b) { return ranks_.atom[a] < ranks_.atom[b]; });
   }
   if (opt_.macros) index_schemas();
-  // The reuse conditions regress through a step's own effects only, not through the
-  // automatic actions that close() applies after it: no reuse with them.
-  reuse_ok_ =
-      opt_.reuse_subplans && (opt_.reuse_with_kx || task_.kx_sets().empty()) && automatic_.empty();
   kx_components();
+  reuse_ok_ = opt_.reuse_subplans && (opt_.reuse_with_kx || task_.kx_sets().empty()) &&
+              (automatic_.empty() || (opt_.reuse_with_closure && closure_keeps_reuse_sound()));
   // The reuse argument takes every state to be closed under Kx inference (true of every
   // state apply() and branch() produce); a start state given from outside may not be.
   if (!task_.kx_sets().empty()) {

@@ -73,6 +73,17 @@ struct PlannerOptions {
   /// component its conditions touch to be the same (planner_internal.h, ReuseCond). Off: no reuse
   /// in tasks with Kx sets (the behaviour before).
   bool reuse_with_kx = true;
+  /// Also when the task has automatic actions (GroundAction::automatic, applied to a fixpoint
+  /// after every step and branch): a reused sub-plan's regressed conditions must then survive
+  /// that closure (planner_reuse.cc, Planner::absorb). Off: no reuse in such tasks (the
+  /// behaviour before).
+  bool reuse_with_closure = true;
+  /// In a task with automatic actions: the FF heuristic takes knowledge of an atom that no
+  /// step changes (only sound inference adds to it) as final, so it no longer plans to
+  /// observe a known atom again and branch to its other value (FFHeuristic::
+  /// set_monotone_atoms). After a bad outcome in wumpus that optimism sent the search around
+  /// plateaus of h = 4-5 for tens of thousands of expansions. Off: the plain relaxation.
+  bool monotone_knowledge = true;
   /// Re-searches from one state after a found path's branch outcome proved unsolvable (each
   /// marks one more state dead). Reaching the bound is a limit (kLimitReached), never a proof.
   int and_or_attempts = 10'000;

@@ -107,6 +107,8 @@ class Planner {
   bool comps_match(const ReuseCond& r, const KnowledgeState& s,
                    const std::vector<uint64_t>* hashes) const;
   bool reusable(int node, const KnowledgeState& s);
+  bool closure_keeps_reuse_sound() const;
+  bool survives_closure(const Condition& c) const;
   bool absorb(int next, const KnowledgeState& post, Conds& rest, std::vector<int>& comps);
   void exact_atom(AtomId a, const KnowledgeState& s, bool with_kw, Conds& out);
   std::optional<ReuseCond> step_w(ActionId id, const KnowledgeState& s, const KnowledgeState& post,
@@ -190,6 +192,7 @@ class Planner {
   TieRanks ranks_;  // empty unless PlannerOptions::structural_ties or goal_role_ties
   std::vector<ActionId> action_order_;  // actions by rank (or id)
   std::vector<ActionId> automatic_;     // GroundAction::automatic, by id
+  std::vector<char> closure_writes_;    // per atom: some automatic action's effect sets its Kf
   std::vector<AtomId> atom_order_;      // atoms by rank (or id)
   std::vector<int> schema_of_;          // per action
   std::vector<std::vector<std::vector<std::vector<ActionId>>>> by_arg_;  // [schema][pos][object]

@@ -77,6 +77,42 @@ bool Planner::reusable(int node, const KnowledgeState& s) {
   return r && comps_match(*r, s, nullptr) && holds_all(task_, r->w, s, &cache_);
 }
 
+// ---- reuse under the closure (automatic actions) ------------------------------------
+//
+// With automatic actions, a step leads from s to close(apply(a, s)) and a branch outcome to
+// close(branch(s, p, v)). The regression in step_w and branch_w goes through apply() and
+// branch() only; what makes it sound under the closure as well:
+// - the closure only adds knowledge (Kf of atoms, by the rules' add(Kf) effects), and in a
+//   state that a real execution reaches it never contradicts what is known (the rules are
+//   sound inference), so every K, K(!) and Kw query that holds before it holds after it;
+// - it touches no atom of a Kx component, so a component's state after a step is still a
+//   function of its state before (what absorb() pins);
+// - a regressed query that the closure could make false (!K, !K(!), !Kw of an atom a rule
+//   sets, or an extern one, whose footprint may hold such atoms) is not regressed: the node
+//   gets no reuse condition (survives_closure).
+// Impossible states, where a rule may overwrite knowledge, are never executed: the
+// validator's world states see none of them.
+
+// Whether the rules fit that argument.
+bool Planner::closure_keeps_reuse_sound() const {
+  for (ActionId id : automatic_) {
+    const GroundAction& a = task_.actions()[id];
+    if (!a.foralls.empty() || !a.conditional.empty()) return false;
+    for (const Effect& e : a.effects)
+      if ((e.kind != EffectKind::kAddKf && e.kind != EffectKind::kAddKfNot) ||
+          comp_of_atom_[e.id] >= 0)
+        return false;
+  }
+  return true;
+}
+
+bool Planner::survives_closure(const Condition& c) const {
+  if (automatic_.empty()) return true;
+  if (c.is_extern()) return false;
+  if (!c.is_atom_query() || !closure_writes_[c.id]) return true;
+  return c.kind == CondKind::kK || c.kind == CondKind::kKNot || c.kind == CondKind::kKw;
+}
+
 // Prepares the regression of `next` (the successor's condition; `post` is the state the
 // step or branch leads to, from which the successor must be reusable). A query on an atom of
 // a Kx component is decided by the component's state (Kf and Kw once the atom is known), and
@@ -95,6 +131,7 @@ bool Planner::absorb(int next, const KnowledgeState& post, Conds& rest, std::vec
       // inference: Kw queries on it are regressed like any other.
       if (!kw || post.kf(c.id) != Truth::kUnknown) continue;
     }
+    if (!survives_closure(c)) return false;
     rest.push_back(c);
   }
   return true;

@@ -232,6 +232,12 @@ void FFHeuristic::use_ranks(const TieRanks& ranks) {
   action_rank_ = ranks.action;
 }
 
+void FFHeuristic::set_monotone_atoms(std::vector<char> atoms) {
+  monotone_ = std::move(atoms);
+  blocked_.assign(r_.num_facts(), 0);
+  block_stamp_ = 0;
+}
+
 int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal, Helpful* helpful) {
   ++evaluations_;
   const auto& ops = r_.ops();
@@ -253,10 +259,21 @@ int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal,
     supporter_[f] = -1;
     push(0, f);
   }
+  const bool blocking = !monotone_.empty();
+  if (blocking) {
+    ++block_stamp_;
+    for (AtomId a = 0; a < static_cast<AtomId>(monotone_.size()); ++a) {
+      if (!monotone_[a]) continue;
+      const Truth t = s.kf(a);
+      if (t == Truth::kTrue) blocked_[3 * a + 1] = block_stamp_;
+      if (t == Truth::kFalse) blocked_[3 * a] = block_stamp_;
+    }
+  }
   auto fire = [&](int o) {
     int c = op_cost_[o] + op_base_cost_[o];
     for (int i = add_begin_[o], e = add_begin_[o + 1]; i < e; ++i) {
       int g = add_flat_[i];
+      if (blocking && blocked_[g] == block_stamp_) continue;
       if (c < cost_[g]) {
         cost_[g] = c;
         supporter_[g] = o;

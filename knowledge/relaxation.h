@@ -92,6 +92,11 @@ class FFHeuristic {
   /// Break h_add ties by these fact and operator ranks, and order helpful actions by action
   /// rank, instead of by id (knowledge/tie_ranks.h). Without it: ids.
   void use_ranks(const TieRanks& ranks);
+  /// Atoms (per atom, 1: marked) whose knowledge, once a state has it, is never lost nor
+  /// reversed. From a state that knows a marked atom, the fact of its other value is then
+  /// unreachable, where the relaxation alone would reach it (observing the atom again, then a
+  /// branch to the other outcome). Default: none marked (the plain relaxation).
+  void set_monotone_atoms(std::vector<char> atoms);
 
  private:
   const RelaxedTask& r_;
@@ -107,6 +112,9 @@ class FFHeuristic {
   std::vector<std::pair<int, int>> heap_;  // (cost, key of the fact), a min-heap
   std::vector<int> key_, fact_of_key_;     // tie-break key per fact (identity or rank)
   std::vector<int> action_rank_;           // empty: helpful actions in id order
+  std::vector<char> monotone_;             // set_monotone_atoms; empty: none
+  std::vector<int> blocked_;               // == block_stamp_: unreachable in this evaluation
+  int block_stamp_ = 0;
   int stamp_ = 0;
   long evaluations_ = 0;
 };

@@ -58,7 +58,11 @@ struct PddlSolveOptions {
   /// (knowledge::PlannerOptions::and_or_attempts); reaching it is a `kLimit`.
   int and_or_attempts = 10'000;
   const std::atomic<bool>* cancel = nullptr;  ///< Not owned; checked by the watchdog.
-  TranslateOptions translate;                 ///< How constructs beyond PKS are handled.
+  /// knowledge::PlannerOptions::reuse_with_closure and shortcut_window, to measure them
+  /// both ways (the suite runner's --no-reuse-with-closure, --shortcut-window).
+  bool reuse_with_closure = true;
+  int shortcut_window = 6;
+  TranslateOptions translate;  ///< How constructs beyond PKS are handled.
   /// The exact fallback run when the knowledge-level search is exhausted on an approximated
   /// translation (belief_search.h); its `cancel` is set by solve_pddl.
   BeliefSearchOptions belief_search;

@@ -1,0 +1,103 @@
+// Sub-plan reuse in tasks with automatic actions (the wumpus inference as a closure,
+// PlannerOptions::reuse_with_closure), and the heuristic that keeps known static atoms known
+// (PlannerOptions::monotone_knowledge, FFHeuristic::set_monotone_atoms).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "knowledge/extern_oracle.h"
+#include "knowledge/pddl/solve.h"
+#include "knowledge/pddl/translate.h"
+#include "knowledge/planner.h"
+#include "knowledge/relaxation.h"
+#include "test_util.h"
+
+namespace kvp::pddl {
+namespace {
+
+namespace kn = kvp::knowledge;
+
+std::string wumpus(const std::string& instance, const std::string& file) {
+  return std::string(KVP_SHARED_DATA) + "/contingent-clg/wumpus/" + instance + "/" + file;
+}
+
+Translation translate(const std::string& d, const std::string& p) {
+  auto input = load_pddl(d, p);
+  if (!input) throw std::runtime_error(input.error().to_string());
+  auto g = ground(*input);
+  if (!g) throw std::runtime_error(g.error().to_string());
+  auto t = to_knowledge_task(*g, TranslateOptions{});
+  if (!t) throw std::runtime_error(t.error().to_string());
+  return std::move(*t);
+}
+
+kn::PlanResult plan_wumpus05(bool reuse_with_closure) {
+  const Translation t = translate(wumpus("wumpus05", "d.pddl"), wumpus("wumpus05", "p.pddl"));
+  kn::SymbolicOracle oracle(kn::SymbolicRules{});
+  kn::PlannerOptions popt;
+  popt.time_limit_s = 30;
+  popt.reuse_with_closure = reuse_with_closure;
+  return kn::plan(t.task, oracle, popt);
+}
+
+// Before, reuse was off in any task with automatic actions: every search after a bad outcome
+// walked back from the start.
+TEST(ClosureReuse, Wumpus05ReusesSubPlansUnderTheClosure) {
+  if (!std::filesystem::exists(wumpus("wumpus05", "p.pddl"))) GTEST_SKIP() << "no CLG suite";
+  const kn::PlanResult with = plan_wumpus05(true);
+  ASSERT_EQ(with.status, kn::PlanStatus::kSolved) << with.reason;
+  EXPECT_GT(with.stats.reused, 0);
+  const kn::PlanResult without = plan_wumpus05(false);
+  ASSERT_EQ(without.status, kn::PlanStatus::kSolved) << without.reason;
+  EXPECT_EQ(without.stats.reused, 0);
+}
+
+// The reused sub-plans must work from the states they are reused in: the independent
+// validator checks every initial world state of wumpus07 (about 1.5 s of search).
+TEST(ClosureReuse, Wumpus07PlanWithReuseIsValidInEveryInitialState) {
+  if (!std::filesystem::exists(wumpus("wumpus07", "p.pddl"))) GTEST_SKIP() << "no CLG suite";
+  PddlSolveOptions opt;
+  opt.time_limit_s = 60;
+  auto s = solve_pddl(wumpus("wumpus07", "d.pddl"), wumpus("wumpus07", "p.pddl"), opt);
+  ASSERT_TRUE(s.has_value()) << s.error().to_string();
+  ASSERT_EQ(s->status, PddlStatus::kSolved) << s->reason;
+  EXPECT_GT(s->reused, 0);
+  ASSERT_TRUE(s->validation.has_value());
+  EXPECT_TRUE(s->validation->valid);
+  EXPECT_TRUE(s->validation->exhaustive);
+}
+
+// The door of the corridor (sense_domain.pddl) is static: once known open it stays open. The
+// plain relaxation still reaches "known closed" by sensing it again and branching.
+TEST(ClosureReuse, AKnownStaticAtomKeepsItsValueInTheHeuristic) {
+  const Translation t =
+      translate(test::data("sense_domain.pddl"), test::data("sense_problem.pddl"));
+  const kn::Task& task = t.task;
+  std::optional<kn::AtomId> door;
+  for (kn::AtomId a = 0; a < task.num_atoms(); ++a)
+    if (task.atom_name(a).find("door-open") != std::string::npos) door = a;
+  ASSERT_TRUE(door.has_value());
+  kn::KnowledgeState s = task.initial_state();
+  s.set_kf(*door, kn::Truth::kTrue);
+  const kn::RelaxedTask relaxed(task);
+  const std::vector<int> closed{relaxed.fact(kn::Condition::k_not(*door))};
+  const std::vector<int> open{relaxed.fact(kn::Condition::k(*door))};
+  ASSERT_GE(closed[0], 0);
+  kn::FFHeuristic plain(relaxed);
+  EXPECT_NE(plain.evaluate(s, closed, nullptr), kn::FFHeuristic::kInfinity);
+  kn::FFHeuristic monotone(relaxed);
+  std::vector<char> marked(static_cast<std::size_t>(task.num_atoms()), 0);
+  marked[static_cast<std::size_t>(*door)] = 1;
+  monotone.set_monotone_atoms(marked);
+  EXPECT_EQ(monotone.evaluate(s, closed, nullptr), kn::FFHeuristic::kInfinity);
+  EXPECT_EQ(monotone.evaluate(s, open, nullptr), 0);
+  // Unknown, both values stay reachable.
+  EXPECT_NE(monotone.evaluate(task.initial_state(), closed, nullptr), kn::FFHeuristic::kInfinity);
+}
+
+}  // namespace
+}  // namespace kvp::pddl
