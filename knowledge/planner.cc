@@ -159,6 +159,34 @@ void Planner::setup(const KnowledgeState& init) {
   automatic_.clear();
   for (ActionId a = 0; a < static_cast<ActionId>(task_.actions().size()); ++a)
     if (task_.actions()[a].automatic) automatic_.push_back(a);
+  rules_of_atom_.assign(task_.num_atoms(), {});
+  unindexed_rules_.clear();
+  for (int r = 0; r < static_cast<int>(automatic_.size()); ++r) {
+    const GroundAction& act = task_.actions()[automatic_[r]];
+    bool atoms_only = act.foralls.empty();
+    for (const Condition& c : act.pre) {
+      if (c.is_atom_query())
+        rules_of_atom_[c.id].push_back(r);
+      else
+        atoms_only = false;
+    }
+    if (!atoms_only) unindexed_rules_.push_back(r);
+  }
+  for (auto& rules : rules_of_atom_)
+    rules.erase(std::unique(rules.begin(), rules.end()), rules.end());
+  rule_queued_.assign(automatic_.size(), 0);
+  effect_atoms_.assign(automatic_.empty() ? 0 : task_.actions().size(), {});
+  for (size_t a = 0; a < effect_atoms_.size(); ++a) {
+    auto& atoms = effect_atoms_[a];
+    auto add = [&](const std::vector<Effect>& effects) {
+      for (const Effect& e : effects)
+        if (e.on_atom()) atoms.push_back(e.id);
+    };
+    add(task_.actions()[a].effects);
+    for (const auto& ce : task_.actions()[a].conditional) add(ce.effects);
+    std::sort(atoms.begin(), atoms.end());
+    atoms.erase(std::unique(atoms.begin(), atoms.end()), atoms.end());
+  }
   closure_writes_.assign(task_.num_atoms(), 0);
   for (ActionId a : automatic_)
     for (const Effect& e : task_.actions()[a].effects)

@@ -121,6 +121,14 @@ class Planner {
   // Applies the applicable automatic actions to a fixpoint; false when one of them was a
   // contradiction (automatic and out of the relaxation: an ex-falso declaration).
   bool close(KnowledgeState& s);
+  // The same fixpoint for `s` one step or branch after the closed state `before`: only the
+  // rules that read an atom whose knowledge changed are tried, then those that read what they
+  // conclude (a worklist). A pass over every rule after every step was 45 % of wumpus15's time.
+  // `touched`: the atoms the step's effects or the branch name (Kx inference may change the
+  // rest of their components too).
+  bool close_after(const KnowledgeState& before, KnowledgeState& s,
+                   const std::vector<AtomId>& touched);
+  bool try_rule(int r, KnowledgeState& s, bool& fired, KnowledgeState* prev);
   // apply() and branch() followed by close(); an outcome whose knowledge is contradictory
   // cannot happen (nullopt, as branch() says of an outcome that contradicts a Kx set).
   KnowledgeState step(ActionId a, const KnowledgeState& s);
@@ -193,8 +201,13 @@ class Planner {
   std::vector<ActionId> action_order_;  // actions by rank (or id)
   std::vector<ActionId> automatic_;     // GroundAction::automatic, by id
   std::vector<char> closure_writes_;    // per atom: some automatic action's effect sets its Kf
-  std::vector<AtomId> atom_order_;      // atoms by rank (or id)
-  std::vector<int> schema_of_;          // per action
+  std::vector<std::vector<int>> rules_of_atom_;  // per atom: indices in automatic_ reading it
+  std::vector<int> unindexed_rules_;  // indices in automatic_ reading more than atom queries
+  std::vector<char> rule_queued_;     // close_after's scratch, per index in automatic_
+  std::vector<int> rule_work_;        // close_after's scratch
+  std::vector<std::vector<AtomId>> effect_atoms_;  // per action, with automatic actions
+  std::vector<AtomId> atom_order_;                 // atoms by rank (or id)
+  std::vector<int> schema_of_;                     // per action
   std::vector<std::vector<std::vector<std::vector<ActionId>>>> by_arg_;  // [schema][pos][object]
   std::vector<std::vector<ActionId>> of_schema_;                         // per schema
   std::unordered_set<KnowledgeState, StateHash> dead_;

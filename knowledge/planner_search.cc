@@ -38,42 +38,100 @@ bool literal_pre_holds(const std::vector<Condition>& pre, const KnowledgeState& 
 
 }  // namespace
 
+// Applies rule r (an index in automatic_) if it is applicable and changes something, keeping
+// the state before in `prev` (if not null) when it does; false when it was a contradiction.
+bool Planner::try_rule(int r, KnowledgeState& s, bool& fired, KnowledgeState* prev) {
+  fired = false;
+  const ActionId a = automatic_[r];
+  const GroundAction& act = task_.actions()[a];
+  if (!literal_pre_holds(act.pre, s)) return true;
+  if (act.in_relaxation) {
+    // Cheap test first: a rule whose conclusions are all known changes nothing.
+    bool known = true;
+    for (const Effect& e : act.effects)
+      known = known && ((e.kind == EffectKind::kAddKf && s.kf(e.id) == Truth::kTrue) ||
+                        (e.kind == EffectKind::kAddKfNot && s.kf(e.id) == Truth::kFalse));
+    if (known) return true;
+  }
+  if (!applicable(task_, a, s, &cache_)) return true;
+  // A rule concluding the opposite of what is known: the knowledge is contradictory (the
+  // rules are sound inference). Applied, two such rules would undo each other forever.
+  for (const Effect& e : act.effects)
+    if ((e.kind == EffectKind::kAddKf && s.kf(e.id) == Truth::kFalse) ||
+        (e.kind == EffectKind::kAddKfNot && s.kf(e.id) == Truth::kTrue))
+      return false;
+  KnowledgeState n = apply(task_, a, s, &cache_);
+  if (prev) *prev = std::move(s);
+  s = std::move(n);
+  fired = true;
+  return act.in_relaxation;
+}
+
 bool Planner::close(KnowledgeState& s) {
   if (automatic_.empty()) return true;
   // Rules only add knowledge, so passes until none changes the state reach the fixpoint.
   for (bool fired = true; fired;) {
     fired = false;
-    for (ActionId a : automatic_) {
-      const GroundAction& act = task_.actions()[a];
-      if (!literal_pre_holds(act.pre, s)) continue;
-      if (act.in_relaxation) {
-        // Cheap test first: a rule whose conclusions are all known changes nothing.
-        bool known = true;
-        for (const Effect& e : act.effects)
-          known = known && ((e.kind == EffectKind::kAddKf && s.kf(e.id) == Truth::kTrue) ||
-                            (e.kind == EffectKind::kAddKfNot && s.kf(e.id) == Truth::kFalse));
-        if (known) continue;
-      }
-      if (!applicable(task_, a, s, &cache_)) continue;
-      s = apply(task_, a, s, &cache_);
-      if (!act.in_relaxation) return false;
-      fired = true;
+    for (int r = 0; r < static_cast<int>(automatic_.size()); ++r) {
+      bool f = false;
+      if (!try_rule(r, s, f, nullptr)) return false;
+      fired = fired || f;
     }
   }
   return true;
+}
+
+bool Planner::close_after(const KnowledgeState& before, KnowledgeState& s,
+                          const std::vector<AtomId>& touched) {
+  if (automatic_.empty()) return true;
+  rule_work_.clear();
+  auto queue_rule = [&](int r) {
+    if (rule_queued_[r]) return;
+    rule_queued_[r] = 1;
+    rule_work_.push_back(r);
+  };
+  // The readers of x and of every atom Kx inference may have changed with it, where their
+  // knowledge differs.
+  auto queue_changed = [&](AtomId x, const KnowledgeState& from, const KnowledgeState& to) {
+    auto one = [&](AtomId y) {
+      if (from.kf(y) != to.kf(y) || from.kw(y) != to.kw(y))
+        for (int r : rules_of_atom_[y]) queue_rule(r);
+    };
+    if (comp_of_atom_[x] < 0) {
+      one(x);
+      return;
+    }
+    for (AtomId y : comp_atoms_[comp_of_atom_[x]]) one(y);
+  };
+  for (AtomId x : touched) queue_changed(x, before, s);
+  for (int r : unindexed_rules_) queue_rule(r);
+  bool ok = true;
+  KnowledgeState prev;
+  while (!rule_work_.empty()) {
+    const int r = rule_work_.back();
+    rule_work_.pop_back();
+    rule_queued_[r] = 0;
+    if (!ok) continue;  // drains the queue flags
+    bool fired = false;
+    if (!try_rule(r, s, fired, &prev)) ok = false;
+    if (!fired || !ok) continue;
+    for (const Effect& e : task_.actions()[automatic_[r]].effects) queue_changed(e.id, prev, s);
+    for (int u : unindexed_rules_) queue_rule(u);
+  }
+  return ok;
 }
 
 KnowledgeState Planner::step(ActionId a, const KnowledgeState& s) {
   KnowledgeState n = apply(task_, a, s, &cache_);
   // A contradiction after an action (only under an approximated translation) keeps the goal
   // the ex-falso rule declared, as when the rule was a step.
-  close(n);
+  if (!automatic_.empty()) close_after(s, n, effect_atoms_[a]);
   return n;
 }
 
 std::optional<KnowledgeState> Planner::outcome(const KnowledgeState& s, AtomId p, bool v) {
   auto n = branch(task_, s, p, v);
-  if (n && !close(*n)) return std::nullopt;
+  if (n && !close_after(s, *n, {p})) return std::nullopt;
   return n;
 }
 
