@@ -12,6 +12,7 @@
 #include "knowledge/extern_oracle.h"
 #include "knowledge/pddl/solve.h"
 #include "knowledge/pddl/translate.h"
+#include "knowledge/plan_shortcut.h"
 #include "knowledge/planner.h"
 #include "knowledge/relaxation.h"
 #include "test_util.h"
@@ -97,6 +98,70 @@ TEST(ClosureReuse, AKnownStaticAtomKeepsItsValueInTheHeuristic) {
   EXPECT_EQ(monotone.evaluate(s, open, nullptr), 0);
   // Unknown, both values stay reachable.
   EXPECT_NE(monotone.evaluate(task.initial_state(), closed, nullptr), kn::FFHeuristic::kInfinity);
+}
+
+// Window shortcuts compare the states of the step function they are given (the planner's
+// includes the closure): here a stand-in rule "smelling at x also tells the breeze there"
+// makes the second observation redundant, which apply() alone does not see.
+TEST(ClosureReuse, WindowShortcutsReplayThroughTheGivenStep) {
+  if (!std::filesystem::exists(wumpus("wumpus05", "p.pddl"))) GTEST_SKIP() << "no CLG suite";
+  const Translation t = translate(wumpus("wumpus05", "d.pddl"), wumpus("wumpus05", "p.pddl"));
+  const kn::Task& task = t.task;
+  auto find = [&](const std::string& name) {
+    for (kn::ActionId a = 0; a < static_cast<kn::ActionId>(task.actions().size()); ++a)
+      if (task.action_name(a) == name) return a;
+    return kn::ActionId{-1};
+  };
+  auto atom = [&](const std::string& name) {
+    for (kn::AtomId a = 0; a < task.num_atoms(); ++a)
+      if (task.atom_name(a) == name) return a;
+    return kn::AtomId{-1};
+  };
+  kn::SymbolicOracle oracle(kn::SymbolicRules{});
+  kn::ExternCache ext(task, oracle);
+  const kn::KnowledgeState init = task.initial_state();
+  // Moves (breadth-first, at most 3) to a cell x where both stench and breeze are unknown,
+  // then both observed.
+  std::vector<kn::ActionId> run;
+  kn::AtomId stench = -1, breeze = -1;
+  std::vector<std::pair<kn::KnowledgeState, std::vector<kn::ActionId>>> layer{{init, {}}};
+  for (int depth = 0; depth <= 3 && run.empty(); ++depth) {
+    std::vector<std::pair<kn::KnowledgeState, std::vector<kn::ActionId>>> next;
+    for (const auto& [st, moves] : layer) {
+      for (kn::ActionId a = 0; a < static_cast<kn::ActionId>(task.actions().size()); ++a) {
+        const std::string name = task.action_name(a);
+        if (!kn::applicable(task, a, st, &ext)) continue;
+        if (name.rfind("smell_wumpus(", 0) == 0 && run.empty()) {
+          const std::string x = name.substr(13, name.size() - 14);
+          const kn::ActionId feel = find("feel-breeze(" + x + ")");
+          if (feel < 0 || !kn::applicable(task, feel, st, &ext)) continue;
+          run = moves;
+          run.push_back(a);
+          run.push_back(feel);
+          stench = atom("stench(" + x + ")");
+          breeze = atom("breeze(" + x + ")");
+        }
+        if (name.rfind("move(", 0) == 0) {
+          auto m = moves;
+          m.push_back(a);
+          next.emplace_back(kn::apply(task, a, st, &ext), std::move(m));
+        }
+      }
+    }
+    layer = std::move(next);
+  }
+  ASSERT_GE(run.size(), 2u);
+  ASSERT_GE(stench, 0);
+  ASSERT_GE(breeze, 0);
+  const kn::KnowledgeState& start = init;
+  const kn::StepFunction with_rule = [&](kn::ActionId a, const kn::KnowledgeState& s) {
+    kn::KnowledgeState n = kn::apply(task, a, s, &ext);
+    if (n.kw(stench)) n.set_kw(breeze, true);
+    return n;
+  };
+  EXPECT_EQ(kn::shortcut_windows(task, start, run, &ext, 6, {}), run);
+  const std::vector<kn::ActionId> without_feel(run.begin(), run.end() - 1);
+  EXPECT_EQ(kn::shortcut_windows(task, start, run, &ext, 6, {}, nullptr, with_rule), without_feel);
 }
 
 }  // namespace
