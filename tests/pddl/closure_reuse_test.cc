@@ -164,5 +164,111 @@ TEST(ClosureReuse, WindowShortcutsReplayThroughTheGivenStep) {
   EXPECT_EQ(kn::shortcut_windows(task, start, run, &ext, 6, {}, nullptr, with_rule), without_feel);
 }
 
+// A task where regressing a !K query through a step but not through the closure would reuse a
+// sub-plan that fails. q is observable; "K(!q) => K(w)" and "K(w), K(y) => K(x)" are
+// automatic. For q true the plan is: observe, hq, a (K y), b (needs !K x): the goal. For q false
+// the closure knows w, so after hnq and a it also knows x and b is inapplicable; e1, e2, d
+// (needs K w) reach the goal instead. The node "a, b" holds its regressed condition there (!K x, K
+// h) before the closure: it must not be reused.
+struct ClosureTrap {
+  kn::Task task;
+  kn::AtomId q, w, x, y, h, g;
+};
+
+ClosureTrap closure_trap() {
+  kn::TaskBuilder b;
+  ClosureTrap t{};
+  t.q = b.atom("q", {});
+  t.w = b.atom("w", {});
+  t.x = b.atom("x", {});
+  t.y = b.atom("y", {});
+  t.h = b.atom("h", {});
+  t.g = b.atom("g", {});
+  b.init_kw(t.q);
+  auto action = [&](std::string name, std::vector<kn::Condition> pre,
+                    std::vector<kn::Effect> effects, bool automatic) {
+    kn::GroundAction a;
+    a.name = std::move(name);
+    a.pre = std::move(pre);
+    a.effects = std::move(effects);
+    a.automatic = automatic;
+    if (automatic) a.cost = 0;
+    b.add_action(std::move(a));
+  };
+  using C = kn::Condition;
+  using E = kn::Effect;
+  action("rule_w", {C::k_not(t.q), C::not_k(t.w)}, {E::add_kf(t.w)}, true);
+  action("rule_x", {C::k(t.w), C::k(t.y), C::not_k(t.x)}, {E::add_kf(t.x)}, true);
+  action("hq", {C::k(t.q)}, {E::add_kf(t.h)}, false);
+  action("hnq", {C::k_not(t.q)}, {E::add_kf(t.h)}, false);
+  action("a", {C::k(t.h)}, {E::add_kf(t.y)}, false);
+  action("b", {C::k(t.y), C::not_k(t.x)}, {E::add_kf(t.g)}, false);
+  // The way for q false is longer than a, b, so the search plans for q true first.
+  const kn::AtomId z1 = b.atom("z1", {}), z2 = b.atom("z2", {});
+  action("e1", {C::k(t.w)}, {E::add_kf(z1)}, false);
+  action("e2", {C::k(z1)}, {E::add_kf(z2)}, false);
+  action("d", {C::k(t.w), C::k(z2)}, {E::add_kf(t.g)}, false);
+  b.add_goal(C::k(t.g));
+  b.add_goal(C::k(t.h));
+  t.task = std::move(b).build();
+  return t;
+}
+
+// The closure by the task's own rules, as an executor would apply it.
+void close_by_rules(const kn::Task& task, kn::KnowledgeState& s) {
+  for (bool fired = true; fired;) {
+    fired = false;
+    for (kn::ActionId a = 0; a < static_cast<kn::ActionId>(task.actions().size()); ++a) {
+      if (!task.actions()[a].automatic || !kn::applicable(task, a, s, nullptr)) continue;
+      s = kn::apply(task, a, s, nullptr);
+      fired = true;
+    }
+  }
+}
+
+// Runs the plan in the world where q has `value`; true when it reaches the goal.
+bool runs_to_goal(const kn::Task& task, const kn::PlanTree& plan, kn::AtomId q, bool value) {
+  kn::KnowledgeState s = task.initial_state();
+  close_by_rules(task, s);
+  for (int i = plan.root(), steps = 0; i >= 0 && steps < 100; ++steps) {
+    const kn::PlanNode& n = plan.nodes()[static_cast<std::size_t>(i)];
+    switch (n.kind) {
+      case kn::PlanNode::Kind::kGoal:
+        return kn::goal_holds(task, s, nullptr);
+      case kn::PlanNode::Kind::kStep:
+        if (!kn::applicable(task, n.action, s, nullptr)) return false;
+        s = kn::apply(task, n.action, s, nullptr);
+        close_by_rules(task, s);
+        i = n.next;
+        break;
+      case kn::PlanNode::Kind::kBranch: {
+        const bool v = n.atom == q ? value : s.kf(n.atom) == kn::Truth::kTrue;
+        if (s.kf(n.atom) == kn::Truth::kUnknown) {
+          auto o = kn::branch(task, s, n.atom, v);
+          if (!o) return false;
+          s = std::move(*o);
+          close_by_rules(task, s);
+        }
+        i = v ? n.if_true : n.if_false;
+        break;
+      }
+    }
+  }
+  return false;
+}
+
+TEST(ClosureReuse, ASubPlanWhosePreconditionTheClosureFalsifiesIsNotReused) {
+  const ClosureTrap t = closure_trap();
+  kn::SymbolicOracle oracle(kn::SymbolicRules{});
+  kn::PlannerOptions popt;
+  popt.time_limit_s = 10;
+  popt.goal_agenda = false;
+  const kn::PlanResult r = kn::plan(t.task, oracle, popt);
+  ASSERT_EQ(r.status, kn::PlanStatus::kSolved) << r.reason;
+  // The plan reuses the q-true sub-plan only where it works.
+  EXPECT_TRUE(runs_to_goal(t.task, r.plan, t.q, true));
+  EXPECT_TRUE(runs_to_goal(t.task, r.plan, t.q, false));
+}
+
 }  // namespace
 }  // namespace kvp::pddl
