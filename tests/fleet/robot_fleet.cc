@@ -102,8 +102,8 @@ RobotFleet::RobotFleet(RobotFleetOptions options) : options_(std::move(options))
   server_yaml_ = (dir_ / "server.yaml").string();
   write_file(server_yaml_, read_file(kDeploy + "/server.yaml") +
                                fmt::format("\nsupervision: {{robot_wait: 60, agent_stale_after: "
-                                           "{}}}\n",
-                                           options_.agent_lease + 1));
+                                           "{}, lost_agent_wait: {}}}\n",
+                                           options_.agent_lease + 1, options_.lost_agent_wait));
   auto p = dds::Participant::create({.domain_id = options_.domain, .config = dds_config_});
   if (p) {
     participant_.emplace(std::move(*p));

@@ -38,6 +38,8 @@ struct RobotFleetOptions {
   int max_participant_index = 0;
   /// Seconds: agents' liveliness lease; the server's agent_stale_after follows (+1 s).
   double agent_lease = 5;
+  /// Seconds a step whose agent was lost waits for it to return (supervision.lost_agent_wait).
+  double lost_agent_wait = 1;
   /// Robots stand on a grid beside the tables, r01 nearest (x 0, y 0, 0.5, ... in rows of 10
   /// going back 2 m); reversed: rN nearest and r01 farthest, so a dispatcher that ignored
   /// distance (and fell back to the robot id) would pick the farthest.
