@@ -343,6 +343,7 @@ TEST(EndToEnd, AServerKilledMidStepComesBackFromItsJournalAndFinishesTheRequest)
   ASSERT_TRUE(d.server && d.server->wait_for_line("up", 20s));
   auto outcome = handle->result().get();
   test::expect_truthful_force_sensing(outcome);
+  if (!outcome) ADD_FAILURE() << "the restarted server's log:\n" << d.server->output();
   EXPECT_TRUE(d.server->wait_for_line("interrupted ones resumed", 1s)) << d.server->output();
 
   // The restarted server serves requests again. (Not an execution from force-02's initial
