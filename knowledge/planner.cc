@@ -159,7 +159,10 @@ void Planner::setup(const KnowledgeState& init) {
   automatic_.clear();
   for (ActionId a = 0; a < static_cast<ActionId>(task_.actions().size()); ++a)
     if (task_.actions()[a].automatic) automatic_.push_back(a);
-  rules_of_atom_.assign(task_.num_atoms(), {});
+  // The closure's indexes: per atom, sized only in tasks with automatic actions (setup runs
+  // for every plan, and stacking n = 200 has tens of thousands of atoms).
+  const size_t closure_atoms = automatic_.empty() ? 0 : task_.num_atoms();
+  rules_of_atom_.assign(closure_atoms, {});
   unindexed_rules_.clear();
   for (int r = 0; r < static_cast<int>(automatic_.size()); ++r) {
     const GroundAction& act = task_.actions()[automatic_[r]];
@@ -187,7 +190,7 @@ void Planner::setup(const KnowledgeState& init) {
     std::sort(atoms.begin(), atoms.end());
     atoms.erase(std::unique(atoms.begin(), atoms.end()), atoms.end());
   }
-  closure_writes_.assign(task_.num_atoms(), 0);
+  closure_writes_.assign(closure_atoms, 0);
   for (ActionId a : automatic_)
     for (const Effect& e : task_.actions()[a].effects)
       if (e.on_atom()) closure_writes_[e.id] = 1;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -127,7 +128,7 @@ class Planner {
   // `touched`: the atoms the step's effects or the branch name (Kx inference may change the
   // rest of their components too).
   bool close_after(const KnowledgeState& before, KnowledgeState& s,
-                   const std::vector<AtomId>& touched);
+                   std::span<const AtomId> touched);
   bool try_rule(int r, KnowledgeState& s, bool& fired, KnowledgeState* prev);
   // apply() and branch() followed by close(); an outcome whose knowledge is contradictory
   // cannot happen (nullopt, as branch() says of an outcome that contradicts a Kx set).

@@ -82,7 +82,7 @@ bool Planner::close(KnowledgeState& s) {
 }
 
 bool Planner::close_after(const KnowledgeState& before, KnowledgeState& s,
-                          const std::vector<AtomId>& touched) {
+                          std::span<const AtomId> touched) {
   if (automatic_.empty()) return true;
   rule_work_.clear();
   auto queue_rule = [&](int r) {
@@ -131,7 +131,8 @@ KnowledgeState Planner::step(ActionId a, const KnowledgeState& s) {
 
 std::optional<KnowledgeState> Planner::outcome(const KnowledgeState& s, AtomId p, bool v) {
   auto n = branch(task_, s, p, v);
-  if (n && !close_after(s, *n, {p})) return std::nullopt;
+  // A span over p: no allocation per branch (every task comes here, most without rules).
+  if (n && !close_after(s, *n, std::span<const AtomId>(&p, 1))) return std::nullopt;
   return n;
 }
 
