@@ -46,6 +46,7 @@ PlanResult Planner::run() {
   // approximation; the ex-falso rule has then declared the goal, as a step of it would. The
   // reuse argument (planner_reuse.cc) takes every state to be a closed, possible one.
   if (!close(*init)) reuse_ok_ = false;
+  settle_atoms(*init);
   // A goal query that no state can satisfy (e.g. decided false while grounding, or a value
   // no effect produces) needs no search.
   for (size_t g = 0; g < task_.goal().size(); ++g)

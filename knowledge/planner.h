@@ -81,6 +81,11 @@ struct PlannerOptions {
   /// that closure (planner_reuse.cc, Planner::absorb). Off: no reuse in such tasks (the
   /// behaviour before).
   bool reuse_with_closure = true;
+  /// With reuse_with_closure: a regressed query that the closure made true after a step or
+  /// branch is replaced by the premises of the rules that derived it (Planner::regress_closure),
+  /// so the nodes before an inference-dependent branch get reuse conditions. Off: such a query
+  /// is regressed unchanged, which leaves those nodes without one (the behaviour before).
+  bool regress_closure = true;
   /// In a task with automatic actions: the FF heuristic takes knowledge of an atom that no
   /// step changes (only sound inference adds to it) as final, so it no longer plans to
   /// observe a known atom again and branch to its other value (FFHeuristic::

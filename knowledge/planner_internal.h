@@ -5,6 +5,7 @@
 /// conditions; planner_search.cc: successors and the linear searches; planner_and_or.cc: the
 /// AND-OR solve over branches, action elimination and tree compaction). Not a public header.
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -70,6 +71,9 @@ struct ReuseCond {
   std::vector<int> comps;  // sorted
   std::vector<uint64_t> hash;
   std::vector<uint8_t> sig;
+  // Bit (atom mod 256) of every atom w requires known true: a state that knows none of an atom
+  // of a bit cannot satisfy w (find_reuse's first filter).
+  std::array<uint64_t, 4> known_true{};
 };
 
 class Planner {
@@ -108,15 +112,20 @@ class Planner {
   bool comps_match(const ReuseCond& r, const KnowledgeState& s,
                    const std::vector<uint64_t>* hashes) const;
   bool reusable(int node, const KnowledgeState& s);
+  void settle_atoms(const KnowledgeState& init);
+  bool always_holds(const Condition& c) const;
   bool closure_keeps_reuse_sound() const;
   bool survives_closure(const Condition& c) const;
   bool absorb(int next, const KnowledgeState& post, Conds& rest, std::vector<int>& comps);
+  bool regress_closure(const KnowledgeState& before, const KnowledgeState& pre,
+                       std::span<const AtomId> touched, Conds& rest, std::vector<int>& comps);
   void exact_atom(AtomId a, const KnowledgeState& s, bool with_kw, Conds& out);
   std::optional<ReuseCond> step_w(ActionId id, const KnowledgeState& s, const KnowledgeState& post,
                                   int next);
   std::optional<ReuseCond> branch_w(AtomId p, int t, int f, const KnowledgeState& s,
                                     const KnowledgeState* st_t, const KnowledgeState* st_f);
   int find_reuse(const KnowledgeState& s);
+  bool holds_first_failing_first(Conds& w, const KnowledgeState& s);
 
   // ---- automatic actions (GroundAction::automatic), planner_search.cc ----------------
   // Applies the applicable automatic actions to a fixpoint; false when one of them was a
@@ -127,8 +136,9 @@ class Planner {
   // conclude (a worklist). A pass over every rule after every step was 45 % of wumpus15's time.
   // `touched`: the atoms the step's effects or the branch name (Kx inference may change the
   // rest of their components too).
-  bool close_after(const KnowledgeState& before, KnowledgeState& s,
-                   std::span<const AtomId> touched);
+  // `fired` (if not null) receives the index in automatic_ of every rule that fired, in order.
+  bool close_after(const KnowledgeState& before, KnowledgeState& s, std::span<const AtomId> touched,
+                   std::vector<int>* fired = nullptr);
   bool try_rule(int r, KnowledgeState& s, bool& fired, KnowledgeState* prev);
   // apply() and branch() followed by close(); an outcome whose knowledge is contradictory
   // cannot happen (nullopt, as branch() says of an outcome that contradicts a Kx set).
@@ -202,6 +212,9 @@ class Planner {
   std::vector<ActionId> action_order_;  // actions by rank (or id)
   std::vector<ActionId> automatic_;     // GroundAction::automatic, by id
   std::vector<char> closure_writes_;    // per atom: some automatic action's effect sets its Kf
+  // Per atom: 0, or 1 / 2 when it is known true / false at the start and no step's effect
+  // names its Kf (settle_atoms): every state of the plan knows it so. Empty: none.
+  std::vector<uint8_t> settled_;
   std::vector<std::vector<int>> rules_of_atom_;  // per atom: indices in automatic_ reading it
   std::vector<int> unindexed_rules_;  // indices in automatic_ reading more than atom queries
   std::vector<char> rule_queued_;     // close_after's scratch, per index in automatic_

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace kvp::knowledge::planner_internal {
 namespace {
@@ -29,6 +30,9 @@ int Planner::add_node(PlanNode n, std::optional<ReuseCond> w) {
       return std::tie(a.kind, a.id, a.value) < std::tie(b.kind, b.id, b.value);
     });
     c.erase(std::unique(c.begin(), c.end()), c.end());
+    std::erase_if(c, [&](const Condition& q) { return always_holds(q); });
+    for (const Condition& q : c)
+      if (q.kind == CondKind::kK) w->known_true[(q.id >> 6) & 3] |= uint64_t{1} << (q.id & 63);
   }
   w_.push_back(std::move(w));
   if (const auto& r = w_.back()) {
@@ -70,6 +74,50 @@ bool Planner::comps_match(const ReuseCond& r, const KnowledgeState& s,
       if ((s.kx_active(k) ? 3 : 4) != r.sig[off++]) return false;
   }
   return true;
+}
+
+// Knowledge that no step changes is only ever added to (by Kx inference and the automatic
+// rules, sound inference both), so what the start state knows of such an atom every state of
+// the plan knows. Conditions on it hold everywhere and are left out of reuse conditions: in
+// wumpus they were most of every condition (the cells known safe along a path), and testing
+// them most of the planner's time.
+void Planner::settle_atoms(const KnowledgeState& init) {
+  settled_.clear();
+  if (!reuse_ok_) return;
+  std::vector<char> changes(task_.num_atoms(), 0);
+  auto mark = [&](const std::vector<Effect>& effects) {
+    for (const Effect& e : effects)
+      if (e.kind == EffectKind::kAddKf || e.kind == EffectKind::kAddKfNot ||
+          e.kind == EffectKind::kDelKf || e.kind == EffectKind::kDelKfNot)
+        changes[e.id] = 1;
+  };
+  for (const auto& a : task_.actions()) {
+    if (a.automatic) continue;
+    if (!a.foralls.empty()) return;  // effects not listed per atom: settle nothing
+    mark(a.effects);
+    for (const auto& ce : a.conditional) mark(ce.effects);
+  }
+  settled_.assign(task_.num_atoms(), 0);
+  for (AtomId a = 0; a < static_cast<AtomId>(task_.num_atoms()); ++a)
+    if (!changes[a] && init.kf(a) != Truth::kUnknown)
+      settled_[a] = init.kf(a) == Truth::kTrue ? 1 : 2;
+}
+
+bool Planner::always_holds(const Condition& c) const {
+  if (settled_.empty() || !c.is_atom_query() || settled_[c.id] == 0) return false;
+  const bool known_true = settled_[c.id] == 1;
+  switch (c.kind) {
+    case CondKind::kK:
+    case CondKind::kNotKNot:
+      return known_true;
+    case CondKind::kKNot:
+    case CondKind::kNotK:
+      return !known_true;
+    case CondKind::kKw:
+      return true;
+    default:
+      return false;
+  }
 }
 
 bool Planner::reusable(int node, const KnowledgeState& s) {
@@ -137,6 +185,79 @@ bool Planner::absorb(int next, const KnowledgeState& post, Conds& rest, std::vec
   return true;
 }
 
+// Regression through the closure. A query of `rest` (the successor's condition, holding in
+// close(pre)) that holds in `pre` (the state after the step or branch, before the closure) stays;
+// one the closure made true is replaced by the premises of the rule that derived it, and those
+// in turn, down to premises that hold in `pre`. Sound because the rules' premises are K / K(!)
+// queries (which the closure only makes true) and the closure is a fixpoint: in any state in
+// which the premises hold after the step, the rule fires, or its conclusion was known already
+// (the !K guard on its own conclusion is the only negative premise allowed). Without it, a
+// query learnt by inference after a sensing outcome (wumpus: "safe p3-2" from a breeze) was
+// regressed unchanged to the branch, where it does not hold: that node, and every node before
+// it, had no reuse condition. False when a query cannot be regressed this way.
+bool Planner::regress_closure(const KnowledgeState& before, const KnowledgeState& pre,
+                              std::span<const AtomId> touched, Conds& rest,
+                              std::vector<int>& comps) {
+  if (automatic_.empty() || !opt_.regress_closure) return true;
+  bool all_hold = true;
+  for (const auto& c : rest) all_hold = all_hold && holds(task_, c, pre, &cache_);
+  if (all_hold) return true;
+  KnowledgeState closed = pre;
+  std::vector<int> fired;
+  if (!close_after(before, closed, touched, &fired)) return false;
+  // The first rule that concluded each literal (atom, value), in firing order.
+  std::unordered_map<int64_t, int> derived_by;
+  auto literal_key = [](AtomId a, bool v) { return (static_cast<int64_t>(a) << 1) | (v ? 1 : 0); };
+  for (int r : fired)
+    for (const Effect& e : task_.actions()[automatic_[r]].effects) {
+      const bool v = e.kind == EffectKind::kAddKf;
+      if (pre.kf(e.id) != (v ? Truth::kTrue : Truth::kFalse))
+        derived_by.try_emplace(literal_key(e.id, v), r);
+    }
+  Conds out;
+  std::vector<Condition> work(rest.begin(), rest.end());
+  std::unordered_set<int64_t> expanded;
+  while (!work.empty()) {
+    const Condition c = work.back();
+    work.pop_back();
+    if (always_holds(c)) continue;
+    if (holds(task_, c, pre, &cache_)) {
+      if (c.is_atom_query() && comp_of_atom_[c.id] >= 0 && c.kind != CondKind::kKw &&
+          c.kind != CondKind::kNotKw) {
+        comps.push_back(comp_of_atom_[c.id]);  // decided by the component, as in absorb()
+      } else {
+        out.push_back(c);
+      }
+      continue;
+    }
+    bool v = false;
+    if (c.kind == CondKind::kK) {
+      v = true;
+    } else if (c.kind == CondKind::kKNot) {
+      v = false;
+    } else if (c.kind == CondKind::kKw && closed.kf(c.id) != Truth::kUnknown) {
+      v = closed.kf(c.id) == Truth::kTrue;
+    } else {
+      return false;
+    }
+    const int64_t key = literal_key(c.id, v);
+    if (!expanded.insert(key).second) continue;
+    auto by = derived_by.find(key);
+    if (by == derived_by.end()) return false;
+    const GroundAction& rule = task_.actions()[automatic_[by->second]];
+    for (const Condition& q : rule.pre) {
+      const bool guard = (q.kind == CondKind::kNotK || q.kind == CondKind::kNotKNot) &&
+                         std::any_of(rule.effects.begin(), rule.effects.end(),
+                                     [&](const Effect& e) { return e.id == q.id; });
+      if (guard) continue;
+      if (q.kind != CondKind::kK && q.kind != CondKind::kKNot) return false;
+      work.push_back(q);
+    }
+  }
+  rest = std::move(out);
+  return true;
+}
+
 // Conditions that pin atom a to its value in s (Kf and Kw).
 void Planner::exact_atom(AtomId a, const KnowledgeState& s, bool with_kw, Conds& out) {
   switch (s.kf(a)) {
@@ -166,6 +287,9 @@ std::optional<ReuseCond> Planner::step_w(ActionId id, const KnowledgeState& s,
   Conds rest;
   std::vector<int> comps;
   if (!absorb(next, post, rest, comps)) return std::nullopt;
+  if (!automatic_.empty() &&
+      !regress_closure(s, apply(task_, id, s, &cache_), effect_atoms_[id], rest, comps))
+    return std::nullopt;
   Conds w;
   std::vector<const std::vector<Effect>*> fired{&a.effects};
   for (const auto& ce : a.conditional) {
@@ -229,17 +353,34 @@ std::optional<ReuseCond> Planner::branch_w(AtomId p, int t, int f, const Knowled
   // Which outcomes are possible depends only on p's component (pinned here).
   const int cp = comp_of_atom_[p];
   if (cp >= 0) comps.push_back(cp);
-  for (auto [c, st] : {std::pair{t, st_t}, std::pair{f, st_f}}) {
+  for (auto [c, st, value] : {std::tuple{t, st_t, true}, std::tuple{f, st_f, false}}) {
     if (c < 0 || st == nullptr) {
       if (cp < 0) return std::nullopt;
       continue;
     }
     Conds rest;
     if (!absorb(c, *st, rest, comps)) return std::nullopt;
+    if (!automatic_.empty()) {
+      auto pre = branch(task_, s, p, value);
+      if (!pre || !regress_closure(s, *pre, std::span<const AtomId>(&p, 1), rest, comps))
+        return std::nullopt;
+    }
     for (const auto& x : rest)
       if (!(x.is_atom_query() && x.id == p)) w.push_back(x);
   }
   return make_cond(std::move(w), std::move(comps), s);
+}
+
+// holds_all, moving the query that fails to the front: the states one search asks about are
+// alike, so the query that rejected a candidate for one state mostly rejects it for the next
+// at the first test (the order of a conjunction is free).
+bool Planner::holds_first_failing_first(Conds& w, const KnowledgeState& s) {
+  for (size_t i = 0; i < w.size(); ++i)
+    if (!holds(task_, w[i], s, &cache_)) {
+      if (i > 0) std::swap(w[0], w[i]);
+      return false;
+    }
+  return true;
 }
 
 // The newest plan node whose condition holds in `s`, or -1. Candidates are looked up by the
@@ -250,6 +391,13 @@ int Planner::find_reuse(const KnowledgeState& s) {
   std::vector<uint64_t> hashes;
   for (size_t c = 0; c < comp_atoms_.size(); ++c)
     hashes.push_back(comp_hash(s, static_cast<int>(c)));
+  std::array<uint64_t, 4> known_true{};
+  for (int k = 0; 64 * k < s.num_atoms(); ++k) known_true[k & 3] |= s.known_true_word(k);
+  auto may_hold = [&](const ReuseCond& r) {
+    for (size_t k = 0; k < known_true.size(); ++k)
+      if ((r.known_true[k] & ~known_true[k]) != 0) return false;
+    return true;
+  };
   int best = -1;
   for (const auto& [comps, buckets] : reuse_index_) {
     const uint64_t key =
@@ -257,8 +405,8 @@ int Planner::find_reuse(const KnowledgeState& s) {
     auto bucket = buckets.find(key);
     if (bucket == buckets.end()) continue;
     for (auto it = bucket->second.rbegin(); it != bucket->second.rend() && *it > best; ++it) {
-      const ReuseCond& r = *w_[*it];
-      if (comps_match(r, s, &hashes) && holds_all(task_, r.w, s, &cache_)) {
+      ReuseCond& r = *w_[*it];
+      if (may_hold(r) && comps_match(r, s, &hashes) && holds_first_failing_first(r.w, s)) {
         best = *it;
         break;
       }

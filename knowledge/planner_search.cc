@@ -82,7 +82,7 @@ bool Planner::close(KnowledgeState& s) {
 }
 
 bool Planner::close_after(const KnowledgeState& before, KnowledgeState& s,
-                          std::span<const AtomId> touched) {
+                          std::span<const AtomId> touched, std::vector<int>* fired_rules) {
   if (automatic_.empty()) return true;
   rule_work_.clear();
   auto queue_rule = [&](int r) {
@@ -115,6 +115,7 @@ bool Planner::close_after(const KnowledgeState& before, KnowledgeState& s,
     bool fired = false;
     if (!try_rule(r, s, fired, &prev)) ok = false;
     if (!fired || !ok) continue;
+    if (fired_rules) fired_rules->push_back(r);
     for (const Effect& e : task_.actions()[automatic_[r]].effects) queue_changed(e.id, prev, s);
     for (int u : unindexed_rules_) queue_rule(u);
   }

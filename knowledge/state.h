@@ -43,6 +43,14 @@ class KnowledgeState {
   bool kx_active(int i) const { return bit(3 * na_ + nt_ + i); }
   void set_kx_active(int i, bool v) { set_bit(3 * na_ + nt_ + i, v); }
 
+  /// Atoms 64k .. 64k + 63 known true, one bit each (atom 64k + i is bit i); k < (na + 63) / 64.
+  uint64_t known_true_word(int k) const {
+    const int lo = 64 * k;
+    uint64_t known = bits_[k];
+    if (na_ - lo < 64) known &= (uint64_t{1} << (na_ - lo)) - 1;  // no bits past the atoms
+    return known & word_at(na_ + lo);
+  }
+
   int num_atoms() const { return na_; }
   int num_terms() const { return nt_; }
   size_t hash() const;
@@ -57,6 +65,14 @@ class KnowledgeState {
 
  private:
   bool bit(int i) const { return (bits_[i >> 6] >> (i & 63)) & 1u; }
+  // The 64 bits from bit i on (bits past the vector's end read as 0).
+  uint64_t word_at(int i) const {
+    const size_t w = static_cast<size_t>(i >> 6);
+    const int off = i & 63;
+    uint64_t v = bits_[w] >> off;
+    if (off != 0 && w + 1 < bits_.size()) v |= bits_[w + 1] << (64 - off);
+    return v;
+  }
   void set_bit(int i, bool v) {
     uint64_t m = uint64_t{1} << (i & 63);
     if (v)

@@ -301,6 +301,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   popt.node_limit = options.node_limit;
   popt.and_or_attempts = options.and_or_attempts;
   popt.reuse_with_closure = options.reuse_with_closure;
+  popt.regress_closure = options.regress_closure;
   popt.shortcut_window = options.shortcut_window;
   // Ties by id, not by structural rank: the ranks cost CPU on the CLG families (medpks150 5.7
   // against 4.6 s, colorballs-05-3 +31 % expansions; tests/bench/README.md, "Issue 15, fifth

@@ -58,9 +58,11 @@ struct PddlSolveOptions {
   /// (knowledge::PlannerOptions::and_or_attempts); reaching it is a `kLimit`.
   int and_or_attempts = 10'000;
   const std::atomic<bool>* cancel = nullptr;  ///< Not owned; checked by the watchdog.
-  /// knowledge::PlannerOptions::reuse_with_closure and shortcut_window, to measure them
-  /// both ways (the suite runner's --no-reuse-with-closure, --shortcut-window).
+  /// knowledge::PlannerOptions::reuse_with_closure, regress_closure and shortcut_window, to
+  /// measure them both ways (the suite runner's --no-reuse-with-closure, --no-regress-closure,
+  /// --shortcut-window).
   bool reuse_with_closure = true;
+  bool regress_closure = true;
   int shortcut_window = 6;
   TranslateOptions translate;  ///< How constructs beyond PKS are handled.
   /// The exact fallback run when the knowledge-level search is exhausted on an approximated

@@ -13,7 +13,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: kvp-pddl-solve DOMAIN.pddl PROBLEM.pddl [--time-limit S] [--memory-limit MB] "
-    "[--json | --dot] [--inference-as-steps] [--ex-falso-in-heuristic]\n";
+    "[--json | --dot] [--inference-as-steps] [--ex-falso-in-heuristic] [--no-regress-closure]\n";
 
 }  // namespace
 
@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
       options.translate.inference_as_closure = false;
     } else if (a == "--ex-falso-in-heuristic") {
       options.translate.ex_falso_in_heuristic = true;
+    } else if (a == "--no-regress-closure") {  // knowledge::PlannerOptions::regress_closure
+      options.regress_closure = false;
     } else if (a == "--json" || a == "--dot") {
       format = a.substr(2);
     } else if (!a.empty() && a[0] == '-') {

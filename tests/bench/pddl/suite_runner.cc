@@ -62,6 +62,7 @@ bool g_ex_falso = true;
 bool g_ex_falso_in_heuristic = false;
 bool g_inference_as_closure = true;
 bool g_reuse_with_closure = true;
+bool g_regress_closure = true;
 int g_shortcut_window = 6;
 kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
     kvp::pddl::TranslateOptions::ExactlyOne::kKx;
@@ -93,6 +94,7 @@ void write_record(int fd, std::string record) {
   opt.translate.ex_falso_in_heuristic = g_ex_falso_in_heuristic;
   opt.translate.inference_as_closure = g_inference_as_closure;
   opt.reuse_with_closure = g_reuse_with_closure;
+  opt.regress_closure = g_regress_closure;
   opt.shortcut_window = g_shortcut_window;
   // As kvp-plan: when solve_pddl cannot return 0.3 s after a limit (releasing a large search
   // space, a phase that cannot be interrupted), the child reports the limit and exits.
@@ -239,6 +241,8 @@ int main(int argc, char** argv) {
       g_exactly_one = kvp::pddl::TranslateOptions::ExactlyOne::kAllAsConstraints;
     } else if (a == "--no-reuse-with-closure") {
       g_reuse_with_closure = false;
+    } else if (a == "--no-regress-closure") {
+      g_regress_closure = false;
     } else if (a == "--shortcut-window" && i + 1 < argc) {
       g_shortcut_window = std::atoi(argv[++i]);
     } else if (a == "--memory-limit" && i + 1 < argc) {
@@ -248,7 +252,7 @@ int main(int argc, char** argv) {
                  "usage: kvp_pddl_suite_runner [--time-limit S] [--suite DIR] [--family F]... "
                  "[--memory-limit MB] [--static-oneofs-as-constraints | --oneofs-as-constraints] "
                  "[--no-ex-falso] [--ex-falso-in-heuristic] [--inference-as-steps] "
-                 "[--no-reuse-with-closure] [--shortcut-window N]\n");
+                 "[--no-reuse-with-closure] [--no-regress-closure] [--shortcut-window N]\n");
       return 2;
     }
   }
