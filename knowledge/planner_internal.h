@@ -71,9 +71,10 @@ struct ReuseCond {
   std::vector<int> comps;  // sorted
   std::vector<uint64_t> hash;
   std::vector<uint8_t> sig;
-  // Bit (atom mod 256) of every atom w requires known true: a state that knows none of an atom
-  // of a bit cannot satisfy w (find_reuse's first filter).
-  std::array<uint64_t, 4> known_true{};
+  // Bit (atom mod 64 * kBloomWords) of every atom w requires known true: a state that knows
+  // none of the atoms of a bit true cannot satisfy w (find_reuse's first filter).
+  static constexpr int kBloomWords = 4;
+  std::array<uint64_t, kBloomWords> known_true{};
 };
 
 class Planner {

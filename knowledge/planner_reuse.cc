@@ -32,7 +32,8 @@ int Planner::add_node(PlanNode n, std::optional<ReuseCond> w) {
     c.erase(std::unique(c.begin(), c.end()), c.end());
     std::erase_if(c, [&](const Condition& q) { return always_holds(q); });
     for (const Condition& q : c)
-      if (q.kind == CondKind::kK) w->known_true[(q.id >> 6) & 3] |= uint64_t{1} << (q.id & 63);
+      if (q.kind == CondKind::kK)
+        w->known_true[(q.id >> 6) % ReuseCond::kBloomWords] |= uint64_t{1} << (q.id & 63);
   }
   w_.push_back(std::move(w));
   if (const auto& r = w_.back()) {
@@ -391,8 +392,9 @@ int Planner::find_reuse(const KnowledgeState& s) {
   std::vector<uint64_t> hashes;
   for (size_t c = 0; c < comp_atoms_.size(); ++c)
     hashes.push_back(comp_hash(s, static_cast<int>(c)));
-  std::array<uint64_t, 4> known_true{};
-  for (int k = 0; 64 * k < s.num_atoms(); ++k) known_true[k & 3] |= s.known_true_word(k);
+  std::array<uint64_t, ReuseCond::kBloomWords> known_true{};
+  for (int k = 0; 64 * k < s.num_atoms(); ++k)
+    known_true[k % ReuseCond::kBloomWords] |= s.known_true_word(k);
   auto may_hold = [&](const ReuseCond& r) {
     for (size_t k = 0; k < known_true.size(); ++k)
       if ((r.known_true[k] & ~known_true[k]) != 0) return false;

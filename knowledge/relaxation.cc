@@ -200,7 +200,8 @@ FFHeuristic::FFHeuristic(const RelaxedTask& r)
       action_mark_(r.task().actions().size(), 0),
       op_mark_(r.ops().size(), 0),
       fact_mark_(r.num_facts(), 0),
-      goal_mark_(r.num_facts(), 0) {
+      goal_mark_(r.num_facts(), 0),
+      bucket_(kBuckets) {
   const auto& ops = r.ops();
   for (size_t o = 0; o < ops.size(); ++o) {
     pre_count_.push_back(static_cast<int>(ops[o].pre.size()));
@@ -208,6 +209,7 @@ FFHeuristic::FFHeuristic(const RelaxedTask& r)
     add_begin_.push_back(static_cast<int>(add_flat_.size()));
     add_flat_.insert(add_flat_.end(), ops[o].add.begin(), ops[o].add.end());
     if (ops[o].pre.empty()) no_pre_ops_.push_back(static_cast<int>(o));
+    if (ops[o].cost < 0) buckets_ok_ = false;
   }
   add_begin_.push_back(static_cast<int>(add_flat_.size()));
   for (int f = 0; f < r.num_facts(); ++f) {
@@ -244,13 +246,58 @@ int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal,
   std::fill(cost_.begin(), cost_.end(), kInfinity);
   std::copy(pre_count_.begin(), pre_count_.end(), unsat_.begin());
   std::fill(op_cost_.begin(), op_cost_.end(), 0);
-  // Dijkstra over facts (h_add costs); the heap is a reused buffer. Ties on equal cost are
+  // Dijkstra over facts (h_add costs); the queue's buffers are reused. Ties on equal cost are
   // broken by the fact's key: its id, as the std::priority_queue of pairs did before, or its
   // structural rank (use_ranks).
   heap_.clear();
+  // The bucket being popped is sorted once (descending: its least key at the back); what
+  // cost-0 operators push into it while it is popped goes to the small heap same_.
+  int cur = 0;
+  bool sorted = false;    // bucket_[cur] sorted (set on the first pop)
+  size_t in_buckets = 0;  // keys in all buckets and same_
+  same_.clear();
   auto push = [&](int c, int f) {
-    heap_.emplace_back(c, key_[f]);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<>{});
+    if (c >= kBuckets || !buckets_ok_) {
+      heap_.emplace_back(c, key_[f]);
+      std::push_heap(heap_.begin(), heap_.end(), std::greater<>{});
+      return;
+    }
+    if (c == cur && sorted) {
+      same_.push_back(key_[f]);
+      std::push_heap(same_.begin(), same_.end(), std::greater<>{});
+    } else {
+      bucket_[c].push_back(key_[f]);
+    }
+    ++in_buckets;
+  };
+  // Pops the least (cost, key); false when empty.
+  auto pop = [&](int& c, int& k) {
+    if (in_buckets > 0) {
+      if (bucket_[cur].empty() && same_.empty()) sorted = false;
+      while (bucket_[cur].empty() && same_.empty()) ++cur;
+      auto& b = bucket_[cur];
+      if (!sorted) {
+        std::sort(b.begin(), b.end(), std::greater<>{});
+        sorted = true;
+      }
+      if (!same_.empty() && (b.empty() || same_.front() < b.back())) {
+        std::pop_heap(same_.begin(), same_.end(), std::greater<>{});
+        k = same_.back();
+        same_.pop_back();
+      } else {
+        k = b.back();
+        b.pop_back();
+      }
+      c = cur;
+      --in_buckets;
+      return true;
+    }
+    if (heap_.empty()) return false;
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>{});
+    c = heap_.back().first;
+    k = heap_.back().second;
+    heap_.pop_back();
+    return true;
   };
   r_.initial_facts(s, init_);
   for (int f : init_) {
@@ -290,11 +337,9 @@ int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal,
       ++goals_left;
     }
   std::vector<int>& seen = fact_mark_;
-  while (!heap_.empty() && goals_left > 0) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>{});
-    auto [c, k] = heap_.back();
+  int c = 0, k = 0;
+  while (goals_left > 0 && pop(c, k)) {
     const int f = fact_of_key_[k];
-    heap_.pop_back();
     if (c > cost_[f] || seen[f] == stamp_) continue;
     seen[f] = stamp_;
     if (goal_mark_[f] == stamp_) --goals_left;
@@ -304,6 +349,12 @@ int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal,
       op_cost_[o] = std::min(op_cost_[o] + c, kInfinity / 4);
       if (--unsat_[o] == 0) fire(o);
     }
+  }
+  // An early stop (all goals reached) leaves keys behind: empty the buckets for the next call.
+  in_buckets -= same_.size();
+  for (int b = cur; in_buckets > 0 && b < kBuckets; ++b) {
+    in_buckets -= bucket_[b].size();
+    bucket_[b].clear();
   }
   for (int g : goal)
     if (g == RelaxedTask::kImpossible || (g >= 0 && cost_[g] == kInfinity)) return kInfinity;

@@ -109,11 +109,21 @@ class FFHeuristic {
   std::vector<int> no_pre_ops_;                  // operators without preconditions
   std::vector<int> cost_, supporter_, unsat_, op_cost_, init_;
   std::vector<int> action_mark_, op_mark_, fact_mark_, goal_mark_;
-  std::vector<std::pair<int, int>> heap_;  // (cost, key of the fact), a min-heap
-  std::vector<int> key_, fact_of_key_;     // tie-break key per fact (identity or rank)
-  std::vector<int> action_rank_;           // empty: helpful actions in id order
-  std::vector<char> monotone_;             // set_monotone_atoms; empty: none
-  std::vector<int> blocked_;               // == block_stamp_: unreachable in this evaluation
+  // The open facts, popped by (cost, key). Costs never fall below the one being popped (an
+  // operator's cost includes its preconditions'), so costs below kBuckets go to one bucket of
+  // keys per cost (Dial's queue), each sorted once when its turn comes; keys pushed into the
+  // bucket being popped (by cost-0 axioms) go to the heap same_. Larger costs, rare with unit
+  // costs, go to heap_. The pop order is exactly that of the one pair heap this replaces (perf
+  // on wumpus15: its sift-down was over a third of evaluate()).
+  static constexpr int kBuckets = 1024;
+  std::vector<std::vector<int>> bucket_;   // per cost < kBuckets: keys
+  std::vector<int> same_;                  // keys pushed into the bucket being popped, a heap
+  std::vector<std::pair<int, int>> heap_;  // (cost, key) for costs >= kBuckets, a min-heap
+  bool buckets_ok_ = true;  // false with a negative action cost: then heap_ alone, as before
+  std::vector<int> key_, fact_of_key_;  // tie-break key per fact (identity or rank)
+  std::vector<int> action_rank_;        // empty: helpful actions in id order
+  std::vector<char> monotone_;          // set_monotone_atoms; empty: none
+  std::vector<int> blocked_;            // == block_stamp_: unreachable in this evaluation
   int block_stamp_ = 0;
   int stamp_ = 0;
   long evaluations_ = 0;

@@ -2,6 +2,7 @@
 // hashing and equality, the extern cache.
 #include <gtest/gtest.h>
 
+#include <random>
 #include <unordered_set>
 
 #include "knowledge/extern_oracle.h"
@@ -140,6 +141,29 @@ class CountingOracle : public ExternOracle {
  private:
   AtomId watched_;
 };
+
+// known_true_word packs "known true" 64 atoms at a time (the planner's reuse filter reads it):
+// for every atom count around word edges and random knowledge, bit i of word k is kf(64k + i).
+TEST(Semantics, KnownTrueWordsMatchKfForEveryAtom) {
+  std::mt19937_64 rng(7);
+  for (int na : {1, 5, 63, 64, 65, 127, 128, 129, 300}) {
+    for (int nt : {0, 3}) {
+      KnowledgeState s(na, nt, 2);
+      for (AtomId a = 0; a < na; ++a) {
+        s.set_kf(a, static_cast<Truth>(rng() % 3));
+        s.set_kw(a, rng() % 2 == 0);
+      }
+      for (int w = 0; 64 * w < na; ++w) {
+        const uint64_t word = s.known_true_word(w);
+        for (int i = 0; i < 64; ++i) {
+          const AtomId a = 64 * w + i;
+          const bool expect = a < na && s.kf(a) == Truth::kTrue;
+          ASSERT_EQ(((word >> i) & 1u) != 0, expect) << "atoms " << na << " atom " << a;
+        }
+      }
+    }
+  }
+}
 
 TEST(ExternCache, KeyedByAtomAndFootprint) {
   Fixture f = make();

@@ -5,6 +5,7 @@ add_executable(kvp_pddl_tests
   depth_limit_test.cc
   dot_reader_test.cc
   errors_test.cc
+  ff_queue_test.cc
   gpt_form_test.cc
   grounder_test.cc
   inference_closure_test.cc

@@ -36,13 +36,20 @@ Translation translate(const std::string& d, const std::string& p) {
   return std::move(*t);
 }
 
-kn::PlanResult plan_wumpus05(bool reuse_with_closure) {
+kn::PlanResult plan_wumpus05(bool reuse_with_closure, bool regress_closure = true) {
   const Translation t = translate(wumpus("wumpus05", "d.pddl"), wumpus("wumpus05", "p.pddl"));
   kn::SymbolicOracle oracle(kn::SymbolicRules{});
   kn::PlannerOptions popt;
   popt.time_limit_s = 30;
   popt.reuse_with_closure = reuse_with_closure;
+  popt.regress_closure = regress_closure;
   return kn::plan(t.task, oracle, popt);
+}
+
+int branch_points(const kn::PlanTree& plan) {
+  int n = 0;
+  for (const auto& node : plan.nodes()) n += node.kind == kn::PlanNode::Kind::kBranch ? 1 : 0;
+  return n;
 }
 
 // Before, reuse was off in any task with automatic actions: every search after a bad outcome
@@ -55,6 +62,22 @@ TEST(ClosureReuse, Wumpus05ReusesSubPlansUnderTheClosure) {
   const kn::PlanResult without = plan_wumpus05(false);
   ASSERT_EQ(without.status, kn::PlanStatus::kSolved) << without.reason;
   EXPECT_EQ(without.stats.reused, 0);
+}
+
+// "safe p2-3", learnt by inference after a stench or breeze outcome, used to be regressed
+// unchanged to the branch, where it is not known yet: the branch node and every node before it
+// had no reuse condition, so sub-plans were shared only after the last observation. Regressed
+// into the premises of the rules that derived it, the branches after both outcomes of an
+// earlier observation meet again.
+TEST(ClosureReuse, Wumpus05SharesBranchesWhenConditionsAreRegressedThroughTheClosure) {
+  if (!std::filesystem::exists(wumpus("wumpus05", "p.pddl"))) GTEST_SKIP() << "no CLG suite";
+  const kn::PlanResult with = plan_wumpus05(true, true);
+  ASSERT_EQ(with.status, kn::PlanStatus::kSolved) << with.reason;
+  const kn::PlanResult without = plan_wumpus05(true, false);
+  ASSERT_EQ(without.status, kn::PlanStatus::kSolved) << without.reason;
+  EXPECT_LT(branch_points(with.plan), branch_points(without.plan));
+  EXPECT_LT(with.plan.nodes().size(), without.plan.nodes().size());
+  EXPECT_LT(with.stats.expanded, without.stats.expanded);
 }
 
 // The reused sub-plans must work from the states they are reused in: the independent
