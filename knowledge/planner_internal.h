@@ -206,7 +206,14 @@ class Planner {
   std::vector<std::vector<int>> comp_sets_;      // per component
   // Plan nodes with a reuse condition, by the components it pins, then by their hashes
   // (components_key); ids ascending.
-  std::map<std::vector<int>, std::unordered_map<uint64_t, std::vector<int>>> reuse_index_;
+  // Within a bucket, nodes by their anchor: an atom their condition requires known true (one
+  // a step can make unknown or false where there is one), -1 for none. A state is compared only
+  // with the nodes whose anchor it knows true: in wumpus the robot's cell, so a lookup no
+  // longer walks every node of the plan (find_reuse was a quarter of wumpus15's instructions).
+  std::map<std::vector<int>,
+           std::unordered_map<uint64_t, std::unordered_map<AtomId, std::vector<int>>>>
+      reuse_index_;
+  std::vector<char> step_unsets_;  // per atom: a step's effect can make it not known true
   int goal_node_ = -1;
   std::vector<Macro> macros_;
   TieRanks ranks_;  // empty unless PlannerOptions::structural_ties or goal_role_ties

@@ -38,7 +38,16 @@ int Planner::add_node(PlanNode n, std::optional<ReuseCond> w) {
   w_.push_back(std::move(w));
   if (const auto& r = w_.back()) {
     const uint64_t key = components_key(r->comps, [&](size_t k) { return r->hash[k]; });
-    reuse_index_[r->comps][key].push_back(id);
+    AtomId anchor = -1;
+    for (const Condition& q : r->w) {
+      if (q.kind != CondKind::kK) continue;
+      if (anchor < 0) anchor = q.id;
+      if (!step_unsets_.empty() && step_unsets_[q.id]) {
+        anchor = q.id;
+        break;
+      }
+    }
+    reuse_index_[r->comps][key][anchor].push_back(id);
   }
   return id;
 }
@@ -84,13 +93,17 @@ bool Planner::comps_match(const ReuseCond& r, const KnowledgeState& s,
 // them most of the planner's time.
 void Planner::settle_atoms(const KnowledgeState& init) {
   settled_.clear();
+  step_unsets_.clear();
   if (!reuse_ok_) return;
   std::vector<char> changes(task_.num_atoms(), 0);
+  step_unsets_.assign(task_.num_atoms(), 0);
   auto mark = [&](const std::vector<Effect>& effects) {
-    for (const Effect& e : effects)
+    for (const Effect& e : effects) {
       if (e.kind == EffectKind::kAddKf || e.kind == EffectKind::kAddKfNot ||
           e.kind == EffectKind::kDelKf || e.kind == EffectKind::kDelKfNot)
         changes[e.id] = 1;
+      if (e.kind == EffectKind::kAddKfNot || e.kind == EffectKind::kDelKf) step_unsets_[e.id] = 1;
+    }
   };
   for (const auto& a : task_.actions()) {
     if (a.automatic) continue;
@@ -406,11 +419,14 @@ int Planner::find_reuse(const KnowledgeState& s) {
         components_key(comps, [&](size_t k) { return hashes[static_cast<size_t>(comps[k])]; });
     auto bucket = buckets.find(key);
     if (bucket == buckets.end()) continue;
-    for (auto it = bucket->second.rbegin(); it != bucket->second.rend() && *it > best; ++it) {
-      ReuseCond& r = *w_[*it];
-      if (may_hold(r) && comps_match(r, s, &hashes) && holds_first_failing_first(r.w, s)) {
-        best = *it;
-        break;
+    for (const auto& [anchor, ids] : bucket->second) {
+      if (anchor >= 0 && s.kf(anchor) != Truth::kTrue) continue;
+      for (auto it = ids.rbegin(); it != ids.rend() && *it > best; ++it) {
+        ReuseCond& r = *w_[*it];
+        if (may_hold(r) && comps_match(r, s, &hashes) && holds_first_failing_first(r.w, s)) {
+          best = *it;
+          break;
+        }
       }
     }
   }
