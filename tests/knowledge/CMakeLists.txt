@@ -13,9 +13,12 @@ add_executable(kvp_knowledge_tests
   role_ranks_test.cc
   plan_shortcut_test.cc
   goal_agenda_test.cc
+  stacking_deadlocks_test.cc
   ${PROJECT_SOURCE_DIR}/tests/bench/knowledge/stacking_families.cc
+  ${PROJECT_SOURCE_DIR}/tests/bench/knowledge/stacking_deadlocks.cc
 )
-# stacking_random_test.cc uses the benchmark's stack generator and exhaustive optimum.
+# stacking_random_test.cc and stacking_deadlocks_test.cc use the benchmark's stack generator,
+# exhaustive optimum and deadlock optimum.
 target_include_directories(kvp_knowledge_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/bench/knowledge)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(kvp_knowledge_tests PRIVATE kvp_knowledge kvp_test_support

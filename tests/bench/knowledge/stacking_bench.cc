@@ -6,7 +6,7 @@
 // Usage: kvp_stacking_bench [--families seed,reverse,transfer,transfer-reversed,random]
 //          [--sizes 4,6,8,10,20,30] [--seeds K] [--time-limit S] [--permute] [--exact-up-to N]
 //          [--no-macros] [--structural-ties | --id-ties] [--no-role-ties] [--shortcut-window W]
-//          [--earliest-goal-tiers] [--print-plans]
+//          [--earliest-goal-tiers] [--print-plans] [--deadlock-nodes N]
 // --no-macros plans without the plateau-escaping macros (PlannerOptions::macros), the planner
 // before issue 15's third pass, for before/after rows from one binary. --structural-ties
 // breaks the search's ties by structural ranks (PlannerOptions::structural_ties); --no-role-ties
@@ -15,9 +15,13 @@
 // the window shortcuts (PlannerOptions::shortcut_window, issue 15's fifth pass);
 // --earliest-goal-tiers puts each goal in its earliest agenda tier (PlannerOptions::
 // latest_goal_tiers off, the planner before issue 15's sixth pass); --print-plans prints every
-// solved plan before its row.
-// Exit status 1 when a plan fails validation or an optimum formula disagrees with exhaustive
-// search.
+// solved plan before its row. The optimum column says where it comes from (source): the
+// family's formula, BFS (optimum_exact, up to --exact-up-to blocks), deadlocks (the exact
+// optimum of stacking_deadlocks.h, its branch and bound limited to --deadlock-nodes nodes) or,
+// when that limit stops it, bounds lo-hi; the ratio is then against lo. fvs: n + a minimum
+// feedback vertex set of the once graph (a lower bound).
+// Exit status 1 when a plan fails validation, a deadlock schedule fails its replay, or an
+// optimum formula or the deadlock optimum disagrees with exhaustive search.
 #include <fmt/format.h>
 #include <sys/resource.h>
 
@@ -34,6 +38,7 @@
 #include "knowledge/parser.h"
 #include "knowledge/planner.h"
 #include "knowledge/validator.h"
+#include "stacking_deadlocks.h"
 #include "stacking_families.h"
 
 using namespace kvp::knowledge;
@@ -124,6 +129,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> families{"seed", "reverse", "transfer", "transfer-reversed", "random"};
   std::vector<int> sizes{4, 6, 8, 10, 20, 30};
   int seeds = 3, exact_up_to = 10;
+  long deadlock_nodes = 20'000;
   double time_limit = 60;
   bool permute = false;
   for (int i = 1; i < argc; ++i) {
@@ -139,6 +145,8 @@ int main(int argc, char** argv) {
       time_limit = std::atof(next().c_str());
     else if (!std::strcmp(argv[i], "--exact-up-to"))
       exact_up_to = std::atoi(next().c_str());
+    else if (!std::strcmp(argv[i], "--deadlock-nodes"))
+      deadlock_nodes = std::atol(next().c_str());
     else if (!std::strcmp(argv[i], "--permute"))
       permute = true;
     else if (!std::strcmp(argv[i], "--no-macros"))
@@ -162,9 +170,10 @@ int main(int argc, char** argv) {
   if (!domain) return 2;
   int invalid = 0;
   fmt::print(
-      "{:<18} {:>4} {:>4} {:>5} {:>9} {:>9} {:>9} {:>10} {:>8} {:>7} {:>9} {:>6} {:>6} {:>15}",
+      "{:<18} {:>4} {:>4} {:>5} {:>9} {:>9} {:>9} {:>10} {:>8} {:>7} {:>9} {:>9} {:>5} {:>6} "
+      "{:>6} {:>15}",
       "family", "n", "seed", "tiers", "search_s", "expanded", "evaluated", "memory_B", "rss_MB",
-      "pickups", "optimum", "ratio", "valid", "status");
+      "pickups", "optimum", "source", "fvs", "dl_nodes", "ratio", "valid", "status");
   if (permute)
     fmt::print(" {:>9} {:>9} {:>7} {:>6} {:>6} {:>6}", "perm_s", "perm_exp", "perm_pu", "t_x",
                "exp_x", "cpu_x");
@@ -173,35 +182,60 @@ int main(int argc, char** argv) {
     for (int n : sizes)
       for (int seed = 1; seed <= (fam == "random" ? seeds : 1); ++seed) {
         StackingInstance inst = kvp::bench::make_family(fam, n, static_cast<uint64_t>(seed));
-        std::string opt;
+        // The optimum: the family's formula, else exhaustive search where it runs, else the
+        // deadlock optimum (stacking_deadlocks.h). The formulas, the deadlock optimum, its
+        // schedule and the lower bounds are all checked against exhaustive search where it runs.
+        std::string opt, source;
         int best = inst.known_optimum;
-        if (best < 0) best = kvp::bench::optimum_exact(inst, exact_up_to);
+        const auto dl = kvp::bench::optimum_by_deadlocks(inst, deadlock_nodes);
+        const int replayed = kvp::bench::replay_moves(inst, dl.moves);
+        if (replayed != dl.optimum) {
+          fmt::print("deadlock schedule failed: {} moves replayed, optimum {}\n", replayed,
+                     dl.optimum);
+          ++invalid;
+        }
+        if (best >= 0) {
+          source = "formula";
+        } else if (n <= exact_up_to) {
+          best = kvp::bench::optimum_exact(inst, exact_up_to);
+          source = "BFS";
+        } else if (dl.complete) {
+          best = dl.optimum;
+          source = "deadlocks";
+        }
         if (best >= 0) {
           opt = fmt::format("{}", best);
         } else {
-          best = kvp::bench::lower_bound(inst);
-          opt = fmt::format(">={}", best);
+          best = std::max({kvp::bench::lower_bound(inst), dl.fvs_bound, dl.lower});
+          opt = fmt::format("{}-{}", best, dl.optimum);
+          source = "bounds";
         }
-        // The formulas and the lower bound are checked against exhaustive search where it runs.
         if (n <= exact_up_to) {
           int exact = kvp::bench::optimum_exact(inst, exact_up_to);
           int lb = kvp::bench::lower_bound(inst);
-          if ((inst.known_optimum >= 0 && exact != inst.known_optimum) || lb > exact) {
-            fmt::print("optimum check failed: formula {}, exhaustive {}, lower bound {}\n",
-                       inst.known_optimum, exact, lb);
+          if ((inst.known_optimum >= 0 && exact != inst.known_optimum) || lb > exact ||
+              dl.fvs_bound > exact || (dl.complete && dl.optimum != exact)) {
+            fmt::print(
+                "optimum check failed: formula {}, exhaustive {}, lower bound {}, deadlocks {} "
+                "(fvs {})\n",
+                inst.known_optimum, exact, lb, dl.optimum, dl.fvs_bound);
             ++invalid;
           }
+        } else if (inst.known_optimum >= 0 && dl.complete && dl.optimum != inst.known_optimum) {
+          fmt::print("optimum check failed: formula {}, deadlocks {}\n", inst.known_optimum,
+                     dl.optimum);
+          ++invalid;
         }
         Run r = run(*domain, kvp::bench::problem_text(inst), time_limit);
         if (r.status == PlanStatus::kSolved && !r.valid) ++invalid;
         std::string status = r.error.empty() ? std::string(to_string(r.status)) : "error";
         fmt::print(
-            "{:<18} {:>4} {:>4} {:>5} {:>9.4f} {:>9} {:>9} {:>10} {:>8.1f} {:>7} {:>9} {:>6.3f} "
-            "{:>6} "
-            "{:>15}",
+            "{:<18} {:>4} {:>4} {:>5} {:>9.4f} {:>9} {:>9} {:>10} {:>8.1f} {:>7} {:>9} {:>9} "
+            "{:>5} {:>8} {:>6.3f} {:>6} {:>15}",
             fam, n, fam == "random" ? fmt::format("{}", seed) : "-", r.tiers, r.search_s,
-            r.expanded, r.evaluated, r.memory, max_rss_mb(), r.pickups, opt,
-            r.pickups > 0 ? static_cast<double>(r.pickups) / best : 0.0,
+            r.expanded, r.evaluated, r.memory, max_rss_mb(), r.pickups, opt, source,
+            dl.fvs_complete ? fmt::format("{}", dl.fvs_bound) : fmt::format(">={}", dl.fvs_bound),
+            dl.nodes, r.pickups > 0 ? static_cast<double>(r.pickups) / best : 0.0,
             r.status == PlanStatus::kSolved ? (r.valid ? "yes" : "NO") : "-", status);
         if (permute) {
           std::mt19937_64 rng(static_cast<uint64_t>(seed) * 7919 + static_cast<uint64_t>(n));

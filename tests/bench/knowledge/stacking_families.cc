@@ -30,17 +30,10 @@ Stacks random_stacks(int n, int positions, std::mt19937_64& rng) {
   return s;
 }
 
-// Spot = (position, level); the locations of one spot overlap each other.
-struct Layout {
-  int n = 0;
-  std::vector<int> start, goal, park;  // spot per block and role
-  std::vector<int> above, below;       // per spot, -1 none
-  std::vector<int> level;
-  std::vector<int> goal_below;  // block under b in the goal, -1 on the table
-};
+}  // namespace
 
-Layout layout(const StackingInstance& inst) {
-  Layout l;
+SpotLayout spot_layout(const StackingInstance& inst) {
+  SpotLayout l;
   l.n = inst.n;
   std::map<std::pair<std::string, int>, int> ids;
   auto spot = [&](const std::string& pos, int level) {
@@ -74,7 +67,13 @@ Layout layout(const StackingInstance& inst) {
   return l;
 }
 
-}  // namespace
+bool move_allowed(const SpotLayout& l, const std::vector<int>& occupant, int b, int from, int to) {
+  if (l.above[from] >= 0 && occupant[l.above[from]] >= 0) return false;  // not clear
+  if (occupant[to] >= 0 && occupant[to] != b) return false;              // spot taken
+  if (l.level[to] == 0) return true;
+  const int s = l.below[to];
+  return s >= 0 && occupant[s] >= 0 && occupant[s] != b;  // supported by another block
+}
 
 StackingInstance make_family(const std::string& family, int n, uint64_t seed) {
   StackingInstance s;
@@ -182,11 +181,9 @@ std::string problem_text(const StackingInstance& inst, const std::vector<std::st
 
 int optimum_exact(const StackingInstance& inst, int max_n) {
   if (inst.n > max_n) return -1;
-  const Layout l = layout(inst);
+  const SpotLayout l = spot_layout(inst);
   const int n = l.n;
-  auto spot_of = [&](int b, int role) {
-    return role == 0 ? l.start[b] : role == 1 ? l.goal[b] : l.park[b];
-  };
+  auto spot_of = [&](int b, int role) { return l.spot(b, role); };
   std::vector<uint64_t> pow3(n + 1, 1);
   for (int i = 1; i <= n; ++i) pow3[i] = pow3[i - 1] * 3;
   const uint64_t goal_code = [&] {
@@ -210,15 +207,8 @@ int optimum_exact(const StackingInstance& inst, int max_n) {
     }
     for (int b = 0; b < n; ++b) {
       int here = spot_of(b, role[b]);
-      if (l.above[here] >= 0 && occ[l.above[here]] >= 0) continue;  // not clear
       for (int r = 0; r < 3; ++r) {
-        if (r == role[b]) continue;
-        int t = spot_of(b, r);
-        if (occ[t] >= 0 && occ[t] != b) continue;  // spot taken
-        if (l.level[t] > 0) {
-          int s = l.below[t];
-          if (s < 0 || occ[s] < 0 || occ[s] == b) continue;  // unsupported
-        }
+        if (r == role[b] || !move_allowed(l, occ, b, here, spot_of(b, r))) continue;
         uint64_t next = c + (static_cast<uint64_t>(r) - role[b]) * pow3[b];
         if (dist.emplace(next, d + 1).second) q.push(next);
       }
@@ -228,7 +218,7 @@ int optimum_exact(const StackingInstance& inst, int max_n) {
 }
 
 int lower_bound(const StackingInstance& inst) {
-  const Layout l = layout(inst);
+  const SpotLayout l = spot_layout(inst);
   const int n = l.n;
   std::vector<std::set<int>> succ(n);  // edge b -> c: b's single move precedes c's
   std::vector<int> start_occupant(l.level.size(), -1);

@@ -35,6 +35,26 @@ StackingInstance make_family(const std::string& family, int n, uint64_t seed);
 std::string problem_text(const StackingInstance& inst, const std::vector<std::string>& names = {},
                          uint64_t shuffle_seed = 0);
 
+/// The abstract move model under optimum_exact and the deadlock optimum
+/// (stacking_deadlocks.h). A spot is (position, level); a block's start, goal and park locations
+/// are spots (parks private, on the table), and the locations of one spot overlap each other.
+struct SpotLayout {
+  int n = 0;
+  std::vector<int> start, goal, park;  // spot per block and role
+  std::vector<int> above, below;       // per spot, -1 none
+  std::vector<int> level;
+  std::vector<int> goal_below;  // block under b in the goal, -1 on the table
+  /// Spot of block b in role 0 (start), 1 (goal) or 2 (park).
+  int spot(int b, int role) const { return role == 0 ? start[b] : role == 1 ? goal[b] : park[b]; }
+};
+
+SpotLayout spot_layout(const StackingInstance& inst);
+
+/// The domain's rules for one pick-up and put-down: block b, now at spot `from`, is clear
+/// (nothing on the spot above), spot `to` holds no other block, and `to` is on the table or on
+/// a spot holding a block other than b. `occupant[spot]` is the block there, -1 none.
+bool move_allowed(const SpotLayout& l, const std::vector<int>& occupant, int b, int from, int to);
+
 /// Minimum number of pick-ups, by breadth-first search over the abstract moves (each block at
 /// its start, goal or park location; the domain's free-space and support rules). -1 when
 /// n > max_n.
