@@ -17,15 +17,17 @@ TEST(StackingDeadlocks, OptimumEqualsExhaustiveSearchOnRandomStacks) {
     for (uint64_t seed = 1; seed <= 30; ++seed) {
       const StackingInstance inst = make_family("random", n, seed);
       SCOPED_TRACE(fmt::format("random n={} seed={}", n, seed));
-      const DeadlockOptimum d = optimum_by_deadlocks(inst);
-      ASSERT_TRUE(d.complete);
       const int exact = optimum_exact(inst, 11);
-      EXPECT_EQ(d.optimum, exact);
-      EXPECT_EQ(d.lower, exact);
-      EXPECT_EQ(static_cast<int>(d.parked.size()), exact - n);
-      EXPECT_EQ(replay_moves(inst, d.moves), exact);
-      EXPECT_LE(d.fvs_bound, exact);  // a feedback vertex set is only a lower bound here
-      EXPECT_GE(d.fvs_bound, lower_bound(inst));
+      for (DeadlockMethod method : {DeadlockMethod::kCycles, DeadlockMethod::kOnceMoved}) {
+        const DeadlockOptimum d = optimum_by_deadlocks(inst, 20'000, method);
+        ASSERT_TRUE(d.complete);
+        EXPECT_EQ(d.optimum, exact);
+        EXPECT_EQ(d.lower, exact);
+        EXPECT_EQ(static_cast<int>(d.parked.size()), exact - n);
+        EXPECT_EQ(replay_moves(inst, d.moves), exact);
+        EXPECT_LE(d.fvs_bound, exact);  // a feedback vertex set is only a lower bound here
+        EXPECT_GE(d.fvs_bound, lower_bound(inst));
+      }
     }
 }
 
@@ -40,6 +42,21 @@ TEST(StackingDeadlocks, OptimumMatchesTheStructuredFamiliesFormulas) {
       ASSERT_TRUE(d.complete);
       EXPECT_EQ(d.optimum, inst.known_optimum);
       EXPECT_EQ(replay_moves(inst, d.moves), inst.known_optimum);
+    }
+}
+
+// The two searches agree beyond the exhaustive search's reach.
+TEST(StackingDeadlocks, BothSearchesAgreeOnLargerRandomStacks) {
+  for (int n : {16, 20, 30})
+    for (uint64_t seed = 1; seed <= 5; ++seed) {
+      const StackingInstance inst = make_family("random", n, seed);
+      SCOPED_TRACE(fmt::format("random n={} seed={}", n, seed));
+      const DeadlockOptimum a = optimum_by_deadlocks(inst, 20'000, DeadlockMethod::kCycles);
+      const DeadlockOptimum b = optimum_by_deadlocks(inst, 20'000, DeadlockMethod::kOnceMoved);
+      ASSERT_TRUE(a.complete && b.complete);
+      EXPECT_EQ(a.optimum, b.optimum);
+      EXPECT_EQ(replay_moves(inst, a.moves), a.optimum);
+      EXPECT_EQ(replay_moves(inst, b.moves), b.optimum);
     }
 }
 

@@ -246,6 +246,130 @@ std::vector<BlockMove> schedule(const CycleBreaker& g, int n, const std::vector<
   return moves;  // shorter than n + |S| when a cycle is left: replay_moves rejects it
 }
 
+// Whether the event graph is acyclic when exactly the blocks with once[x] move once.
+bool events_acyclic(int n, const std::vector<Edge>& edges, const std::vector<char>& once) {
+  auto last = [&](int x) { return once[x] ? x : x + n; };
+  std::vector<std::vector<int>> adj(2 * n);
+  std::vector<int> indegree(2 * n, 0);
+  for (const Edge& e : edges) {
+    const int from = e.kind == Kind::kGoalBelow ? last(e.u) : e.u;
+    const int to = e.kind == Kind::kAbove ? e.v : last(e.v);
+    adj[from].push_back(to);
+    ++indegree[to];
+  }
+  int events = 0;
+  for (int x = 0; x < n; ++x)
+    if (!once[x]) {
+      adj[x].push_back(x + n);
+      ++indegree[x + n];
+    }
+  std::vector<int> ready;
+  for (int v = 0; v < 2 * n; ++v) {
+    if (v < n || !once[v - n]) ++events;
+    if ((v < n || !once[v - n]) && indegree[v] == 0) ready.push_back(v);
+  }
+  int done = 0;
+  while (!ready.empty()) {
+    const int v = ready.back();
+    ready.pop_back();
+    ++done;
+    for (int w : adj[v])
+      if (--indegree[w] == 0) ready.push_back(w);
+  }
+  return done == events;
+}
+
+// The complement view, fast when few blocks can move once (random stacks: about 10 of 100): the
+// largest set T of once-moved blocks with an acyclic event graph. Parking more blocks never
+// makes a cycle, so every subset of a feasible T is feasible, and T is a clique of the graph of
+// feasible pairs: a max-clique branch and bound (Tomita's greedy colouring bound), with the
+// full acyclicity test on every extension.
+class OnceMovedSearch {
+ public:
+  OnceMovedSearch(int n, std::vector<Edge> edges, long node_limit)
+      : n_(n), edges_(std::move(edges)), node_limit_(node_limit), once_(n, 0), pair_(n * n, 0) {}
+
+  // The largest |T| found (the maximum when complete()).
+  int solve() {
+    std::vector<int> singles;
+    for (int x = 0; x < n_; ++x) {
+      once_[x] = 1;
+      if (events_acyclic(n_, edges_, once_)) singles.push_back(x);
+      once_[x] = 0;
+    }
+    for (size_t i = 0; i < singles.size(); ++i)
+      for (size_t j = i + 1; j < singles.size(); ++j) {
+        const int a = singles[i], b = singles[j];
+        once_[a] = once_[b] = 1;
+        pair_[a * n_ + b] = pair_[b * n_ + a] = events_acyclic(n_, edges_, once_);
+        once_[a] = once_[b] = 0;
+      }
+    best_set_.assign(n_, 0);
+    root_bound_ = colour_bound(singles, nullptr);
+    grow(singles);
+    return best_;
+  }
+  bool complete() const { return nodes_ <= node_limit_; }
+  long nodes() const { return nodes_; }
+  int root_bound() const { return root_bound_; }                   // an upper bound on |T|
+  const std::vector<char>& best_set() const { return best_set_; }  // T
+
+ private:
+  // Greedy colouring of `p` in the pair graph: blocks of one colour are pairwise infeasible,
+  // so T holds at most one per colour. `order` gets p sorted by colour with the colours.
+  int colour_bound(const std::vector<int>& p, std::vector<std::pair<int, int>>* order) const {
+    std::vector<std::vector<int>> classes;
+    for (int v : p) {
+      size_t c = 0;
+      for (; c < classes.size(); ++c)
+        if (std::none_of(classes[c].begin(), classes[c].end(),
+                         [&](int w) { return pair_[v * n_ + w]; }))
+          break;
+      if (c == classes.size()) classes.emplace_back();
+      classes[c].push_back(v);
+    }
+    if (order)
+      for (size_t c = 0; c < classes.size(); ++c)
+        for (int v : classes[c]) order->push_back({v, static_cast<int>(c) + 1});
+    return static_cast<int>(classes.size());
+  }
+
+  void grow(std::vector<int> p) {
+    if (++nodes_ > node_limit_) return;
+    if (size_ > best_) {
+      best_ = size_;
+      best_set_ = once_;
+    }
+    std::vector<std::pair<int, int>> order;
+    colour_bound(p, &order);
+    while (!order.empty()) {
+      const auto [v, colour] = order.back();
+      order.pop_back();
+      if (size_ + colour <= best_) return;
+      once_[v] = 1;
+      ++size_;
+      std::vector<int> next;
+      for (const auto& [w, c] : order) {
+        if (!pair_[v * n_ + w]) continue;
+        once_[w] = 1;
+        if (events_acyclic(n_, edges_, once_)) next.push_back(w);
+        once_[w] = 0;
+      }
+      grow(next);
+      once_[v] = 0;
+      --size_;
+      if (nodes_ > node_limit_) return;
+    }
+  }
+
+  int n_;
+  std::vector<Edge> edges_;
+  long node_limit_;
+  std::vector<char> once_, pair_, best_set_;
+  int size_ = 0, best_ = 0, root_bound_ = 0;
+  long nodes_ = 0;
+};
+
 // The strongly connected components of the once graph with more than one block (Kosaraju).
 // Every cycle of an event graph maps onto a closed walk of the once graph, so it lies in one
 // component, and only blocks of that component break it: the components are independent.
@@ -329,7 +453,8 @@ int replay_moves(const StackingInstance& inst, const std::vector<BlockMove>& mov
   return static_cast<int>(moves.size());
 }
 
-DeadlockOptimum optimum_by_deadlocks(const StackingInstance& inst, long node_limit) {
+DeadlockOptimum optimum_by_deadlocks(const StackingInstance& inst, long node_limit,
+                                     DeadlockMethod method) {
   const SpotLayout l = spot_layout(inst);
   const int n = l.n;
   const std::vector<Edge> edges = once_edges(l);
@@ -339,18 +464,38 @@ DeadlockOptimum optimum_by_deadlocks(const StackingInstance& inst, long node_lim
   int k = 0, k_lower = 0, f = 0;
   for (const auto& members : components(n, edges)) {
     const int m = static_cast<int>(members.size());
-    CycleBreaker events(m, restrict_edges(edges, members, n), true, node_limit);
-    const int km = events.solve();
-    k += km;
-    k_lower += events.complete() ? km : events.root_bound();
-    out.complete = out.complete && events.complete();
+    // Each search gives a feasible S (upper bound) and a proven lower bound on |S|.
+    int upper = m, lower = 0;
+    std::vector<char> best(m, 1);
+    if (method != DeadlockMethod::kCycles) {
+      OnceMovedSearch once(m, restrict_edges(edges, members, n), node_limit);
+      const int t = once.solve();
+      upper = m - t;
+      for (int i = 0; i < m; ++i) best[i] = !once.best_set()[i];
+      lower = once.complete() ? upper : m - once.root_bound();
+      out.nodes += once.nodes();
+    }
+    if (method == DeadlockMethod::kCycles || (method == DeadlockMethod::kBoth && lower < upper)) {
+      CycleBreaker events(m, restrict_edges(edges, members, n), true, node_limit);
+      const int km = events.solve();
+      if (km < upper) {
+        upper = km;
+        best = events.best_set();
+      }
+      lower = std::max(lower, events.complete() ? km : events.root_bound());
+      out.nodes += events.nodes();
+    }
+    k += upper;
+    k_lower += lower;
+    out.complete = out.complete && lower == upper;
     for (int i = 0; i < m; ++i)
-      if (events.best_set()[i]) parked[members[i]] = 1;
-    CycleBreaker fvs(m, restrict_edges(edges, members, n), false, node_limit);
+      if (best[i]) parked[members[i]] = 1;
+    // Only a bound, and a loose one: a smaller budget.
+    CycleBreaker fvs(m, restrict_edges(edges, members, n), false, std::min(node_limit, 2000L));
     const int fm = fvs.solve();
     f += fvs.complete() ? fm : fvs.root_bound();
     out.fvs_complete = out.fvs_complete && fvs.complete();
-    out.nodes += events.nodes() + fvs.nodes();
+    out.nodes += fvs.nodes();
   }
   out.optimum = n + k;
   out.lower = n + k_lower;

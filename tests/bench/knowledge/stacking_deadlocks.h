@@ -44,14 +44,22 @@ struct DeadlockOptimum {
   int fvs_bound = -1;
   std::vector<int> parked;       // S: the blocks moved twice, ascending
   std::vector<BlockMove> moves;  // the schedule: n + |S| moves, checked by replay_moves
-  bool complete = false;         // the search for S finished within the node limit
+  bool complete = false;         // optimum == lower: proven
   bool fvs_complete = false;     // the feedback vertex set search did
   long nodes = 0;                // branch-and-bound nodes of both searches
 };
 
-/// Runs both branch-and-bound searches on each strongly connected component of the once graph;
-/// each stops after `node_limit` nodes per component. Deterministic.
-DeadlockOptimum optimum_by_deadlocks(const StackingInstance& inst, long node_limit = 1'000'000);
+/// How the smallest S is searched on each strongly connected component of the once graph:
+/// branch and bound over the cycles (kCycles: few blocks parked), a max-clique search for the
+/// once-moved complement (kOnceMoved: few blocks moved once), or the complement first and the
+/// cycles when it stops at the node limit with the bounds apart (kBoth).
+enum class DeadlockMethod { kCycles, kOnceMoved, kBoth };
+
+/// The optimum and the feedback vertex set bound; each search for S stops after `node_limit`
+/// nodes per component, the one for the feedback vertex set after min(node_limit, 2000).
+/// Deterministic.
+DeadlockOptimum optimum_by_deadlocks(const StackingInstance& inst, long node_limit = 20'000,
+                                     DeadlockMethod method = DeadlockMethod::kBoth);
 
 /// Plays `moves` from the initial stacks under move_allowed; the number of moves when every
 /// move is legal and every block ends on its goal, -1 otherwise.
