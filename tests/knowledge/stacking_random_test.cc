@@ -1,13 +1,15 @@
 // Stack rearrangements the planner has no built-in order for: seeded random initial and goal
 // stacks (tests/bench/knowledge/stacking_families.h, the benchmark's own generator) and a
 // stack reversed in place, each solved and validated with the pick-ups within 1.25x of the
-// optimum (exhaustive search over the abstract block moves), also with the block names
-// permuted and every list of the problem shuffled.
+// optimum (exhaustive search over the abstract block moves up to 12 blocks, the deadlock
+// optimum at 20 and 30), also with the block names permuted and every list of the problem
+// shuffled.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
+#include "stacking_deadlocks.h"
 #include "stacking_families.h"
 #include "test_util.h"
 
@@ -48,8 +50,9 @@ std::string permuted_text(const bench::StackingInstance& inst, uint64_t seed) {
   return bench::problem_text(inst, names, rng() | 1);
 }
 
-void expect_near_optimal(const bench::StackingInstance& inst, uint64_t seed) {
-  const int best = bench::optimum_exact(inst, 12);
+// `best`: the optimum, by default from exhaustive search (n <= 12).
+void expect_near_optimal(const bench::StackingInstance& inst, uint64_t seed, int best = -1) {
+  if (best < 0) best = bench::optimum_exact(inst, 12);
   ASSERT_GT(best, 0);
   for (bool permute : {false, true}) {
     SCOPED_TRACE(fmt::format("{} n={} seed={} permuted={} optimum={}", inst.family, inst.n, seed,
@@ -68,6 +71,19 @@ TEST(StackingRandom, SeededRandomStacksWithinQuarterOfOptimum) {
   for (int n = 6; n <= 12; ++n)
     for (uint64_t seed = 1; seed <= 10; ++seed)
       expect_near_optimal(bench::make_family("random", n, seed), seed);
+}
+
+// The size, against the exact optimum from the stacks' deadlocks
+// (tests/bench/knowledge/stacking_deadlocks.h; before it only a lower bound was known here and
+// the ratio against it read 1.4-1.6).
+TEST(StackingRandom, TwentyAndThirtyBlocksWithinQuarterOfExactOptimum) {
+  for (int n : {20, 30})
+    for (uint64_t seed = 1; seed <= 10; ++seed) {
+      const bench::StackingInstance inst = bench::make_family("random", n, seed);
+      const bench::DeadlockOptimum d = bench::optimum_by_deadlocks(inst);
+      ASSERT_TRUE(d.complete);
+      expect_near_optimal(inst, seed, d.optimum);
+    }
 }
 
 // The shape where landmarks order only the middle block (even n); the goal-consistent orders
