@@ -16,6 +16,7 @@ add_executable(kvp_knowledge_tests
   stacking_deadlocks_test.cc
   ${PROJECT_SOURCE_DIR}/tests/bench/knowledge/stacking_families.cc
   ${PROJECT_SOURCE_DIR}/tests/bench/knowledge/stacking_deadlocks.cc
+  ${PROJECT_SOURCE_DIR}/tests/bench/knowledge/stacking_event_graph.cc
 )
 # stacking_random_test.cc and stacking_deadlocks_test.cc use the benchmark's stack generator,
 # exhaustive optimum and deadlock optimum.

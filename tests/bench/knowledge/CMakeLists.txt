@@ -8,7 +8,8 @@ add_test(NAME knowledge_bench_smoke
   COMMAND kvp_knowledge_bench --max-stacking 8 --max-force 6 --validate-force-up-to 6)
 set_tests_properties(knowledge_bench_smoke PROPERTIES LABELS "bench")
 
-add_executable(kvp_stacking_bench stacking_bench.cc stacking_families.cc stacking_deadlocks.cc)
+add_executable(kvp_stacking_bench stacking_bench.cc stacking_families.cc stacking_deadlocks.cc
+  stacking_event_graph.cc)
 target_link_libraries(kvp_stacking_bench PRIVATE kvp_knowledge)
 target_compile_definitions(kvp_stacking_bench PRIVATE
   KVP_DOMAINS_DIR="${PROJECT_SOURCE_DIR}/deploy/domains")

@@ -6,39 +6,17 @@
 #include <queue>
 #include <tuple>
 
+#include "stacking_event_graph.h"
+
 namespace kvp::bench {
 namespace {
-
-// A: u sits on v at the start; B: u is under v in the goal; C: u starts on v's goal spot;
-// kSplit: a parked block's first event (to its park) before its last (to its goal).
-enum class Kind { kAbove, kGoalBelow, kGoalSpot, kSplit };
-
-struct Edge {
-  int u = 0, v = 0;
-  Kind kind = Kind::kAbove;
-};
-
-std::vector<Edge> once_edges(const SpotLayout& l) {
-  const int n = l.n;
-  std::vector<int> start_occupant(l.level.size(), -1);
-  for (int b = 0; b < n; ++b) start_occupant[l.start[b]] = b;
-  std::vector<Edge> edges;
-  for (int b = 0; b < n; ++b) {
-    if (l.goal_below[b] >= 0) edges.push_back({l.goal_below[b], b, Kind::kGoalBelow});
-    const int up = l.above[l.start[b]];
-    if (up >= 0 && start_occupant[up] >= 0) edges.push_back({start_occupant[up], b, Kind::kAbove});
-    const int e = start_occupant[l.goal[b]];
-    if (e >= 0 && e != b) edges.push_back({e, b, Kind::kGoalSpot});
-  }
-  return edges;
-}
 
 // Branch and bound for the smallest set S of blocks that leaves no cycle. With `split`, a block
 // in S becomes two events and breaks only the cycles entering it by B or C and leaving it by A
 // or C (stacking_deadlocks.h); without, it leaves the graph (a feedback vertex set).
 class CycleBreaker {
  public:
-  CycleBreaker(int n, std::vector<Edge> edges, bool split, long node_limit)
+  CycleBreaker(int n, std::vector<OnceEdge> edges, bool split, long node_limit)
       : n_(n),
         edges_(std::move(edges)),
         split_(split),
@@ -67,10 +45,10 @@ class CycleBreaker {
   std::vector<std::vector<std::pair<int, int>>> event_graph() const {
     std::vector<std::vector<std::pair<int, int>>> adj(2 * n_);
     for (size_t i = 0; i < edges_.size(); ++i) {
-      const Edge& e = edges_[i];
+      const OnceEdge& e = edges_[i];
       if (!split_ && (in_s_[e.u] || in_s_[e.v])) continue;
-      const int from = e.kind == Kind::kGoalBelow ? last(e.u) : first(e.u);
-      const int to = e.kind == Kind::kAbove ? first(e.v) : last(e.v);
+      const int from = e.kind == OnceEdgeKind::kGoalBelow ? last(e.u) : first(e.u);
+      const int to = e.kind == OnceEdgeKind::kAbove ? first(e.v) : last(e.v);
       adj[from].push_back({to, static_cast<int>(i)});
     }
     if (split_)
@@ -92,8 +70,8 @@ class CycleBreaker {
       const int x = edges_[in].v;
       if (in_s_[x] || forbidden_[x]) continue;
       if (split_) {
-        const bool enters_last = edges_[in].kind != Kind::kAbove;
-        const bool leaves_first = edges_[outgoing].kind != Kind::kGoalBelow;
+        const bool enters_last = edges_[in].kind != OnceEdgeKind::kAbove;
+        const bool leaves_first = edges_[outgoing].kind != OnceEdgeKind::kGoalBelow;
         if (!enters_last || !leaves_first) continue;
       }
       if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);
@@ -210,7 +188,7 @@ class CycleBreaker {
   }
 
   int n_;
-  std::vector<Edge> edges_;
+  std::vector<OnceEdge> edges_;
   bool split_;
   long node_limit_;
   std::vector<char> in_s_, forbidden_;
@@ -246,39 +224,6 @@ std::vector<BlockMove> schedule(const CycleBreaker& g, int n, const std::vector<
   return moves;  // shorter than n + |S| when a cycle is left: replay_moves rejects it
 }
 
-// Whether the event graph is acyclic when exactly the blocks with once[x] move once.
-bool events_acyclic(int n, const std::vector<Edge>& edges, const std::vector<char>& once) {
-  auto last = [&](int x) { return once[x] ? x : x + n; };
-  std::vector<std::vector<int>> adj(2 * n);
-  std::vector<int> indegree(2 * n, 0);
-  for (const Edge& e : edges) {
-    const int from = e.kind == Kind::kGoalBelow ? last(e.u) : e.u;
-    const int to = e.kind == Kind::kAbove ? e.v : last(e.v);
-    adj[from].push_back(to);
-    ++indegree[to];
-  }
-  int events = 0;
-  for (int x = 0; x < n; ++x)
-    if (!once[x]) {
-      adj[x].push_back(x + n);
-      ++indegree[x + n];
-    }
-  std::vector<int> ready;
-  for (int v = 0; v < 2 * n; ++v) {
-    if (v < n || !once[v - n]) ++events;
-    if ((v < n || !once[v - n]) && indegree[v] == 0) ready.push_back(v);
-  }
-  int done = 0;
-  while (!ready.empty()) {
-    const int v = ready.back();
-    ready.pop_back();
-    ++done;
-    for (int w : adj[v])
-      if (--indegree[w] == 0) ready.push_back(w);
-  }
-  return done == events;
-}
-
 // The complement view, fast when few blocks can move once (random stacks: about 10 of 100): the
 // largest set T of once-moved blocks with an acyclic event graph. Parking more blocks never
 // makes a cycle, so every subset of a feasible T is feasible, and T is a clique of the graph of
@@ -286,7 +231,7 @@ bool events_acyclic(int n, const std::vector<Edge>& edges, const std::vector<cha
 // full acyclicity test on every extension.
 class OnceMovedSearch {
  public:
-  OnceMovedSearch(int n, std::vector<Edge> edges, long node_limit)
+  OnceMovedSearch(int n, std::vector<OnceEdge> edges, long node_limit)
       : n_(n), edges_(std::move(edges)), node_limit_(node_limit), once_(n, 0), pair_(n * n, 0) {}
 
   // The largest |T| found (the maximum when complete()).
@@ -363,75 +308,12 @@ class OnceMovedSearch {
   }
 
   int n_;
-  std::vector<Edge> edges_;
+  std::vector<OnceEdge> edges_;
   long node_limit_;
   std::vector<char> once_, pair_, best_set_;
   int size_ = 0, best_ = 0, root_bound_ = 0;
   long nodes_ = 0;
 };
-
-// The strongly connected components of the once graph with more than one block (Kosaraju).
-// Every cycle of an event graph maps onto a closed walk of the once graph, so it lies in one
-// component, and only blocks of that component break it: the components are independent.
-std::vector<std::vector<int>> components(int n, const std::vector<Edge>& edges) {
-  std::vector<std::vector<int>> out_adj(n), in_adj(n);
-  for (const Edge& e : edges) {
-    out_adj[e.u].push_back(e.v);
-    in_adj[e.v].push_back(e.u);
-  }
-  std::vector<int> order;
-  std::vector<char> seen(n, 0);
-  for (int s = 0; s < n; ++s) {
-    if (seen[s]) continue;
-    std::vector<std::pair<int, size_t>> stack{{s, 0}};
-    seen[s] = 1;
-    while (!stack.empty()) {
-      auto& [v, i] = stack.back();
-      if (i < out_adj[v].size()) {
-        const int w = out_adj[v][i++];
-        if (!seen[w]) {
-          seen[w] = 1;
-          stack.push_back({w, 0});
-        }
-      } else {
-        order.push_back(v);
-        stack.pop_back();
-      }
-    }
-  }
-  std::vector<int> comp(n, -1);
-  std::vector<std::vector<int>> out;
-  for (auto it = order.rbegin(); it != order.rend(); ++it) {
-    if (comp[*it] >= 0) continue;
-    std::vector<int> members, todo{*it};
-    comp[*it] = static_cast<int>(out.size());
-    while (!todo.empty()) {
-      const int v = todo.back();
-      todo.pop_back();
-      members.push_back(v);
-      for (int w : in_adj[v])
-        if (comp[w] < 0) {
-          comp[w] = comp[*it];
-          todo.push_back(w);
-        }
-    }
-    std::sort(members.begin(), members.end());
-    out.push_back(members);
-  }
-  std::erase_if(out, [](const auto& c) { return c.size() < 2; });
-  return out;
-}
-
-// The once graph's edges inside `members`, relabelled 0..members.size()-1.
-std::vector<Edge> restrict_edges(const std::vector<Edge>& edges, const std::vector<int>& members,
-                                 int n) {
-  std::vector<int> index(n, -1);
-  for (size_t i = 0; i < members.size(); ++i) index[members[i]] = static_cast<int>(i);
-  std::vector<Edge> out;
-  for (const Edge& e : edges)
-    if (index[e.u] >= 0 && index[e.v] >= 0) out.push_back({index[e.u], index[e.v], e.kind});
-  return out;
-}
 
 }  // namespace
 
@@ -457,18 +339,18 @@ DeadlockOptimum optimum_by_deadlocks(const StackingInstance& inst, long node_lim
                                      DeadlockMethod method) {
   const SpotLayout l = spot_layout(inst);
   const int n = l.n;
-  const std::vector<Edge> edges = once_edges(l);
+  const std::vector<OnceEdge> edges = once_edges(l);
   DeadlockOptimum out;
   out.complete = out.fvs_complete = true;
   std::vector<char> parked(n, 0);
   int k = 0, k_lower = 0, f = 0;
-  for (const auto& members : components(n, edges)) {
+  for (const auto& members : once_components(n, edges)) {
     const int m = static_cast<int>(members.size());
     // Each search gives a feasible S (upper bound) and a proven lower bound on |S|.
     int upper = m, lower = 0;
     std::vector<char> best(m, 1);
     if (method != DeadlockMethod::kCycles) {
-      OnceMovedSearch once(m, restrict_edges(edges, members, n), node_limit);
+      OnceMovedSearch once(m, restrict_once_edges(edges, members, n), node_limit);
       const int t = once.solve();
       upper = m - t;
       for (int i = 0; i < m; ++i) best[i] = !once.best_set()[i];
@@ -476,7 +358,7 @@ DeadlockOptimum optimum_by_deadlocks(const StackingInstance& inst, long node_lim
       out.nodes += once.nodes();
     }
     if (method == DeadlockMethod::kCycles || (method == DeadlockMethod::kBoth && lower < upper)) {
-      CycleBreaker events(m, restrict_edges(edges, members, n), true, node_limit);
+      CycleBreaker events(m, restrict_once_edges(edges, members, n), true, node_limit);
       const int km = events.solve();
       if (km < upper) {
         upper = km;
@@ -491,7 +373,7 @@ DeadlockOptimum optimum_by_deadlocks(const StackingInstance& inst, long node_lim
     for (int i = 0; i < m; ++i)
       if (best[i]) parked[members[i]] = 1;
     // Only a bound, and a loose one: a smaller budget.
-    CycleBreaker fvs(m, restrict_edges(edges, members, n), false, std::min(node_limit, 2000L));
+    CycleBreaker fvs(m, restrict_once_edges(edges, members, n), false, std::min(node_limit, 2000L));
     const int fm = fvs.solve();
     f += fvs.complete() ? fm : fvs.root_bound();
     out.fvs_complete = out.fvs_complete && fvs.complete();
