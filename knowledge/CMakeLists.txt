@@ -23,6 +23,7 @@ add_library(kvp_knowledge
   planner_search.cc
   planner_macros.cc
   planner_and_or.cc
+  planner_stages.cc
   plan_shortcut.cc
   plan_tree.cc
   validator.cc

@@ -117,6 +117,7 @@ void Planner::setup(const KnowledgeState& init) {
     for (int i = 0; i < static_cast<int>(task_.goal().size()); ++i) all.push_back(i);
     tiers_ = {all};
   }
+  lasting_goals_one_by_one();
   std::vector<int> facts;
   Conds conds;
   for (const auto& tier : tiers_) {
@@ -156,6 +157,7 @@ void Planner::setup(const KnowledgeState& init) {
     if (any)
       for (auto [a, pos] : set.literals) relevant_[a] = 1;
   }
+  narrow_tiers();
   automatic_.clear();
   for (ActionId a = 0; a < static_cast<ActionId>(task_.actions().size()); ++a)
     if (task_.actions()[a].automatic) automatic_.push_back(a);

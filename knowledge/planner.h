@@ -87,6 +87,17 @@ struct PlannerOptions {
   /// set_monotone_atoms). After a bad outcome in wumpus that optimism sent the search around
   /// plateaus of h = 4-5 for tens of thousands of expansions. Off: the plain relaxation.
   bool monotone_knowledge = true;
+  /// When no step can undo a known goal (every goal a K(p) query, no action deleting K(p);
+  /// colorballs' trashed(o)): one goal tier per goal, in the agenda's order, so each search
+  /// plans for one goal and the later goals' sub-plans are reused across its outcomes
+  /// (knowledge/planner_stages.cc). Off: the agenda's tiers as they are.
+  bool lasting_goals_one_by_one = true;
+  /// The searches of every goal tier but the last take only actions that change an atom its
+  /// goals depend on (backward relevance) and branch only on such atoms, in tasks whose
+  /// conditions are all atom queries (no externs, terms or quantifiers). The last tier, and
+  /// the whole-goal fallback whose exhaustion marks a state dead, keep every move. Off: every
+  /// tier may use every move.
+  bool tier_relevance = true;
   /// Re-searches from one state after a found path's branch outcome proved unsolvable (each
   /// marks one more state dead). Reaching the bound is a limit (kLimitReached), never a proof.
   int and_or_attempts = 10'000;

@@ -101,6 +101,19 @@ class Planner {
   bool tier_goal(const KnowledgeState& s, int tier);
   bool out_of_limits();
 
+  // ---- goal tiers: lasting goals one by one, relevance per tier (planner_stages.cc) ----
+  bool lasting_goals() const;
+  bool tier_relevance_sound() const;
+  void goal_relevance(const Conds& goal, std::vector<char>& atoms,
+                      std::vector<char>& actions) const;
+  // Splits every tier into one tier per goal when the goals are lasting (before the tiers'
+  // conditions are built).
+  void lasting_goals_one_by_one();
+  // The branch atoms and actions each tier but the last may use (after relevant_ is set).
+  void narrow_tiers();
+  // Points branch_atoms_ and moves_ at `tier`'s sets (-1 or the last tier: every move).
+  void use_tier(int tier);
+
   // ---- plan nodes and their weakest conditions, for reuse (planner_reuse.cc) ----------
   int add_node(PlanNode n, std::optional<ReuseCond> w);
   std::optional<ReuseCond> goal_w();
@@ -187,6 +200,12 @@ class Planner {
   std::vector<Conds> tier_conds_;
   std::vector<std::vector<int>> tier_facts_;
   std::vector<char> relevant_;
+  // Per tier but the last (narrow_tiers): the atoms its searches may branch on and the
+  // actions they may take; empty when not narrowed.
+  std::vector<std::vector<char>> tier_branch_atoms_;
+  std::vector<std::vector<char>> tier_actions_;
+  const std::vector<char>* branch_atoms_ = &relevant_;  // the current search's (use_tier)
+  const std::vector<char>* moves_ = nullptr;            // null: every action
   bool reuse_ok_ = false;
   PlanTree tree_;
   std::vector<std::optional<ReuseCond>> w_;

@@ -139,7 +139,7 @@ std::optional<KnowledgeState> Planner::outcome(const KnowledgeState& s, AtomId p
 // ---- successors ---------------------------------------------------------------------
 
 bool Planner::branch_allowed(const KnowledgeState& s, AtomId p, bool v) {
-  if (!relevant_[p] || !can_branch(s, p)) return false;
+  if (!(*branch_atoms_)[p] || !can_branch(s, p)) return false;
   if (dead_.empty()) return true;
   auto other = outcome(s, p, !v);
   return !other || !dead_.count(*other);
@@ -148,7 +148,9 @@ bool Planner::branch_allowed(const KnowledgeState& s, AtomId p, bool v) {
 template <typename F>
 void Planner::successors(const KnowledgeState& s, const FFHeuristic::Helpful* only, F&& f) {
   auto try_action = [&](ActionId a) {
-    if (task_.actions()[a].automatic || !applicable(task_, a, s, &cache_)) return;
+    if (task_.actions()[a].automatic || (moves_ && !(*moves_)[a]) ||
+        !applicable(task_, a, s, &cache_))
+      return;
     KnowledgeState n = step(a, s);
     f(Move{a, -1, false, 0}, std::move(n));
   };
@@ -166,7 +168,7 @@ void Planner::successors(const KnowledgeState& s, const FFHeuristic::Helpful* on
   }
   for (ActionId a : action_order_) try_action(a);
   for (AtomId p : atom_order_)
-    if (relevant_[p] && can_branch(s, p)) try_branch(p);
+    if ((*branch_atoms_)[p] && can_branch(s, p)) try_branch(p);
 }
 
 // ---- linear search ------------------------------------------------------------------
@@ -357,6 +359,7 @@ std::optional<Path> Planner::find_path(const KnowledgeState& start, int tier, bo
                                        bool& exhausted) {
   ++stats_.searches;
   exhausted = false;
+  use_tier(tier);
   if (tier_goal(start, tier)) return Path{{}, start, -1};
   if (reuse) {
     int r = find_reuse(start);
