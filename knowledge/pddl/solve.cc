@@ -302,6 +302,8 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   popt.and_or_attempts = options.and_or_attempts;
   popt.reuse_with_closure = options.reuse_with_closure;
   popt.shortcut_window = options.shortcut_window;
+  popt.lasting_goals_one_by_one = options.lasting_goals_one_by_one;
+  popt.tier_relevance = options.tier_relevance;
   // Ties by id, not by structural rank: the ranks cost CPU on the CLG families (medpks150 5.7
   // against 4.6 s, colorballs-05-3 +31 % expansions; tests/bench/README.md, "Issue 15, fifth
   // pass"), and name-independence is a promise for KVP tasks, not for the PDDL suites.

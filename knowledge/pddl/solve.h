@@ -62,6 +62,10 @@ struct PddlSolveOptions {
   /// both ways (the suite runner's --no-reuse-with-closure, --shortcut-window).
   bool reuse_with_closure = true;
   int shortcut_window = 6;
+  /// knowledge::PlannerOptions::lasting_goals_one_by_one and tier_relevance, likewise (the
+  /// suite runner's --agenda-tiers, --no-tier-relevance).
+  bool lasting_goals_one_by_one = true;
+  bool tier_relevance = true;
   TranslateOptions translate;  ///< How constructs beyond PKS are handled.
   /// The exact fallback run when the knowledge-level search is exhausted on an approximated
   /// translation (belief_search.h); its `cancel` is set by solve_pddl.

@@ -8,10 +8,11 @@
 //                              [--memory-limit MB=0 (none)]
 //                              [--static-oneofs-as-constraints | --oneofs-as-constraints]
 //                              [--no-ex-falso] [--ex-falso-in-heuristic]
-//                              [--inference-as-steps]
+//                              [--inference-as-steps] [--agenda-tiers] [--no-tier-relevance]
 // The last ones select TranslateOptions::exactly_one (default Kx sets), switch off
 // TranslateOptions::ex_falso and TranslateOptions::inference_as_closure, and switch on
-// TranslateOptions::ex_falso_in_heuristic, for comparisons.
+// TranslateOptions::ex_falso_in_heuristic, for comparisons; --agenda-tiers and
+// --no-tier-relevance switch off PlannerOptions::lasting_goals_one_by_one and tier_relevance.
 // Exit status: 0 when no plan failed validation, 1 otherwise, 77 when the suite is absent.
 #include <fmt/core.h>
 #include <poll.h>
@@ -62,6 +63,8 @@ bool g_ex_falso = true;
 bool g_ex_falso_in_heuristic = false;
 bool g_inference_as_closure = true;
 bool g_reuse_with_closure = true;
+bool g_lasting_goals_one_by_one = true;
+bool g_tier_relevance = true;
 int g_shortcut_window = 6;
 kvp::pddl::TranslateOptions::ExactlyOne g_exactly_one =
     kvp::pddl::TranslateOptions::ExactlyOne::kKx;
@@ -93,6 +96,8 @@ void write_record(int fd, std::string record) {
   opt.translate.ex_falso_in_heuristic = g_ex_falso_in_heuristic;
   opt.translate.inference_as_closure = g_inference_as_closure;
   opt.reuse_with_closure = g_reuse_with_closure;
+  opt.lasting_goals_one_by_one = g_lasting_goals_one_by_one;
+  opt.tier_relevance = g_tier_relevance;
   opt.shortcut_window = g_shortcut_window;
   // As kvp-plan: when solve_pddl cannot return 0.3 s after a limit (releasing a large search
   // space, a phase that cannot be interrupted), the child reports the limit and exits.
@@ -239,6 +244,10 @@ int main(int argc, char** argv) {
       g_exactly_one = kvp::pddl::TranslateOptions::ExactlyOne::kAllAsConstraints;
     } else if (a == "--no-reuse-with-closure") {
       g_reuse_with_closure = false;
+    } else if (a == "--agenda-tiers") {
+      g_lasting_goals_one_by_one = false;
+    } else if (a == "--no-tier-relevance") {
+      g_tier_relevance = false;
     } else if (a == "--shortcut-window" && i + 1 < argc) {
       g_shortcut_window = std::atoi(argv[++i]);
     } else if (a == "--memory-limit" && i + 1 < argc) {
@@ -248,7 +257,8 @@ int main(int argc, char** argv) {
                  "usage: kvp_pddl_suite_runner [--time-limit S] [--suite DIR] [--family F]... "
                  "[--memory-limit MB] [--static-oneofs-as-constraints | --oneofs-as-constraints] "
                  "[--no-ex-falso] [--ex-falso-in-heuristic] [--inference-as-steps] "
-                 "[--no-reuse-with-closure] [--shortcut-window N]\n");
+                 "[--no-reuse-with-closure] [--shortcut-window N] [--agenda-tiers] "
+                 "[--no-tier-relevance]\n");
       return 2;
     }
   }
