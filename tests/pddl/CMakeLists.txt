@@ -2,6 +2,7 @@ add_executable(kvp_pddl_tests
   and_or_limit_test.cc
   belief_search_test.cc
   closure_reuse_test.cc
+  lasting_goals_test.cc
   depth_limit_test.cc
   dot_reader_test.cc
   errors_test.cc

@@ -1,0 +1,5 @@
+(define (problem lamps-3)
+  (:domain lamps)
+  (:objects l1 l2 l3 - lamp)
+  (:init (unknown (wired l1)) (unknown (wired l2)) (unknown (wired l3)))
+  (:goal (and (lit l1) (lit l2) (lit l3))))
