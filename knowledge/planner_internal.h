@@ -5,6 +5,7 @@
 /// conditions; planner_search.cc: successors and the linear searches; planner_and_or.cc: the
 /// AND-OR solve over branches, action elimination and tree compaction). Not a public header.
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -70,6 +71,10 @@ struct ReuseCond {
   std::vector<int> comps;  // sorted
   std::vector<uint64_t> hash;
   std::vector<uint8_t> sig;
+  // Bit (atom mod 64 * kBloomWords) of every atom w requires known true: a state that knows
+  // none of the atoms of a bit true cannot satisfy w (find_reuse's first filter).
+  static constexpr int kBloomWords = 4;
+  std::array<uint64_t, kBloomWords> known_true{};
 };
 
 class Planner {
@@ -121,15 +126,20 @@ class Planner {
   bool comps_match(const ReuseCond& r, const KnowledgeState& s,
                    const std::vector<uint64_t>* hashes) const;
   bool reusable(int node, const KnowledgeState& s);
+  void settle_atoms(const KnowledgeState& init);
+  bool always_holds(const Condition& c) const;
   bool closure_keeps_reuse_sound() const;
   bool survives_closure(const Condition& c) const;
   bool absorb(int next, const KnowledgeState& post, Conds& rest, std::vector<int>& comps);
+  bool regress_closure(const KnowledgeState& before, const KnowledgeState& pre,
+                       std::span<const AtomId> touched, Conds& rest, std::vector<int>& comps);
   void exact_atom(AtomId a, const KnowledgeState& s, bool with_kw, Conds& out);
   std::optional<ReuseCond> step_w(ActionId id, const KnowledgeState& s, const KnowledgeState& post,
                                   int next);
   std::optional<ReuseCond> branch_w(AtomId p, int t, int f, const KnowledgeState& s,
                                     const KnowledgeState* st_t, const KnowledgeState* st_f);
   int find_reuse(const KnowledgeState& s);
+  bool holds_first_failing_first(Conds& w, const KnowledgeState& s);
 
   // ---- automatic actions (GroundAction::automatic), planner_search.cc ----------------
   // Applies the applicable automatic actions to a fixpoint; false when one of them was a
@@ -140,8 +150,9 @@ class Planner {
   // conclude (a worklist). A pass over every rule after every step was 45 % of wumpus15's time.
   // `touched`: the atoms the step's effects or the branch name (Kx inference may change the
   // rest of their components too).
-  bool close_after(const KnowledgeState& before, KnowledgeState& s,
-                   std::span<const AtomId> touched);
+  // `fired` (if not null) receives the index in automatic_ of every rule that fired, in order.
+  bool close_after(const KnowledgeState& before, KnowledgeState& s, std::span<const AtomId> touched,
+                   std::vector<int>* fired = nullptr);
   bool try_rule(int r, KnowledgeState& s, bool& fired, KnowledgeState* prev);
   // apply() and branch() followed by close(); an outcome whose knowledge is contradictory
   // cannot happen (nullopt, as branch() says of an outcome that contradicts a Kx set).
@@ -214,13 +225,23 @@ class Planner {
   std::vector<std::vector<int>> comp_sets_;      // per component
   // Plan nodes with a reuse condition, by the components it pins, then by their hashes
   // (components_key); ids ascending.
-  std::map<std::vector<int>, std::unordered_map<uint64_t, std::vector<int>>> reuse_index_;
+  // Within a bucket, nodes by their anchor: an atom their condition requires known true (one
+  // a step can make unknown or false where there is one), -1 for none. A state is compared only
+  // with the nodes whose anchor it knows true: in wumpus the robot's cell, so a lookup no
+  // longer walks every node of the plan (find_reuse was a quarter of wumpus15's instructions).
+  std::map<std::vector<int>,
+           std::unordered_map<uint64_t, std::unordered_map<AtomId, std::vector<int>>>>
+      reuse_index_;
+  std::vector<char> step_unsets_;  // per atom: a step's effect can make it not known true
   int goal_node_ = -1;
   std::vector<Macro> macros_;
   TieRanks ranks_;  // empty unless PlannerOptions::structural_ties or goal_role_ties
   std::vector<ActionId> action_order_;  // actions by rank (or id)
   std::vector<ActionId> automatic_;     // GroundAction::automatic, by id
   std::vector<char> closure_writes_;    // per atom: some automatic action's effect sets its Kf
+  // Per atom: 0, or 1 / 2 when it is known true / false at the start and no step's effect
+  // names its Kf (settle_atoms): every state of the plan knows it so. Empty: none.
+  std::vector<uint8_t> settled_;
   std::vector<std::vector<int>> rules_of_atom_;  // per atom: indices in automatic_ reading it
   std::vector<int> unindexed_rules_;  // indices in automatic_ reading more than atom queries
   std::vector<char> rule_queued_;     // close_after's scratch, per index in automatic_
