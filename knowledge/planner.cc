@@ -214,6 +214,20 @@ void Planner::setup(const KnowledgeState& init) {
     }
     ff_.set_monotone_atoms(std::move(monotone));
   }
+  if (opt_.skip_known_branches) {
+    std::vector<char> unforgotten(task_.num_atoms(), 1);
+    bool listed = true;  // forall effects are not listed per atom: then none is marked
+    auto unmark = [&](const std::vector<Effect>& effects) {
+      for (const Effect& e : effects)
+        if (e.kind == EffectKind::kDelKf || e.kind == EffectKind::kDelKfNot) unforgotten[e.id] = 0;
+    };
+    for (const auto& a : task_.actions()) {
+      listed = listed && a.foralls.empty();
+      unmark(a.effects);
+      for (const auto& ce : a.conditional) unmark(ce.effects);
+    }
+    if (listed) ff_.set_unforgotten_atoms(std::move(unforgotten));
+  }
   action_order_.resize(task_.actions().size());
   std::iota(action_order_.begin(), action_order_.end(), 0);
   atom_order_.resize(task_.num_atoms());

@@ -92,6 +92,12 @@ struct PlannerOptions {
   /// set_monotone_atoms). After a bad outcome in wumpus that optimism sent the search around
   /// plateaus of h = 4-5 for tens of thousands of expansions. Off: the plain relaxation.
   bool monotone_knowledge = true;
+  /// The FF heuristic does not branch on an atom the evaluated state knows when no step can make
+  /// it unknown again (FFHeuristic::set_unforgotten_atoms): observing it again tells nothing.
+  /// Off by default: it changes the searches of KVP tasks, which were measured without it; the
+  /// PDDL front end turns it on (cloghuge: the first search never left a plateau of h = 6
+  /// built on such observations).
+  bool skip_known_branches = false;
   /// When no step can undo a known goal (every goal a K(p) query, no action deleting K(p);
   /// colorballs' trashed(o)): one goal tier per goal, in the agenda's order, so each search
   /// plans for one goal and the later goals' sub-plans are reused across its outcomes

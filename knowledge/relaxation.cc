@@ -210,6 +210,7 @@ FFHeuristic::FFHeuristic(const RelaxedTask& r)
     add_flat_.insert(add_flat_.end(), ops[o].add.begin(), ops[o].add.end());
     if (ops[o].pre.empty()) no_pre_ops_.push_back(static_cast<int>(o));
     if (ops[o].cost < 0) buckets_ok_ = false;
+    op_branch_.push_back(ops[o].branch);
   }
   add_begin_.push_back(static_cast<int>(add_flat_.size()));
   for (int f = 0; f < r.num_facts(); ++f) {
@@ -232,6 +233,10 @@ void FFHeuristic::use_ranks(const TieRanks& ranks) {
               by_op_rank);
   std::sort(no_pre_ops_.begin(), no_pre_ops_.end(), by_op_rank);
   action_rank_ = ranks.action;
+}
+
+void FFHeuristic::set_unforgotten_atoms(std::vector<char> atoms) {
+  unforgotten_ = std::move(atoms);
 }
 
 void FFHeuristic::set_monotone_atoms(std::vector<char> atoms) {
@@ -316,7 +321,12 @@ int FFHeuristic::evaluate(const KnowledgeState& s, const std::vector<int>& goal,
       if (t == Truth::kFalse) blocked_[3 * a] = block_stamp_;
     }
   }
+  const bool skip_known_branches = !unforgotten_.empty();
   auto fire = [&](int o) {
+    if (skip_known_branches) {
+      const AtomId p = op_branch_[o];
+      if (p >= 0 && unforgotten_[p] && s.kf(p) != Truth::kUnknown) return;
+    }
     int c = op_cost_[o] + op_base_cost_[o];
     for (int i = add_begin_[o], e = add_begin_[o + 1]; i < e; ++i) {
       int g = add_flat_[i];

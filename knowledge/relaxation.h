@@ -97,6 +97,13 @@ class FFHeuristic {
   /// unreachable, where the relaxation alone would reach it (observing the atom again, then a
   /// branch to the other outcome). Default: none marked (the plain relaxation).
   void set_monotone_atoms(std::vector<char> atoms);
+  /// Atoms (per atom, 1: marked) whose knowledge no step loses (no effect deletes their Kf):
+  /// once a state knows one it stays known, so a branch on it is never needed, and from a
+  /// state that knows a marked atom its branch operator is left out. Without it the relaxation
+  /// observes a known atom again and reaches its other value for one branch (cloghuge: "sense
+  /// package p1 at l12", its goal place in another city, as the cheapest way to the goal).
+  /// Default: none marked.
+  void set_unforgotten_atoms(std::vector<char> atoms);
 
  private:
   const RelaxedTask& r_;
@@ -123,6 +130,8 @@ class FFHeuristic {
   std::vector<int> key_, fact_of_key_;  // tie-break key per fact (identity or rank)
   std::vector<int> action_rank_;        // empty: helpful actions in id order
   std::vector<char> monotone_;          // set_monotone_atoms; empty: none
+  std::vector<char> unforgotten_;       // set_unforgotten_atoms; empty: none
+  std::vector<AtomId> op_branch_;       // per operator: its branch atom, -1 for the others
   std::vector<int> blocked_;            // == block_stamp_: unreachable in this evaluation
   int block_stamp_ = 0;
   int stamp_ = 0;

@@ -302,6 +302,7 @@ std::expected<PddlSolution, Error> solve_pddl(const std::string& domain_path,
   popt.and_or_attempts = options.and_or_attempts;
   popt.reuse_with_closure = options.reuse_with_closure;
   popt.regress_closure = options.regress_closure;
+  popt.skip_known_branches = options.skip_known_branches;
   popt.shortcut_window = options.shortcut_window;
   popt.lasting_goals_one_by_one = options.lasting_goals_one_by_one;
   popt.tier_relevance = options.tier_relevance;

@@ -63,6 +63,9 @@ struct PddlSolveOptions {
   /// --shortcut-window).
   bool reuse_with_closure = true;
   bool regress_closure = true;
+  /// knowledge::PlannerOptions::skip_known_branches, on for PDDL (the suite runner's
+  /// --branch-known-atoms turns it off).
+  bool skip_known_branches = true;
   int shortcut_window = 6;
   /// knowledge::PlannerOptions::lasting_goals_one_by_one and tier_relevance, likewise (the
   /// suite runner's --agenda-tiers, --no-tier-relevance).

@@ -123,6 +123,54 @@ TEST(ClosureReuse, AKnownStaticAtomKeepsItsValueInTheHeuristic) {
   EXPECT_NE(monotone.evaluate(task.initial_state(), closed, nullptr), kn::FFHeuristic::kInfinity);
 }
 
+// The same door with set_unforgotten_atoms: no effect deletes its knowledge, so from a state
+// that knows it open, observing it again cannot make it known closed (the branch operator is
+// left out there); from the initial state, where it is unknown, both values stay reachable.
+TEST(ClosureReuse, AKnownAtomNoStepForgetsIsNotObservedAgainInTheHeuristic) {
+  const Translation t =
+      translate(test::data("sense_domain.pddl"), test::data("sense_problem.pddl"));
+  const kn::Task& task = t.task;
+  std::optional<kn::AtomId> door;
+  for (kn::AtomId a = 0; a < task.num_atoms(); ++a)
+    if (task.atom_name(a).find("door-open") != std::string::npos) door = a;
+  ASSERT_TRUE(door.has_value());
+  const kn::RelaxedTask relaxed(task);
+  const std::vector<int> closed{relaxed.fact(kn::Condition::k_not(*door))};
+  ASSERT_GE(closed[0], 0);
+  kn::KnowledgeState s = task.initial_state();
+  s.set_kf(*door, kn::Truth::kTrue);
+  kn::FFHeuristic skipping(relaxed);
+  std::vector<char> marked(static_cast<std::size_t>(task.num_atoms()), 0);
+  marked[static_cast<std::size_t>(*door)] = 1;
+  skipping.set_unforgotten_atoms(marked);
+  EXPECT_EQ(skipping.evaluate(s, closed, nullptr), kn::FFHeuristic::kInfinity);
+  EXPECT_NE(skipping.evaluate(task.initial_state(), closed, nullptr), kn::FFHeuristic::kInfinity);
+  kn::FFHeuristic plain(relaxed);
+  EXPECT_NE(plain.evaluate(s, closed, nullptr), kn::FFHeuristic::kInfinity);
+}
+
+// cloghuge: with re-observation in the relaxation ("sense package p1 at l12", a place it
+// cannot be, as the cheapest way to its goal) the first search never left a plateau of h = 6
+// (384137 states generated in 15 s); without it the plan is found and valid in every one of
+// the 3125 initial states.
+TEST(ClosureReuse, CloghugeIsSolvedOnlyWithoutReobservingKnownAtoms) {
+  const std::string dir = std::string(KVP_SHARED_DATA) + "/contingent-clg/clog/cloghuge/";
+  if (!std::filesystem::exists(dir + "p.pddl")) GTEST_SKIP() << "no CLG suite";
+  PddlSolveOptions opt;
+  opt.time_limit_s = 60;
+  opt.node_limit = 100'000;
+  auto with = solve_pddl(dir + "d.pddl", dir + "p.pddl", opt);
+  ASSERT_TRUE(with.has_value()) << with.error().to_string();
+  ASSERT_EQ(with->status, PddlStatus::kSolved) << with->reason;
+  ASSERT_TRUE(with->validation.has_value());
+  EXPECT_TRUE(with->validation->valid);
+  EXPECT_TRUE(with->validation->exhaustive);
+  opt.skip_known_branches = false;
+  auto without = solve_pddl(dir + "d.pddl", dir + "p.pddl", opt);
+  ASSERT_TRUE(without.has_value()) << without.error().to_string();
+  EXPECT_NE(without->status, PddlStatus::kSolved);
+}
+
 // Window shortcuts compare the states of the step function they are given (the planner's
 // includes the closure): here a stand-in rule "smelling at x also tells the breeze there"
 // makes the second observation redundant, which apply() alone does not see.

@@ -9,13 +9,15 @@
 //                              [--static-oneofs-as-constraints | --oneofs-as-constraints]
 //                              [--no-ex-falso] [--ex-falso-in-heuristic]
 //                              [--inference-as-steps] [--agenda-tiers] [--no-tier-relevance]
-//                              [--no-reuse-with-closure] [--no-regress-closure] [--shortcut-window N]
+//                              [--no-reuse-with-closure] [--no-regress-closure] [--shortcut-window
+//                              N]
+//                              [--branch-known-atoms]
 // The last ones select TranslateOptions::exactly_one (default Kx sets), switch off
 // TranslateOptions::ex_falso and TranslateOptions::inference_as_closure, and switch on
 // TranslateOptions::ex_falso_in_heuristic, for comparisons; --agenda-tiers and
 // --no-tier-relevance switch off PlannerOptions::lasting_goals_one_by_one and tier_relevance,
 // --no-reuse-with-closure and --no-regress-closure PlannerOptions::reuse_with_closure and
-// regress_closure.
+// regress_closure, --branch-known-atoms PlannerOptions::skip_known_branches.
 // Exit status: 0 when no plan failed validation, 1 otherwise, 77 when the suite is absent.
 #include <fmt/core.h>
 #include <poll.h>
@@ -67,6 +69,7 @@ bool g_ex_falso_in_heuristic = false;
 bool g_inference_as_closure = true;
 bool g_reuse_with_closure = true;
 bool g_regress_closure = true;
+bool g_skip_known_branches = true;
 bool g_lasting_goals_one_by_one = true;
 bool g_tier_relevance = true;
 int g_shortcut_window = 6;
@@ -101,6 +104,7 @@ void write_record(int fd, std::string record) {
   opt.translate.inference_as_closure = g_inference_as_closure;
   opt.reuse_with_closure = g_reuse_with_closure;
   opt.regress_closure = g_regress_closure;
+  opt.skip_known_branches = g_skip_known_branches;
   opt.lasting_goals_one_by_one = g_lasting_goals_one_by_one;
   opt.tier_relevance = g_tier_relevance;
   opt.shortcut_window = g_shortcut_window;
@@ -251,6 +255,8 @@ int main(int argc, char** argv) {
       g_reuse_with_closure = false;
     } else if (a == "--no-regress-closure") {
       g_regress_closure = false;
+    } else if (a == "--branch-known-atoms") {
+      g_skip_known_branches = false;
     } else if (a == "--agenda-tiers") {
       g_lasting_goals_one_by_one = false;
     } else if (a == "--no-tier-relevance") {
@@ -264,7 +270,8 @@ int main(int argc, char** argv) {
                  "usage: kvp_pddl_suite_runner [--time-limit S] [--suite DIR] [--family F]... "
                  "[--memory-limit MB] [--static-oneofs-as-constraints | --oneofs-as-constraints] "
                  "[--no-ex-falso] [--ex-falso-in-heuristic] [--inference-as-steps] "
-                 "[--no-reuse-with-closure] [--no-regress-closure] [--shortcut-window N] "
+                 "[--no-reuse-with-closure] [--no-regress-closure] [--branch-known-atoms] "
+                 "[--shortcut-window N] "
                  "[--agenda-tiers] [--no-tier-relevance]\n");
       return 2;
     }
