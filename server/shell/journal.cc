@@ -1,5 +1,6 @@
 #include "server/shell/journal.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -41,6 +42,8 @@ std::string ended_line(const msg::ExecutionStatus& s, uint64_t fingerprint) {
       .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
+std::string epoch_line(int32_t epoch) { return dump(json{{"event", "epoch"}, {"epoch", epoch}}); }
+
 msg::ExecutionStatus status_of(const json& j) {
   msg::ExecutionStatus s;
   s.request_id = j.at("request_id").get<std::string>();
@@ -81,6 +84,11 @@ std::expected<Journal, std::string> Journal::open(const std::string& path, size_
           auto st = resumable_from_json(e.at("status"));
           live[key_of(st)] = st;
           j.live_[key_of(st)].progress_line = line;
+          continue;
+        }
+        if (event == "epoch") {
+          r.epoch = std::max(r.epoch, e.at("epoch").get<int32_t>());
+          j.epoch_line_ = epoch_line(r.epoch);
           continue;
         }
         auto s = status_of(e);
@@ -130,6 +138,7 @@ bool Journal::rewrite() {
   {
     std::ofstream o(tmp, std::ios::trunc);
     if (!o) return false;
+    if (!epoch_line_.empty()) o << epoch_line_ << '\n';
     for (const auto& [id, line] : ended_) o << line << '\n';
     for (const auto& [id, l] : live_) {
       if (!l.request_line.empty()) o << l.request_line << '\n';
@@ -141,7 +150,7 @@ bool Journal::rewrite() {
   std::error_code ec;
   std::filesystem::rename(tmp, path_, ec);
   if (ec) return false;
-  lines_ = ended_.size() + 2 * live_.size();
+  lines_ = ended_.size() + 2 * live_.size() + (epoch_line_.empty() ? 0 : 1);
   out_.open(path_, std::ios::app);
   return static_cast<bool>(out_);
 }
@@ -172,6 +181,11 @@ void Journal::progress(const msg::ExecutionStatus& s, const msg::PlanRequest* re
   if (live.progress_line == line) return;
   live.progress_line = line;  // a later line for the same request replaces the earlier
   append(line);
+}
+
+void Journal::claimed(int32_t epoch) {
+  epoch_line_ = epoch_line(epoch);
+  append(epoch_line_);
 }
 
 void Journal::ended(const msg::ExecutionStatus& s, uint64_t fingerprint) {

@@ -9,6 +9,7 @@
 //   {"event":"request","request":{...the PlanRequest...}}
 //   {"event":"progress","status":{...resumable status: server/shell/resume_json.h...}}
 //   {"event":"ended","request_id":"c/1","client_id":"c","state":4,"revision":1,"reason":""}
+//   {"event":"epoch","epoch":61234567}
 //
 // (state: the wire's REQUEST_* value; "started" lines of older journals are still read). A
 // progress line is written whenever the resumable part of a live request's status changes:
@@ -17,7 +18,9 @@
 // never ended, with their request and last progress, which a restarted server resumes. It then
 // rewrites the file with just those, and rewrites it again whenever it has grown to several times
 // that, so the file stays bounded. A line that does not parse (a torn last line after a crash) is
-// skipped and counted.
+// skipped and counted. The epoch line records the leadership epoch a run claimed: a restarted
+// server claims above it (its writers must be stronger than the dead run's, which peers keep
+// for that run's participant lease).
 //
 // Not thread-safe: the server's I/O thread owns it.
 
@@ -43,6 +46,7 @@ class Journal {
         interrupted;  ///< started, never ended: the last progress (resumable status)
     std::vector<std::optional<msg::PlanRequest>> interrupted_requests;  ///< of `interrupted`
     size_t skipped_lines = 0;  ///< lines that did not parse
+    int32_t epoch = 0;         ///< the highest epoch an earlier run claimed (0: none journaled)
   };
 
   /// Opens (creating it if missing) the journal at `path`, remembering the last `kept` ended
@@ -56,6 +60,9 @@ class Journal {
   /// A request ended; `fingerprint` (Engine::fingerprint) lets a restarted server tell a
   /// re-delivery of it from a different request under its name.
   void ended(const msg::ExecutionStatus& s, uint64_t fingerprint = 0);
+
+  /// This run became active with `epoch` (kept across rewrites).
+  void claimed(int32_t epoch);
 
   const std::string& path() const { return path_; }
   /// Lines in the file now (after open: what it was rewritten with).
@@ -73,6 +80,7 @@ class Journal {
   struct Live {
     std::string request_line, progress_line;
   };
+  std::string epoch_line_;            // the last "epoch" line, if any
   std::map<std::string, Live> live_;  // (client_id, request_id) -> its lines
   std::deque<std::pair<std::string, std::string>>
       ended_;  // ((client_id, request_id), "ended" line), oldest first

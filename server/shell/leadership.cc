@@ -1,5 +1,7 @@
 #include "server/shell/leadership.h"
 
+#include <algorithm>
+#include <limits>
 #include <tuple>
 
 #include <spdlog/spdlog.h>
@@ -69,9 +71,26 @@ void Leadership::announce(Clock::time_point now) {
                              std::chrono::duration<double>(config_.announce_period));
 }
 
+int32_t clock_epoch_floor(std::chrono::system_clock::time_point now) {
+  // 2020-01-01T00:00:00Z: int32 seconds from then last until 2088.
+  constexpr std::chrono::sys_seconds kBase{std::chrono::seconds(1577836800)};
+  const auto s = std::chrono::duration_cast<std::chrono::seconds>(now - kBase).count();
+  return static_cast<int32_t>(std::clamp<int64_t>(s, 0, std::numeric_limits<int32_t>::max() - 1));
+}
+
+void Leadership::raise_epoch_floor(int32_t epoch) {
+  max_epoch_seen_ = std::max(max_epoch_seen_, epoch);
+}
+
 void Leadership::claim(Clock::time_point now, const char* why) {
   state_ = msg::ServerState::kActive;
-  epoch_ = std::max(max_epoch_seen_, epoch_) + 1;
+  // Above every epoch seen, and above the wall clock's floor: a run that never saw the one
+  // before it (a restart after a crash) must still be stronger than the dead run's writers,
+  // which its peers keep until that run's participant lease (10 s) ends; with equal strength
+  // DDS gives the instance to the writer of the lower GUID, so half the restarts were ignored
+  // by agents and clients until then (a resumed request's end could be missed for good).
+  epoch_ = std::max(
+      {max_epoch_seen_ + 1, epoch_ + 1, clock_epoch_floor(std::chrono::system_clock::now())});
   max_epoch_seen_ = epoch_;
   spdlog::info("server run {:016x}: active (epoch {}): {}", self_.incarnation, epoch_, why);
   announce(now);

@@ -3,7 +3,9 @@
 // "Standby servers"). Built on DDS's own mechanisms, not on a lock file or a consensus protocol:
 // - each run announces itself on rt/kvp/server_presence with AUTOMATIC liveliness (`lease`);
 //   a run whose liveliness is lost (killed, cut off) is gone for everyone;
-// - exactly one claims ACTIVE, with an epoch one above every epoch seen; the active server's
+// - exactly one claims ACTIVE, with an epoch above every epoch seen and at least the wall
+//   clock's seconds since 2020 (clock_epoch_floor: a restarted run that never saw the dead one
+//   is still stronger than it); the active server's
 //   command, plan and status writers use exclusive ownership with the epoch as strength, so
 //   agents and clients follow the newest active server even while an older one, cut off by a
 //   partition, still believes it is active (its samples lose to the stronger writer);
@@ -36,6 +38,11 @@ struct StandbyConfig {
   int32_t priority = 0;      ///< higher claims (and takes over) first
 };
 
+/// The lowest epoch a claim at wall-clock time `now` takes: seconds since 2020-01-01 UTC, so
+/// that a later claim is stronger than an earlier one even when the later run never saw the
+/// earlier (clocks a second or more apart; a clock set back loses that guarantee).
+int32_t clock_epoch_floor(std::chrono::system_clock::time_point now);
+
 class Leadership {
  public:
   using Clock = std::chrono::steady_clock;
@@ -52,6 +59,8 @@ class Leadership {
   msg::ServerState state() const { return state_; }
   bool active() const { return state_ == msg::ServerState::kActive; }
   int32_t epoch() const { return epoch_; }
+  /// An epoch an earlier run of this server held (its journal): the next claim is above it.
+  void raise_epoch_floor(int32_t epoch);
   uint64_t incarnation() const { return self_.incarnation; }
   /// Alive peers that are not active (standbys, starting runs).
   size_t standby_peers() const;

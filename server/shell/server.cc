@@ -155,6 +155,7 @@ struct Server::Impl final : Outbox {
   // started, pending cancels applied; then what the journal of an earlier run left.
   dds::Result<void> take_over(Engine::TimePoint now) {
     const int32_t strength = leadership->epoch();
+    if (journal) journal->claimed(strength);
     auto open = [&](auto& member, auto tag) -> dds::Result<void> {
       using M = typename decltype(tag)::type;
       auto profile = msg::Topic<M>::qos();
@@ -459,6 +460,8 @@ dds::Result<std::unique_ptr<Server>> Server::create(ServerConfig config,
     auto j = Journal::open(impl->config.journal, impl->config.engine.finished_kept, &recovered);
     if (!j) return std::unexpected(dds::Error{DDS_RETCODE_ERROR, j.error()});
     impl->journal.emplace(std::move(*j));
+    // Claims of this run go above the epoch an earlier run of this server held.
+    impl->leadership->raise_epoch_floor(recovered.epoch);
     impl->recovered.emplace(std::move(recovered));
   }
   auto ws = dds::WaitSet::create(p);

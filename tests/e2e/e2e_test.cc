@@ -20,6 +20,7 @@
 #include "force_sensing_expect.h"
 #include "idl/dds/typed.h"
 #include "process.h"
+#include "seen_statuses.h"
 
 using namespace kvp;
 using namespace std::chrono_literals;
@@ -91,11 +92,13 @@ struct Deployment {
   }
 
   // Sends `r` (60 s in all) and returns its handle once one of its steps runs; nullopt if that
-  // does not happen within 10 s.
-  std::optional<client::RequestHandle> start_until_a_step_runs(msg::PlanRequest r) {
+  // does not happen within 10 s. `seen`, if given, gets one line per status the client saw.
+  std::optional<client::RequestHandle> start_until_a_step_runs(
+      msg::PlanRequest r, std::shared_ptr<test::SeenStatuses> seen = nullptr) {
     auto running = std::make_shared<std::atomic<bool>>(false);
     client::Callbacks cb;
-    cb.on_status = [running](const msg::ExecutionStatus& s) {
+    cb.on_status = [running, seen](const msg::ExecutionStatus& s) {
+      if (seen) seen->add(s);
       if (s.state == msg::RequestState::kExecuting && !s.active_steps.empty()) *running = true;
     };
     client::Timeouts t;
@@ -332,18 +335,32 @@ TEST(EndToEnd, AServerKilledMidStepComesBackFromItsJournalAndFinishesTheRequest)
   std::filesystem::remove(journal);
   Deployment d(107, "force_sensing", "lwr1", {"arm", "force"}, 20, journal);
   ASSERT_TRUE(d.ready());
-  auto handle =
-      d.start_until_a_step_runs(d.request("cut-short", "force_sensing", "force-03.kvp", "lwr1"));
+  auto seen = std::make_shared<test::SeenStatuses>();
+  auto handle = d.start_until_a_step_runs(
+      d.request("cut-short", "force_sensing", "force-03.kvp", "lwr1"), seen);
   ASSERT_TRUE(handle);
   d.server->kill(SIGKILL);  // no shutdown: the journal shows the request as running
+  const auto first_epoch = test::claimed_epoch(d.server->output());
 
   // The restarted server resumes it from the journal (the step in flight is asked about, not
   // run again) and the client, still waiting, sees it succeed.
   d.start_server();
   ASSERT_TRUE(d.server && d.server->wait_for_line("up", 20s));
+  // Its writers must be stronger than the dead run's, which the agents and the client keep
+  // until that run's participant lease ends (10 s): with equal strength DDS hands each
+  // instance to the writer of the lower GUID, and half the restarts were not heard for 10 s
+  // (and a request that ended within them was never seen to end).
+  ASSERT_TRUE(d.server->wait_for_line("active (epoch", 20s)) << d.server->output();
+  const auto second_epoch = test::claimed_epoch(d.server->output());
+  ASSERT_TRUE(first_epoch && second_epoch) << d.server->output();
+  EXPECT_GT(*second_epoch, *first_epoch);
   auto outcome = handle->result().get();
   test::expect_truthful_force_sensing(outcome);
-  if (!outcome) ADD_FAILURE() << "the restarted server's log:\n" << d.server->output();
+  if (!outcome) {
+    ADD_FAILURE() << "where it stood: the statuses the client saw:\n"
+                  << seen->text() << "the restarted server's log:\n"
+                  << d.server->output();
+  }
   EXPECT_TRUE(d.server->wait_for_line("interrupted ones resumed", 1s)) << d.server->output();
 
   // The restarted server serves requests again. (Not an execution from force-02's initial

@@ -238,3 +238,28 @@ TEST(Journal, AnInterruptedRequestComesBackWithItsRequestAndItsLastProgress) {
     EXPECT_EQ(*r.interrupted_requests[k], requests[i]);
   }
 }
+
+// A restarted server claims above the epoch its dead predecessor held (server/shell/
+// leadership.h): the journal keeps the latest claim through the rewrites that bound it.
+TEST(Journal, TheLastClaimedEpochComesBackAfterRewrites) {
+  TempFile f("journal-epoch");
+  {
+    Journal::Recovered r;
+    auto j = Journal::open(f.path, 5, &r);
+    ASSERT_TRUE(j);
+    EXPECT_EQ(r.epoch, 0);  // nothing claimed yet
+    j->claimed(41);
+    j->claimed(42);
+    for (int i = 0; i < 500; ++i) {  // several rewrites
+      const auto id = "r" + std::to_string(i);
+      j->progress(status(id, msg::RequestState::kAccepted), nullptr);
+      j->ended(status(id, msg::RequestState::kSucceeded));
+    }
+  }
+  Journal::Recovered r;
+  auto j = Journal::open(f.path, 5, &r);
+  ASSERT_TRUE(j);
+  EXPECT_EQ(r.epoch, 42);
+  EXPECT_EQ(r.skipped_lines, 0u);
+  EXPECT_EQ(r.ended.size(), 5u);
+}
