@@ -92,8 +92,9 @@ struct Engine::Record {
   // (a restart from the journal) the request is replanned once that step is settled.
   bool adopted_step = false;
   bool replan_after_step = false;
-  // Resumed by this run: before a step is sent, a command of an earlier run that the agent's
-  // heartbeat names and no status did is asked about (probe_unknown_command); those asked.
+  // Resumed by this run and still on the plan it resumed with: before a step is sent, a command
+  // of an earlier run that the agent's heartbeat names and no status did is asked about
+  // (probe_unknown_command); those asked.
   bool resumed = false;
   bool probing = false;
   std::set<std::pair<uint64_t, uint64_t>> probed;
@@ -393,6 +394,10 @@ void Engine::on_plan(PlanJobResult result, TimePoint now) {
     return;
   }
   r.plan = std::move(plan);
+  // No earlier run sent a step of a plan this run made: nothing of theirs to ask about. Step ids
+  // restart at 1 in every revision, so an earlier revision's command answering "step 2" would
+  // pass for this revision's step 2, which then never ran (probe_unknown_command).
+  r.resumed = false;
   r.robot_left_open.clear();
   for (size_t i = 0; i < r.plan->nodes.size(); ++i) {
     const auto& n = r.plan->nodes[i];

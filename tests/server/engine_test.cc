@@ -1048,3 +1048,65 @@ TEST_F(Takeover, AStatusNamingAnotherRequestsCommandHoldsNeitherTheCommandNorThe
   }
   EXPECT_EQ(p_steps, 3u);
 }
+
+// A server restarted from its journal resumes without the plan: the step in flight is settled
+// with its agent, then the rest is replanned, and that revision's step ids start at 1 again,
+// as the core numbers them. The other agent's heartbeat still names its last command of the
+// dead run, step 2 of revision 1, done and in the history. It is not asked about: no command
+// of an earlier run is a step of a plan this run made, and its answer (request q, step 2)
+// would have passed for revision 2's step 2, which then never ran.
+TEST_F(Takeover, AReplannedStepIsNotSettledByAnEarlierRevisionsCommandOfTheSameStepId) {
+  const auto numbered_plan = [](const PlanJob& job,
+                                std::vector<std::pair<std::string, msg::Role>> steps) {
+    PlanJobResult r{job.request_id, job.client_id, job.revision, {}};
+    r.plan.status = msg::PlanStatus::kSolved;
+    for (uint32_t i = 0; i < steps.size(); ++i) {
+      r.plan.nodes.push_back(action(i + 1, steps[i].first, steps[i].second, {next(i + 1)}));
+    }
+    r.plan.nodes.push_back(goal(static_cast<uint32_t>(steps.size()) + 1));
+    return r;
+  };
+  const auto arm = msg::Role::kArm, force = msg::Role::kForceSensor;
+  engine->on_agent_status(heartbeat(*engine, arm, 7, 0, 0), now);
+  engine->on_agent_status(heartbeat(*engine, force, 8, 0, 0), now);
+  engine->on_request(request("q", true), now);
+  engine->on_plan(numbered_plan(out.jobs[0], {{"grasp", arm}, {"sense", force}, {"lift", arm}}),
+                  now);
+  complete();  // grasp
+  const auto sense = out.commands.back();
+  ASSERT_EQ(sense.action, "sense");
+  complete({msg::OutcomeKind::kBool, true, ""});
+  const auto lift = out.commands.back();
+  ASSERT_EQ(lift.action, "lift");
+  const auto st = out.statuses.back();  // lift in flight: what the journal holds
+  ASSERT_TRUE(has_step_in_flight(st));
+
+  b = std::make_unique<Engine>(out_b, config, std::vector<std::string>{"r1"});
+  b->on_agent_status(heartbeat(*engine, arm, 7, lift.command_id, 0), now);
+  b->on_agent_status(heartbeat(*engine, force, 8, 0, sense.command_id), now);
+  b->adopt(request("q", true), st, std::nullopt, now);  // the journal holds no plan
+  ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kQuery);
+  b->on_step_result(result_of(lift, msg::StepState::kSucceeded), now);
+  ASSERT_EQ(out_b.jobs.size(), 1u);
+  ASSERT_EQ(out_b.jobs[0].revision, 2u);
+  b->on_plan(numbered_plan(out_b.jobs[0], {{"place", arm}, {"weigh", force}}), now);
+  ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kExecute);
+  ASSERT_EQ(out_b.commands.back().action, "place");
+  b->on_step_result(result_of(out_b.commands.back(), msg::StepState::kAccepted), now);
+  b->on_step_result(result_of(out_b.commands.back(), msg::StepState::kSucceeded), now);
+  // weigh (revision 2, step 2) is sent, not settled by sense's answer (revision 1, step 2).
+  ASSERT_EQ(out_b.commands.back().kind, msg::CommandKind::kExecute)
+      << "asked about command " << out_b.commands.back().command_id << " instead";
+  EXPECT_EQ(out_b.commands.back().action, "weigh");
+  EXPECT_EQ(out_b.commands.back().incarnation, b->incarnation());
+  b->on_step_result(result_of(out_b.commands.back(), msg::StepState::kAccepted), now);
+  b->on_step_result(result_of(out_b.commands.back(), msg::StepState::kSucceeded,
+                              {msg::OutcomeKind::kBool, false, ""}),
+                    now);
+  EXPECT_EQ(out_b.last_state(), msg::RequestState::kSucceeded);
+  std::vector<std::string> done;
+  for (const auto& e : out_b.statuses.back().executed) {
+    if (e.state == msg::NodeState::kDone) done.push_back(e.action);
+  }
+  EXPECT_EQ(done, (std::vector<std::string>{"grasp", "sense", "lift", "place", "weigh"}));
+}
