@@ -26,18 +26,9 @@ std::string wumpus(const std::string& instance, const std::string& file) {
   return std::string(KVP_SHARED_DATA) + "/contingent-clg/wumpus/" + instance + "/" + file;
 }
 
-Translation translate(const std::string& d, const std::string& p) {
-  auto input = load_pddl(d, p);
-  if (!input) throw std::runtime_error(input.error().to_string());
-  auto g = ground(*input);
-  if (!g) throw std::runtime_error(g.error().to_string());
-  auto t = to_knowledge_task(*g, TranslateOptions{});
-  if (!t) throw std::runtime_error(t.error().to_string());
-  return std::move(*t);
-}
-
 kn::PlanResult plan_wumpus05(bool reuse_with_closure, bool regress_closure = true) {
-  const Translation t = translate(wumpus("wumpus05", "d.pddl"), wumpus("wumpus05", "p.pddl"));
+  const Translation t =
+      test::translate_files(wumpus("wumpus05", "d.pddl"), wumpus("wumpus05", "p.pddl"));
   kn::SymbolicOracle oracle(kn::SymbolicRules{});
   kn::PlannerOptions popt;
   popt.time_limit_s = 30;
@@ -95,15 +86,19 @@ TEST(ClosureReuse, Wumpus07PlanWithReuseIsValidInEveryInitialState) {
   EXPECT_TRUE(s->validation->exhaustive);
 }
 
+std::optional<kn::AtomId> door_atom(const kn::Task& task) {
+  for (kn::AtomId a = 0; a < task.num_atoms(); ++a)
+    if (task.atom_name(a).find("door-open") != std::string::npos) return a;
+  return std::nullopt;
+}
+
 // The door of the corridor (sense_domain.pddl) is static: once known open it stays open. The
 // plain relaxation still reaches "known closed" by sensing it again and branching.
 TEST(ClosureReuse, AKnownStaticAtomKeepsItsValueInTheHeuristic) {
   const Translation t =
-      translate(test::data("sense_domain.pddl"), test::data("sense_problem.pddl"));
+      test::translate_files(test::data("sense_domain.pddl"), test::data("sense_problem.pddl"));
   const kn::Task& task = t.task;
-  std::optional<kn::AtomId> door;
-  for (kn::AtomId a = 0; a < task.num_atoms(); ++a)
-    if (task.atom_name(a).find("door-open") != std::string::npos) door = a;
+  const std::optional<kn::AtomId> door = door_atom(task);
   ASSERT_TRUE(door.has_value());
   kn::KnowledgeState s = task.initial_state();
   s.set_kf(*door, kn::Truth::kTrue);
@@ -128,11 +123,9 @@ TEST(ClosureReuse, AKnownStaticAtomKeepsItsValueInTheHeuristic) {
 // left out there); from the initial state, where it is unknown, both values stay reachable.
 TEST(ClosureReuse, AKnownAtomNoStepForgetsIsNotObservedAgainInTheHeuristic) {
   const Translation t =
-      translate(test::data("sense_domain.pddl"), test::data("sense_problem.pddl"));
+      test::translate_files(test::data("sense_domain.pddl"), test::data("sense_problem.pddl"));
   const kn::Task& task = t.task;
-  std::optional<kn::AtomId> door;
-  for (kn::AtomId a = 0; a < task.num_atoms(); ++a)
-    if (task.atom_name(a).find("door-open") != std::string::npos) door = a;
+  const std::optional<kn::AtomId> door = door_atom(task);
   ASSERT_TRUE(door.has_value());
   const kn::RelaxedTask relaxed(task);
   const std::vector<int> closed{relaxed.fact(kn::Condition::k_not(*door))};
@@ -176,7 +169,8 @@ TEST(ClosureReuse, CloghugeIsSolvedOnlyWithoutReobservingKnownAtoms) {
 // makes the second observation redundant, which apply() alone does not see.
 TEST(ClosureReuse, WindowShortcutsReplayThroughTheGivenStep) {
   if (!std::filesystem::exists(wumpus("wumpus05", "p.pddl"))) GTEST_SKIP() << "no CLG suite";
-  const Translation t = translate(wumpus("wumpus05", "d.pddl"), wumpus("wumpus05", "p.pddl"));
+  const Translation t =
+      test::translate_files(wumpus("wumpus05", "d.pddl"), wumpus("wumpus05", "p.pddl"));
   const kn::Task& task = t.task;
   auto find = [&](const std::string& name) {
     for (kn::ActionId a = 0; a < static_cast<kn::ActionId>(task.actions().size()); ++a)

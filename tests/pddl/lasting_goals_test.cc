@@ -23,16 +23,6 @@ std::string colorballs(const std::string& instance, const std::string& file) {
          file;
 }
 
-Translation translate(const std::string& d, const std::string& p) {
-  auto input = load_pddl(d, p);
-  if (!input) throw std::runtime_error(input.error().to_string());
-  auto g = ground(*input);
-  if (!g) throw std::runtime_error(g.error().to_string());
-  auto t = to_knowledge_task(*g, TranslateOptions{});
-  if (!t) throw std::runtime_error(t.error().to_string());
-  return std::move(*t);
-}
-
 kn::PlanResult plan(const Translation& t, bool one_by_one, bool relevance, long node_limit) {
   kn::SymbolicOracle oracle(kn::SymbolicRules{});
   kn::PlannerOptions popt;
@@ -47,7 +37,7 @@ kn::PlanResult plan(const Translation& t, bool one_by_one, bool relevance, long 
 // between them (one tier).
 TEST(LastingGoals, GoalsNoStepUndoesGetATierEach) {
   const Translation t =
-      translate(test::data("lamps_domain.pddl"), test::data("lamps_problem.pddl"));
+      test::translate_files(test::data("lamps_domain.pddl"), test::data("lamps_problem.pddl"));
   const kn::PlanResult with = plan(t, true, true, 1'000'000);
   ASSERT_EQ(with.status, kn::PlanStatus::kSolved) << with.reason;
   EXPECT_EQ(with.stats.goal_tiers, static_cast<int>(t.task.goal().size()));
@@ -59,7 +49,7 @@ TEST(LastingGoals, GoalsNoStepUndoesGetATierEach) {
 // With a step that turns a lamp off the goals are not lasting: the agenda's tiers stay.
 TEST(LastingGoals, GoalsAStepCanUndoKeepTheAgendasTiers) {
   const Translation t =
-      translate(test::data("lamps_off_domain.pddl"), test::data("lamps_problem.pddl"));
+      test::translate_files(test::data("lamps_off_domain.pddl"), test::data("lamps_problem.pddl"));
   const kn::PlanResult with = plan(t, true, true, 1'000'000);
   ASSERT_EQ(with.status, kn::PlanStatus::kSolved) << with.reason;
   const kn::PlanResult without = plan(t, false, true, 1'000'000);
@@ -74,7 +64,8 @@ TEST(LastingGoals, GoalsAStepCanUndoKeepTheAgendasTiers) {
 // through every combination of those outcomes (over 250000 expansions at 10 s).
 TEST(LastingGoals, ColorballsSearchesSenseOnlyTheirOwnBall) {
   if (!std::filesystem::exists(colorballs("04-3", "p.pddl"))) GTEST_SKIP() << "no CLG suite";
-  const Translation t = translate(colorballs("04-3", "d.pddl"), colorballs("04-3", "p.pddl"));
+  const Translation t =
+      test::translate_files(colorballs("04-3", "d.pddl"), colorballs("04-3", "p.pddl"));
   const kn::PlanResult with = plan(t, true, true, 50'000);
   ASSERT_EQ(with.status, kn::PlanStatus::kSolved) << with.reason;
   EXPECT_EQ(with.stats.goal_tiers, 3);
