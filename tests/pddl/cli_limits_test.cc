@@ -69,8 +69,9 @@ std::string clg(const std::string& instance, const std::string& file) {
   if (!std::filesystem::is_directory(std::string(KVP_SHARED_DATA) + "/contingent-clg")) \
   GTEST_SKIP() << "no CLG suite at " << KVP_SHARED_DATA
 
-// The hardest instances of the suite (issue 16: wumpus 10 to 25 time out at 60 s), so the
-// limit, not a plan, ends the run; should a planner ever solve them in 2 s, pick harder ones.
+// The slowest instances of the suite (wumpus20 and 25 take 12 and 47-51 s to solve here), so
+// the limit, not a plan, ends the run; should a planner ever solve them in 2 s, pick harder
+// ones.
 TEST(KvpPlanPddlLimits, TimeLimitStopsWithinHalfASecond) {
   REQUIRE_CLG_SUITE();
   for (const char* instance : {"wumpus20", "wumpus25"}) {
@@ -87,13 +88,15 @@ TEST(KvpPlanPddlLimits, TimeLimitStopsWithinHalfASecond) {
   }
 }
 
-// cloghuge grows past 1 GB at 60 s. The watchdog samples every 10 ms, so the bound allows
-// what can be allocated in a few samples.
+// 40 switches and a goal no state reaches (tests/pddl/data/switches_*.pddl): the search holds
+// every one of its 2^40 states until the bound stops it (160 MB after about 4 s here). It was
+// cloghuge, which grew past 1 GB at 60 s until the planner learnt to solve it (0.3 s). The
+// watchdog samples every 10 ms, so the bound allows what can be allocated in a few samples.
 TEST(KvpPlanPddlLimits, MemoryLimitStopsCleanlyNearTheBound) {
-  REQUIRE_CLG_SUITE();
   const int limit_mb = 160;
+  const std::string data = KVP_PDDL_TEST_DATA;
   const CliRun r =
-      run_plan({clg("cloghuge", "d.pddl"), clg("cloghuge", "p.pddl"), "--format", "json",
+      run_plan({data + "/switches_domain.pddl", data + "/switches_problem.pddl", "--format", "json",
                 "--time-limit", "120", "--memory-limit", std::to_string(limit_mb)});
   EXPECT_EQ(r.exit_code, 3) << r.out;
   EXPECT_LE(r.peak_rss_mb, limit_mb * 1.25) << r.out;
