@@ -20,6 +20,7 @@ add_library(kvp_knowledge
   goal_agenda.cc
   planner.cc
   planner_reuse.cc
+  planner_reuse_closure.cc
   planner_search.cc
   planner_macros.cc
   planner_and_or.cc
